@@ -4,7 +4,7 @@ Prints the medians of repeated wall-clock runs (s) for
 * ``fmpy.simulate_fmu`` (CS, FMI 2.0, output at 51.2 kHz),
 * a raw ``doStep`` loop over the FMI 2.0 CS binary (fmpy's low-level class, 51.2 kHz steps),
 * ``dynamics.integrate.simulate`` (scipy DOP853, rtol 1e-6, no warm-up, 51.2 kHz output),
-and the speed-up over the scipy path (target of issue 6: >= 20x). Run: ``python benchmarks/bench_fmu.py``.
+and the speed-up over the scipy path (target: >= 20x). Run: ``python benchmarks/bench_fmu.py``.
 """
 
 from __future__ import annotations
@@ -40,8 +40,9 @@ def main() -> None:
     vr = next(v.valueReference for v in md.modelVariables if v.name == "dte")
 
     def fmpy_run():
-        fmpy.simulate_fmu(unzipped, fmi_type="CoSimulation", stop_time=DURATION, output_interval=1 / RATE,
-                          output=["dte"])
+        fmpy.simulate_fmu(
+            unzipped, fmi_type="CoSimulation", stop_time=DURATION, output_interval=1 / RATE, output=["dte"]
+        )
 
     def raw_loop():
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier="itvms_gear", instanceName="b")

@@ -1,6 +1,6 @@
 """Wall time of the whole main job, `itvms run`, on the baseline (into a temporary directory).
 
-    python benchmarks/bench_run.py [--quick]
+python benchmarks/bench_run.py [--quick]
 """
 
 from __future__ import annotations

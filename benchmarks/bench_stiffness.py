@@ -1,6 +1,6 @@
 """Speed of the stiffness layer: the dry table and the integrated (lubricated + rough) revolution.
 
-Targets (issues 2 and 3): dry baseline revolution with >= 64 points per mesh period <= 0.3 s;
+Targets: dry baseline revolution with >= 64 points per mesh period <= 0.3 s;
 full lubricated + rough baseline revolution <= 3 s, on the 2-core project machine.
 
     python benchmarks/bench_stiffness.py [--repeat N]

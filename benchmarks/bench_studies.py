@@ -1,4 +1,4 @@
-"""Benchmark of ``itvms study all`` (issue: section-3 parameter studies): prints timings, asserts nothing.
+"""Benchmark of ``itvms study all`` (section-3 parameter studies): prints timings, asserts nothing.
 
 Target: ``itvms study all`` <= 60 s on a 2-core machine with the integrated (lubricated + rough) model.
 

@@ -1,4 +1,4 @@
-"""Benchmark of the stiffness-table evaluation (issue 4): prints medians, asserts nothing.
+"""Benchmark of the stiffness-table evaluation: prints medians, asserts nothing.
 
 Target: <= 1 us per scalar evaluation (pure-Python path used inside ODE right-hand sides).
 
@@ -29,8 +29,10 @@ def build(loads=None, n=1024, z=16, width=0.5):
     k = np.where(th < crack, 0.8 * k, k)
     disc = [{"angle_rad": crack, "kind": "surface_crack"}]
     for m in range(z):
-        disc += [{"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
-                 {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"}]
+        disc += [
+            {"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
+            {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"},
+        ]
     if loads is not None:
         k = np.stack([k * (f / loads[0]) ** 0.1 for f in loads])
     return make_table(th, k, load_N=loads, discontinuities=disc, regularise_deg=width)
@@ -58,8 +60,10 @@ def main():
     print(f"  make_table N=1024 -> {tab.n_angles} (0.5 deg blend, 33 jumps): {t_make * 1e3:8.2f} ms")
     ev = tab.scalar_evaluator()
     t = median_time(lambda: [ev(x) for x in thetas])
-    print(f"  scalar k(theta)            : {(t - loop) / len(thetas) * 1e9:8.1f} ns/call "
-          f"(incl. list-comprehension loop: {t / len(thetas) * 1e9:.1f} ns)")
+    print(
+        f"  scalar k(theta)            : {(t - loop) / len(thetas) * 1e9:8.1f} ns/call "
+        f"(incl. list-comprehension loop: {t / len(thetas) * 1e9:.1f} ns)"
+    )
 
     loads = np.array([500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0])
     tabl = build(loads)

@@ -1,7 +1,7 @@
 """Assemble docs/MODEL.md from the chapters in docs/model/ (edit the chapters, then run this).
 
-    python docs/assemble_model.py          # write docs/MODEL.md
-    python docs/assemble_model.py --check  # exit 1 if docs/MODEL.md is out of date (used by a test)
+python docs/assemble_model.py          # write docs/MODEL.md
+python docs/assemble_model.py --check  # exit 1 if docs/MODEL.md is out of date (used by a test)
 """
 
 from __future__ import annotations

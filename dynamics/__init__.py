@@ -1,4 +1,4 @@
-"""Lumped-parameter vibration model of the cracked spur-gear pair (issue 5).
+"""Lumped-parameter vibration model of the cracked spur-gear pair.
 
 Reads an :class:`itvms.table.StiffnessTable` (never the stiffness core). Equations:
 ``docs/model/dynamics.md``.

@@ -1,4 +1,4 @@
-"""``itvms fmu build [--table FILE] [--fmi 2|3|both] [--out DIR]`` (wired into itvms/cli.py by the lead)."""
+"""``itvms fmu build [--table FILE] [--fmi 2|3|both] [--out DIR]``."""
 
 from __future__ import annotations
 
@@ -12,9 +12,15 @@ __all__ = ["add_arguments", "run", "params_from_config"]
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``fmu build`` options to ``parser``."""
     parser.add_argument("action", choices=["build"], help="what to do (build the FMU)")
-    parser.add_argument("--table", metavar="FILE", default=None,
-                        help="stiffness table (.npz from `itvms table`); default: the table passed by the caller")
-    parser.add_argument("--fmi", choices=["2", "3", "both"], default="both", help="FMI version(s) (default both)")
+    parser.add_argument(
+        "--table",
+        metavar="FILE",
+        default=None,
+        help="stiffness table (.npz from `itvms table`); default: the table passed by the caller",
+    )
+    parser.add_argument(
+        "--fmi", choices=["2", "3", "both"], default="both", help="FMI version(s) (default both)"
+    )
     parser.add_argument("--out", metavar="DIR", default="out/fmu", help="output directory (default out/fmu)")
 
 
@@ -55,8 +61,11 @@ def run(args: argparse.Namespace, cfg: Any, table: Any) -> int:
             print("itvms fmu build: no stiffness table (pass --table FILE)", file=sys.stderr)
             return 2
         if cfg is not None and getattr(cfg.dynamics, "model", "6dof") != "6dof":
-            print(f"itvms fmu build: note: the FMU implements the 6dof model (config asks for "
-                  f"{cfg.dynamics.model})", file=sys.stderr)
+            print(
+                f"itvms fmu build: note: the FMU implements the 6dof model (config asks for "
+                f"{cfg.dynamics.model})",
+                file=sys.stderr,
+            )
         params = params_from_config(cfg) if cfg is not None else None
         if params is not None:
             rb1 = float(table.metadata["geometry"]["base_radius1_m"])

@@ -73,7 +73,12 @@ def clib() -> ctypes.CDLL:
     lib = ctypes.CDLL(str(compile_shared(src, sources, src / "libitvms_test.so", hidden=False)))
     lib.uri_to_path.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t]
     lib.uri_to_path.restype = ctypes.c_int
-    lib.table_load_file.argtypes = [ctypes.POINTER(TableStruct), ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t]
+    lib.table_load_file.argtypes = [
+        ctypes.POINTER(TableStruct),
+        ctypes.c_char_p,
+        ctypes.c_char_p,
+        ctypes.c_size_t,
+    ]
     lib.table_load_file.restype = ctypes.c_int
     lib.table_free.argtypes = [ctypes.POINTER(TableStruct)]
     lib.table_eval.argtypes = [ctypes.POINTER(TableStruct), ctypes.c_double]

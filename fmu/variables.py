@@ -76,7 +76,13 @@ _PARAMETERS = [
     ("inertia_wheel", "kg.m2", "polar moment of inertia I2 of the wheel", _TINY, _INF),
     ("base_radius_pinion", "m", "base radius r_b1 of the pinion", _TINY, _INF),
     ("base_radius_wheel", "m", "base radius r_b2 of the wheel", _TINY, _INF),
-    ("speed_pinion", "rad/s", "nominal pinion speed Omega1 (the reference of the relative angles)", _TINY, _INF),
+    (
+        "speed_pinion",
+        "rad/s",
+        "nominal pinion speed Omega1 (the reference of the relative angles)",
+        _TINY,
+        _INF,
+    ),
     ("bearing_stiffness", "N/m", "radial stiffness k_b of each bearing (x and y)", _TINY, _INF),
     ("bearing_damping", "N.s/m", "radial damping c_b of each bearing (x and y)", 0.0, _INF),
     ("mesh_damping_ratio", "1", "mesh damping ratio zeta_m (c_m = 2 zeta_m sqrt(k_mean m_e))", 0.0, 1.0),
@@ -135,8 +141,11 @@ _INDICATORS = [
 #: Boolean parameters (value references NVARS, NVARS + 1, ...): name, start, description
 BOOLEANS = [
     ("use_resource_table", True, "read resources/stiffness_table.bin (else the table compiled into the FMU)"),
-    ("start_in_equilibrium", True,
-     "compute the initial state as the static equilibrium at theta_a = 0 (else the state start values)"),
+    (
+        "start_in_equilibrium",
+        True,
+        "compute the initial state as the static equilibrium at theta_a = 0 (else the state start values)",
+    ),
 ]
 
 PARAMETER_NAMES = tuple(p[0] for p in _PARAMETERS)
@@ -171,8 +180,16 @@ def variables(start: dict[str, float]) -> list[Var]:
     for name, unit, desc, nominal, is_out in _STATES:
         out.append(Var(name, "state", unit, desc, float(start[name]), -1e12, 1e12, nominal, is_out))
     for name, unit, _desc, nominal, _ in _STATES:
-        out.append(Var(f"der({name})", "derivative", _DER_UNITS[unit], f"derivative of {name}",
-                       nominal=nominal, of=name))
+        out.append(
+            Var(
+                f"der({name})",
+                "derivative",
+                _DER_UNITS[unit],
+                f"derivative of {name}",
+                nominal=nominal,
+                of=name,
+            )
+        )
     for name, unit, desc in _OUTPUTS:
         out.append(Var(name, "output", unit, desc))
     for name, unit, desc in _INDICATORS:

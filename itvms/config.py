@@ -263,7 +263,7 @@ class TableConfig:
 
 @dataclass(frozen=True)
 class DynamicsConfig:
-    """Lumped-parameter vibration model settings (issue 5); the dynamics package reads these."""
+    """Lumped-parameter vibration model settings; the dynamics package reads these."""
 
     model: str = "6dof"
     method: str = "DOP853"

@@ -126,38 +126,78 @@ STUDIES: dict[str, StudyDef] = {
     s.name: s
     for s in (
         StudyDef(
-            "path", "crack propagation path", "Fig. 10", "crack path", ("crack", "path"),
-            _both("linear", "parabolic"), lambda v: f"path={v}", sensitivity=False,
+            "path",
+            "crack propagation path",
+            "Fig. 10",
+            "crack path",
+            ("crack", "path"),
+            _both("linear", "parabolic"),
+            lambda v: f"path={v}",
+            sensitivity=False,
         ),
         StudyDef(
-            "depth", "crack depth", "Fig. 11, Table 2", "crack depth (%)", ("crack", "depth_pct"),
-            _both(30.0, 40.0, 50.0), lambda v: f"depth={v:g}%",
+            "depth",
+            "crack depth",
+            "Fig. 11, Table 2",
+            "crack depth (%)",
+            ("crack", "depth_pct"),
+            _both(30.0, 40.0, 50.0),
+            lambda v: f"depth={v:g}%",
         ),
         StudyDef(
             # Fig. 12 / Table 3: RC 25 %, SC 20/40/60 %; Table 4 sensitivity ends RC 20-40 %, SC 15-60 %
-            "location", "crack location", "Fig. 12, Tables 3-4", "crack location (%)",
+            "location",
+            "crack location",
+            "Fig. 12, Tables 3-4",
+            "crack location (%)",
             ("crack", "location_pct"),
-            {"root": (20.0, 25.0, 40.0), "surface": (15.0, 20.0, 40.0, 60.0)}, lambda v: f"location={v:g}%",
+            {"root": (20.0, 25.0, 40.0), "surface": (15.0, 20.0, 40.0, 60.0)},
+            lambda v: f"location={v:g}%",
         ),
         StudyDef(
-            "angle", "crack angle", "Fig. 13, Table 4", "crack angle (deg)", ("crack", "angle_deg"),
-            _both(30.0, 45.0, 60.0, 90.0), lambda v: f"angle={v:g}deg",
+            "angle",
+            "crack angle",
+            "Fig. 13, Table 4",
+            "crack angle (deg)",
+            ("crack", "angle_deg"),
+            _both(30.0, 45.0, 60.0, 90.0),
+            lambda v: f"angle={v:g}deg",
         ),
         StudyDef(
-            "G", "fractal roughness G", "Figs. 14-15", "fractal roughness G", ("surface", "G"),
-            _both(1e-4, 2e-4, 4e-4), lambda v: f"G={v:.0e}",
+            "G",
+            "fractal roughness G",
+            "Figs. 14-15",
+            "fractal roughness G",
+            ("surface", "G"),
+            _both(1e-4, 2e-4, 4e-4),
+            lambda v: f"G={v:.0e}",
         ),
         StudyDef(
-            "D", "fractal dimension D", "Figs. 16-17", "fractal dimension D", ("surface", "D"),
-            _both(2.6, 2.7, 2.8), lambda v: f"D={v:g}",
+            "D",
+            "fractal dimension D",
+            "Figs. 16-17",
+            "fractal dimension D",
+            ("surface", "D"),
+            _both(2.6, 2.7, 2.8),
+            lambda v: f"D={v:g}",
         ),
         StudyDef(
-            "torque", "torque", "Fig. 18", "torque (N m)", ("operating", "torque_Nm"),
-            _both(50.0, 60.0, 70.0, 80.0, 90.0, 100.0), lambda v: f"torque={v:g}Nm",
+            "torque",
+            "torque",
+            "Fig. 18",
+            "torque (N m)",
+            ("operating", "torque_Nm"),
+            _both(50.0, 60.0, 70.0, 80.0, 90.0, 100.0),
+            lambda v: f"torque={v:g}Nm",
         ),
         StudyDef(
-            "module", "module (same torque)", "Fig. 19", "module (mm)", ("gear", "module_mm"),
-            _both(2.0, 3.0, 4.5), lambda v: f"module={v:g}mm",
+            "module",
+            "module (same torque)",
+            "Fig. 19",
+            "module (mm)",
+            ("gear", "module_mm"),
+            _both(2.0, 3.0, 4.5),
+            lambda v: f"module={v:g}mm",
         ),
     )
 }
@@ -224,9 +264,7 @@ def get_study(name: str) -> StudyDef:
     try:
         return STUDIES[name]
     except KeyError:
-        raise ConfigError(
-            f"unknown study {name!r}; valid names: {', '.join(STUDY_NAMES)} or 'all'"
-        ) from None
+        raise ConfigError(f"unknown study {name!r}; valid names: {', '.join(STUDY_NAMES)} or 'all'") from None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -281,18 +319,20 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
         cracked = mesh_stiffness(build_mesh_model(cfg, contact), ppm, angle_gear=gear)
         wall = time.perf_counter() - t1
         single, double = cracked.region_masks()
-        out.append({
-            "label": label,
-            "angle": np.asarray(cracked.angle, dtype=float),
-            "k_healthy": np.asarray(healthy.k, dtype=float),
-            "k_cracked": np.asarray(cracked.k, dtype=float),
-            "single": np.asarray(single, dtype=bool),
-            "double": np.asarray(double, dtype=bool),
-            "mesh_period": float(cracked.mesh_period),
-            "model": model_label(cfg),
-            "wall_s": wall,
-            "shared_s": shared,
-        })
+        out.append(
+            {
+                "label": label,
+                "angle": np.asarray(cracked.angle, dtype=float),
+                "k_healthy": np.asarray(healthy.k, dtype=float),
+                "k_cracked": np.asarray(cracked.k, dtype=float),
+                "single": np.asarray(single, dtype=bool),
+                "double": np.asarray(double, dtype=bool),
+                "mesh_period": float(cracked.mesh_period),
+                "model": model_label(cfg),
+                "wall_s": wall,
+                "shared_s": shared,
+            }
+        )
     return out
 
 
@@ -318,8 +358,15 @@ class CaseCurves:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CaseCurves:
         return cls(
-            d["angle"], d["k_healthy"], d["k_cracked"], d["single"], d["double"],
-            float(d["mesh_period"]), str(d["model"]), float(d["wall_s"]), float(d.get("shared_s", 0.0)),
+            d["angle"],
+            d["k_healthy"],
+            d["k_cracked"],
+            d["single"],
+            d["double"],
+            float(d["mesh_period"]),
+            str(d["model"]),
+            float(d["wall_s"]),
+            float(d.get("shared_s", 0.0)),
         )
 
     @property
@@ -434,8 +481,11 @@ class Table:
 
     def to_markdown(self) -> str:
         lines = [f"### {self.title}", "", "| " + " | ".join(self.columns) + " |"]
-        lines.append("|" + "|".join("---" if isinstance(v, str) else "---:" for v in self.rows[0]) + "|"
-                     if self.rows else "|" + "---|" * len(self.columns))
+        lines.append(
+            "|" + "|".join("---" if isinstance(v, str) else "---:" for v in self.rows[0]) + "|"
+            if self.rows
+            else "|" + "---|" * len(self.columns)
+        )
         for r in self.rows:
             lines.append("| " + " | ".join(_fmt_md(v) for v in r) + " |")
         return "\n".join(lines) + "\n"
@@ -455,30 +505,60 @@ def _fmt_md(v: Any) -> str:
 
 
 REDUCTION_COLUMNS = (
-    "study", "crack_type", "case", "value",
-    "max_reduction_single_pct", "max_reduction_double_pct",
-    "single_mean_N_m", "single_peak_N_m", "double_mean_N_m", "double_peak_N_m",
-    "healthy_single_mean_N_m", "healthy_double_mean_N_m", "wall_s",
+    "study",
+    "crack_type",
+    "case",
+    "value",
+    "max_reduction_single_pct",
+    "max_reduction_double_pct",
+    "single_mean_N_m",
+    "single_peak_N_m",
+    "double_mean_N_m",
+    "double_peak_N_m",
+    "healthy_single_mean_N_m",
+    "healthy_double_mean_N_m",
+    "wall_s",
 )
 
 
-def reduction_table(study: StudyDef, cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: str) -> Table:
+def reduction_table(
+    study: StudyDef, cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: str
+) -> Table:
     """Tables 2-4: maximal reduction ratio per case in the single/double regions (+ region means/peaks)."""
     rows = []
     for c in cases:
         st = curves[c.key].region_stats()
-        rows.append((
-            study.name, c.crack_type, c.label, c.value if isinstance(c.value, str) else float(c.value),
-            st["max_reduction_single_pct"], st["max_reduction_double_pct"],
-            st["single_mean"], st["single_peak"], st["double_mean"], st["double_peak"],
-            st["healthy_single_mean"], st["healthy_double_mean"], curves[c.key].wall_s,
-        ))
-    return Table(f"{study.title} ({study.figure}) — reduction ratios, model: {model}", REDUCTION_COLUMNS, tuple(rows))
+        rows.append(
+            (
+                study.name,
+                c.crack_type,
+                c.label,
+                c.value if isinstance(c.value, str) else float(c.value),
+                st["max_reduction_single_pct"],
+                st["max_reduction_double_pct"],
+                st["single_mean"],
+                st["single_peak"],
+                st["double_mean"],
+                st["double_peak"],
+                st["healthy_single_mean"],
+                st["healthy_double_mean"],
+                curves[c.key].wall_s,
+            )
+        )
+    return Table(
+        f"{study.title} ({study.figure}) — reduction ratios, model: {model}", REDUCTION_COLUMNS, tuple(rows)
+    )
 
 
 SENSITIVITY_COLUMNS = (
-    "parameter", "crack_type", "low", "high",
-    "single_mean_pct", "single_peak_pct", "double_mean_pct", "double_peak_pct",
+    "parameter",
+    "crack_type",
+    "low",
+    "high",
+    "single_mean_pct",
+    "single_peak_pct",
+    "double_mean_pct",
+    "double_peak_pct",
 )
 
 
@@ -497,19 +577,33 @@ def sensitivity_table(
         if len(cs) < 2:
             continue
         lo, hi = curves[cs[0].key].region_stats(), curves[cs[-1].key].region_stats()
-        rows.append((
-            study.parameter, ct, float(cs[0].value), float(cs[-1].value),
-            *(relative_variation(hi[q], lo[q]) for q in ("single_mean", "single_peak", "double_mean", "double_peak")),
-        ))
+        rows.append(
+            (
+                study.parameter,
+                ct,
+                float(cs[0].value),
+                float(cs[-1].value),
+                *(
+                    relative_variation(hi[q], lo[q])
+                    for q in ("single_mean", "single_peak", "double_mean", "double_peak")
+                ),
+            )
+        )
     return Table(
         f"{study.title} — relative variation (k_high - k_low)/k_low x 100 %, model: {model}",
-        SENSITIVITY_COLUMNS, tuple(rows),
+        SENSITIVITY_COLUMNS,
+        tuple(rows),
     )
 
 
 PATH_COLUMNS = (
-    "crack_type", "max_abs_diff_N_m", "max_rel_diff_pct", "angle_of_max_deg",
-    "wall_linear_s", "wall_parabolic_s", "time_saving_pct",
+    "crack_type",
+    "max_abs_diff_N_m",
+    "max_rel_diff_pct",
+    "angle_of_max_deg",
+    "wall_linear_s",
+    "wall_parabolic_s",
+    "time_saving_pct",
 )
 
 
@@ -528,10 +622,17 @@ def path_table(cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: s
         d = np.abs(par.k_cracked - lin.k_cracked)
         rel = d / lin.k_cracked * 100.0
         i = int(np.argmax(d))
-        rows.append((
-            ct, float(d[i]), float(np.max(rel)), float(np.degrees(lin.angle[i])),
-            lin.wall_s, par.wall_s, (par.wall_s - lin.wall_s) / par.wall_s * 100.0,
-        ))
+        rows.append(
+            (
+                ct,
+                float(d[i]),
+                float(np.max(rel)),
+                float(np.degrees(lin.angle[i])),
+                lin.wall_s,
+                par.wall_s,
+                (par.wall_s - lin.wall_s) / par.wall_s * 100.0,
+            )
+        )
     return Table(f"crack path linear vs parabolic (Fig. 10), model: {model}", PATH_COLUMNS, tuple(rows))
 
 
@@ -605,7 +706,9 @@ def write_study(result: StudyResult, out_dir: str | Path) -> tuple[Path, ...]:
     out.mkdir(parents=True, exist_ok=True)
     study = STUDIES[result.name]
     files = [write_curves_csv(out / f"{result.name}_curves.csv", result)]
-    files.append(plot_study(out / f"{result.name}.png", result, title=f"{study.figure}: I-TVMS vs {study.title}"))
+    files.append(
+        plot_study(out / f"{result.name}.png", result, title=f"{study.figure}: I-TVMS vs {study.title}")
+    )
     md = [f"## Study `{result.name}`: {study.title} ({study.figure}), model {result.model}", ""]
     for tname, tab in result.tables.items():
         stem = "path_comparison" if tname == "path" else f"{result.name}_{tname}"
@@ -650,7 +753,9 @@ def run_study(
     """
     study = get_study(name)
     cases = build_cases(name, cfg)
-    outs = _run_jobs([c.cfg for c in cases], [c.key for c in cases], executor, workers, f"study {name}", chunk)
+    outs = _run_jobs(
+        [c.cfg for c in cases], [c.key for c in cases], executor, workers, f"study {name}", chunk
+    )
     res = _assemble(study, cases, outs)
     if out_dir is not None:
         res = _with_files(res, write_study(res, out_dir))
@@ -674,7 +779,9 @@ def run_all(
     per = [build_cases(s.name, cfg) for s in studies]
     flat = [c for cs in per for c in cs]
     t0 = time.perf_counter()
-    outs = _run_jobs([c.cfg for c in flat], [f"{c.study}:{c.key}" for c in flat], executor, workers, "studies", chunk)
+    outs = _run_jobs(
+        [c.cfg for c in flat], [f"{c.study}:{c.key}" for c in flat], executor, workers, "studies", chunk
+    )
     wall = time.perf_counter() - t0
     results: dict[str, StudyResult] = {}
     i = 0
@@ -689,7 +796,9 @@ def run_all(
     return results
 
 
-def _write_combined(results: Mapping[str, StudyResult], out: Path, wall: float, n_cases: int, n_unique: int) -> None:
+def _write_combined(
+    results: Mapping[str, StudyResult], out: Path, wall: float, n_cases: int, n_unique: int
+) -> None:
     import json
 
     sens = [r.tables["sensitivity"] for r in results.values() if "sensitivity" in r.tables]
@@ -698,7 +807,8 @@ def _write_combined(results: Mapping[str, StudyResult], out: Path, wall: float, 
     if sens:
         combined = Table(
             f"Tables 5-6: relative variation (k_high - k_low)/k_low x 100 %, model: {model}",
-            SENSITIVITY_COLUMNS, tuple(r for t in sens for r in t.rows),
+            SENSITIVITY_COLUMNS,
+            tuple(r for t in sens for r in t.rows),
         )
         combined.to_csv(out / "sensitivity.csv")
         md.append(combined.to_markdown())

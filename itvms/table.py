@@ -1,4 +1,4 @@
-"""Mesh-stiffness lookup table: one revolution of the cracked gear, optional load axis (issue 4).
+"""Mesh-stiffness lookup table: one revolution of the cracked gear, optional load axis.
 
 The contract is ``docs/INTERFACES.md`` section 1; formulas and choices are in ``docs/model/table.md``.
 

@@ -48,7 +48,14 @@ def plot_study(path: str | Path, result, *, title: str = "", periods: float = 3.
             if not same_healthy:
                 lab = "healthy (line style of its case)" if i == 0 else None
                 ax.plot(a, kh / 1e8, color="k", lw=0.9, ls=st, label=lab)
-            ax.plot(a, kc / 1e8, color=colors[i % len(colors)], lw=1.3, ls="-" if same_healthy else st, label=c.label)
+            ax.plot(
+                a,
+                kc / 1e8,
+                color=colors[i % len(colors)],
+                lw=1.3,
+                ls="-" if same_healthy else st,
+                label=c.label,
+            )
         T = math.degrees(ref.mesh_period)
         ax.axvspan(0.0, math.degrees(ref.meshing_interval), color="0.93", zorder=0)
         for n in range(int(math.floor(window[0] / T)), int(math.ceil(window[1] / T)) + 1):

@@ -51,8 +51,12 @@ def test_matches_golden(case):
     golden = json.loads(GOLDEN.read_text())[case]
     now = compute_single(case)
     # 1e-10: the computation is deterministic; only floating-point summation order may differ
-    np.testing.assert_allclose(now["k_cracked"], golden["k_cracked"], rtol=1e-10, err_msg=f"{case}: cracked curve")
-    np.testing.assert_allclose(now["k_healthy"], golden["k_healthy"], rtol=1e-10, err_msg=f"{case}: healthy curve")
+    np.testing.assert_allclose(
+        now["k_cracked"], golden["k_cracked"], rtol=1e-10, err_msg=f"{case}: cracked curve"
+    )
+    np.testing.assert_allclose(
+        now["k_healthy"], golden["k_healthy"], rtol=1e-10, err_msg=f"{case}: healthy curve"
+    )
     g = dict(_flat(golden["summary"]))
     for key, val in _flat(now["summary"]):
         assert val == pytest.approx(g[key], rel=1e-10, abs=1e-12), f"{case}: summary {key}"

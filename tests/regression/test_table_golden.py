@@ -36,10 +36,18 @@ def build() -> StiffnessTable:
     kk = np.stack([k * (f / 1000.0) ** 0.1 for f in loads])
     disc = [{"angle_rad": crack, "kind": "surface_crack"}]
     for m in range(z):
-        disc += [{"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
-                 {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"}]
-    return make_table(th, kk, load_N=loads, discontinuities=disc, regularise_deg=2.0,
-                      metadata={"angle_gear": "pinion", "mesh_period_rad": TWO_PI / z, "synthetic": True})
+        disc += [
+            {"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
+            {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"},
+        ]
+    return make_table(
+        th,
+        kk,
+        load_N=loads,
+        discontinuities=disc,
+        regularise_deg=2.0,
+        metadata={"angle_gear": "pinion", "mesh_period_rad": TWO_PI / z, "synthetic": True},
+    )
 
 
 def test_golden_file_loads():

@@ -25,20 +25,20 @@ def test_blank_mass_and_inertia_by_hand():
     m_hand = 7850.0 * math.pi * 0.020 * (0.036**2 - 0.008**2)
     assert m == pytest.approx(m_hand, rel=1e-14)
     assert inertia == pytest.approx(0.5 * m_hand * (0.036**2 + 0.008**2), rel=1e-14)
-    # NOTES.md quotes 0.64 kg / 4.1e-4 kg m^2 for the disc without bore: same order, bore removes ~5 %
+    # a solid disc of r_p, b, rho gives 0.64 kg / 4.1e-4 kg m^2 for the disc without bore: same order, bore removes ~5 %
     assert 0.60 < m < 0.64 and 4.0e-4 < inertia < 4.2e-4
 
 
 def test_baseline_derived_values(table):
     p = parameters_from_table(table)
     assert p.model == "6dof" and p.angle_gear == "pinion"
-    assert p.rb1 == pytest.approx(0.03383, abs=1e-5)  # NOTES.md: r_b1 = 33.83 mm
+    assert p.rb1 == pytest.approx(0.03383, abs=1e-5)  # r_b1 = m z1 cos(alpha)/2 = 33.83 mm
     assert p.rb2 == pytest.approx(0.05074, abs=1e-5)
-    assert p.nominal_force == pytest.approx(2956.0, rel=1e-3)  # NOTES.md: F_n = 2956 N
-    assert p.mesh_frequency == pytest.approx(320.0)  # NOTES.md: 320 Hz
+    assert p.nominal_force == pytest.approx(2956.0, rel=1e-3)  # F_n = T/r_b1 = 2956 N
+    assert p.mesh_frequency == pytest.approx(320.0)  # z1 n/60 = 320 Hz
     me = 1.0 / (p.rb1**2 / p.I1 + p.rb2**2 / p.I2)
     assert p.equivalent_mass == pytest.approx(me, rel=1e-14)
-    assert 0.24 < me < 0.26  # NOTES.md: m_e ~ 0.25 kg
+    assert 0.24 < me < 0.26  # m_e = (r_b1^2/J1 + r_b2^2/J2)^-1 ~ 0.25 kg
     assert p.mesh_damping == pytest.approx(2 * 0.07 * math.sqrt(table.mean() * me), rel=1e-14)
     assert p.load_torque == pytest.approx(100.0 * p.rb2 / p.rb1)
 

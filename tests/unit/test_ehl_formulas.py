@@ -19,7 +19,7 @@ BASE = (1.478e5, 7.388e-3, 1.547, 231.3e9)
 
 
 def test_reduced_modulus_table1_steel():
-    # E/(1 - nu^2) for equal materials; NOTES.md baseline: 231.3 GPa
+    # E/(1 - nu^2) for equal materials; Table 1: 212/(1 - 0.289^2) GPa = 231.3 GPa
     assert reduced_modulus(212e9, 0.289) == pytest.approx(231.3e9, rel=2e-4)
     assert reduced_modulus(212e9, 0.289, 212e9, 0.289) == pytest.approx(212e9 / (1 - 0.289**2), rel=1e-14)
     # dissimilar: harmonic-type combination, between the two single-material values
@@ -29,7 +29,7 @@ def test_reduced_modulus_table1_steel():
 
 def test_hertz_baseline_matches_notes():
     b, p_h = hertz_line_contact(*BASE[:2], BASE[3])
-    # NOTES.md: b_H = 110 um, p_H = 0.858 GPa
+    # Hertz closed forms (Johnson 1985, eqs 4.43/4.45) on Table 1: b_H = 110 um, p_H = 0.858 GPa
     assert b == pytest.approx(110e-6, rel=5e-3)
     assert p_h == pytest.approx(0.858e9, rel=1e-3)
     # load of the elliptic pressure = w (Johnson 1985, Eq. 4.45)
@@ -40,7 +40,7 @@ def test_roelands_alpha_and_viscosity_slope():
     lub = Lubricant()
     a = roelands_alpha(lub)
     assert a == pytest.approx(0.68 * (math.log(0.05) + 9.67) / 1.96e8, rel=1e-14)
-    assert a == pytest.approx(2.32e-8, rel=2e-3)  # NOTES.md
+    assert a == pytest.approx(2.32e-8, rel=2e-3)  # Roelands (1966) with Table 1's eta0, p0, Z
     # alpha is d ln(eta)/dp at p = 0
     dp = 1e3
     slope = (math.log(lub.viscosity(dp)) - math.log(lub.viscosity(0.0))) / dp
@@ -61,7 +61,7 @@ def test_density_dowson_higginson():
 def test_film_formulas_baseline_notes():
     lub = Lubricant()
     hc, hmin = pan_hamrock(*BASE, lub)
-    # NOTES.md baseline: PH h_c ~ 0.401 um, h_min ~ 0.365 um; DH h_min ~ 0.391 um
+    # Pan & Hamrock (1989), Dowson & Higginson (1966) on Table 1: PH h_c ~ 0.401 um, h_min ~ 0.365 um; DH h_min ~ 0.391 um
     assert hc == pytest.approx(0.401e-6, rel=3e-3)
     assert hmin == pytest.approx(0.365e-6, rel=3e-3)
     assert dowson_higginson_hmin(*BASE, lub) == pytest.approx(0.391e-6, rel=3e-3)

@@ -148,7 +148,7 @@ def test_cli_json(capsys):
     cli.add_arguments(p)
     assert cli.run(p.parse_args(["--json"]), load_config()) == 0
     out = json.loads(capsys.readouterr().out)
-    # pitch point of Table 1 (NOTES.md: w' = 1.478e5 N/m, R = 7.388 mm, u = 1.547 m/s, E' = 231.3 GPa)
+    # pitch point of Table 1 (Table 1 closed forms: w' = 1.478e5 N/m, R = 7.388 mm, u = 1.547 m/s, E' = 231.3 GPa)
     assert out["w_N_per_m"] == pytest.approx(1.478e5, rel=1e-3)
     assert out["R_m"] == pytest.approx(7.388e-3, rel=1e-3)
     assert out["u_m_per_s"] == pytest.approx(1.547, rel=1e-3)

@@ -1,4 +1,4 @@
-"""FMU packaging: model description, zip layout, table file, build errors (issue 6)."""
+"""FMU packaging: model description, zip layout, table file, build errors."""
 
 from __future__ import annotations
 
@@ -30,9 +30,16 @@ def test_validate_fmu_reports_no_problem(fmus, version):
 def test_zip_layout(fmus, version):
     names = set(zipfile.ZipFile(fmus[version]).namelist())
     platform = "linux64" if version == 2 else "x86_64-linux"
-    for required in (f"binaries/{platform}/itvms_gear.so", "modelDescription.xml", "sources/buildDescription.xml",
-                     "resources/stiffness_table.bin", "sources/model.c", "sources/vars.h", "sources/table_data.c",
-                     f"sources/fmi{version}.c"):
+    for required in (
+        f"binaries/{platform}/itvms_gear.so",
+        "modelDescription.xml",
+        "sources/buildDescription.xml",
+        "resources/stiffness_table.bin",
+        "sources/model.c",
+        "sources/vars.h",
+        "sources/table_data.c",
+        f"sources/fmi{version}.c",
+    ):
         assert required in names, f"{required} missing from the FMI {version} FMU"
     assert not any("\\" in n for n in names)
 
@@ -46,8 +53,15 @@ def test_variables_names_units(fmus, version):
     for name in ("torque_drive", "torque_load"):
         assert by_name[name].causality == "input"
     assert {v.name for v in md.modelVariables if v.causality == "output"} == set(OUTPUT_NAMES)
-    units = {"dte": "m", "mesh_force": "N", "mesh_stiffness": "N/m", "omega_pinion": "rad/s", "torque_drive": "N.m",
-             "bearing_stiffness": "N/m", "internal_step": "s"}
+    units = {
+        "dte": "m",
+        "mesh_force": "N",
+        "mesh_stiffness": "N/m",
+        "omega_pinion": "rad/s",
+        "torque_drive": "N.m",
+        "bearing_stiffness": "N/m",
+        "internal_step": "s",
+    }
     for name, unit in units.items():
         assert by_name[name].unit == unit, name
     assert md.numberOfContinuousStates == 12 and md.numberOfEventIndicators == 4
@@ -63,7 +77,9 @@ def test_start_values_are_the_dynamics_baseline(fmus):
     start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
     assert start["mass_pinion"] == pytest.approx(p.m1, rel=1e-15)
     assert start["inertia_wheel"] == pytest.approx(p.I2, rel=1e-15)
-    assert start["torque_drive"] == pytest.approx(p.torque) and start["torque_load"] == pytest.approx(p.load_torque)
+    assert start["torque_drive"] == pytest.approx(p.torque) and start["torque_load"] == pytest.approx(
+        p.load_torque
+    )
     assert start["speed_pinion"] == pytest.approx(p.omega1)
     assert start["mesh_damping_ratio"] == p.mesh_damping_ratio
 
@@ -75,7 +91,7 @@ def test_table_file_layout(tmp_path):
     n, nb = t.n_angles, t.breakpoints_rad.size
     assert data[:8] == b"ITVMSKT1"
     assert len(data) == 104 + 8 * (2 * n + nb) + 8
-    k = np.frombuffer(data[104 + 8 * n: 104 + 16 * n], "<f8")
+    k = np.frombuffer(data[104 + 8 * n : 104 + 16 * n], "<f8")
     np.testing.assert_array_equal(k, t.k)
     assert not list(tmp_path.glob(".*.tmp")), "temporary file left behind"
 

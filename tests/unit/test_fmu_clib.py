@@ -40,8 +40,18 @@ def test_uri_to_path(lib, uri, path):
     assert _uri(lib, uri) == path
 
 
-@pytest.mark.parametrize("uri", ["http://x/y", "file://otherhost/share/", "file:relative/path", "/plain/path",
-                                 "file:///bad%zzescape", "file:///nul%00byte", ""])
+@pytest.mark.parametrize(
+    "uri",
+    [
+        "http://x/y",
+        "file://otherhost/share/",
+        "file:relative/path",
+        "/plain/path",
+        "file:///bad%zzescape",
+        "file:///nul%00byte",
+        "",
+    ],
+)
 def test_uri_to_path_rejects(lib, uri):
     assert _uri(lib, uri) is None
 
@@ -74,7 +84,9 @@ def test_table_file_round_trip_and_bit_identical_evaluation(lib, tmp_path):
         got = np.array([lib.table_eval(ctypes.byref(t), th) for th in thetas])
         want = np.array([f(th) for th in thetas])
         # same floating-point operations as StiffnessTable.scalar_evaluator: bit-identical
-        np.testing.assert_array_equal(got, want, err_msg="C table_eval differs from StiffnessTable.scalar_evaluator")
+        np.testing.assert_array_equal(
+            got, want, err_msg="C table_eval differs from StiffnessTable.scalar_evaluator"
+        )
     finally:
         lib.table_free(ctypes.byref(t))
 

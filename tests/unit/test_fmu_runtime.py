@@ -40,8 +40,12 @@ def unzipped(tmp_path_factory):
 
 def _slave(unzipdir, log=None, cls=FMU2Slave):
     md = read_model_description(unzipdir)
-    fmu = cls(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
-              instanceName="inst")
+    fmu = cls(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="inst",
+    )
     vr = {v.name: v.valueReference for v in md.modelVariables}
     return md, fmu, vr
 
@@ -79,7 +83,9 @@ def test_two_instances_interleaved_equal_separate_runs(unzipped):
         b.doStep(i * 1e-4, 1e-4)
         ya.append(a.getReal([vr["dte"]])[0])
         yb.append(b.getReal([vr["dte"]])[0])
-    np.testing.assert_array_equal(np.array(ya), sep, err_msg="interleaved instance differs from a separate run")
+    np.testing.assert_array_equal(
+        np.array(ya), sep, err_msg="interleaved instance differs from a separate run"
+    )
     assert np.max(np.abs(np.array(yb) - sep)) > 1e-7, "the second instance must have its own state"
     for f in (a, b):
         f.terminate()
@@ -90,17 +96,22 @@ def test_two_instances_interleaved_equal_separate_runs(unzipped):
 def test_reset_and_reinitialise_and_fmu_state(unzipped, version):
     from fmpy import simulate_fmu
 
-    r1 = simulate_fmu(unzipped[version], fmi_type="CoSimulation", stop_time=0.01, output_interval=1e-4,
-                      output=["dte"])
+    r1 = simulate_fmu(
+        unzipped[version], fmi_type="CoSimulation", stop_time=0.01, output_interval=1e-4, output=["dte"]
+    )
     md = read_model_description(unzipped[version])
     vr = {v.name: v.valueReference for v in md.modelVariables}
     if version == 2:
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped[2], modelIdentifier="itvms_gear", instanceName="x")
+        fmu = FMU2Slave(
+            guid=md.guid, unzipDirectory=unzipped[2], modelIdentifier="itvms_gear", instanceName="x"
+        )
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
     else:
-        fmu = FMU3Slave(guid=md.guid, unzipDirectory=unzipped[3], modelIdentifier="itvms_gear", instanceName="x")
+        fmu = FMU3Slave(
+            guid=md.guid, unzipDirectory=unzipped[3], modelIdentifier="itvms_gear", instanceName="x"
+        )
         fmu.instantiate()
         fmu.enterInitializationMode(startTime=0.0)
     fmu.exitInitializationMode()
@@ -126,7 +137,9 @@ def test_reset_and_reinitialise_and_fmu_state(unzipped, version):
         np.testing.assert_array_equal(steps(50, 100), rest)
         fmu.freeFMUstate(state2)
     (fmu.freeFMUState if version == 3 else fmu.freeFMUstate)(state)
-    np.testing.assert_allclose(np.concatenate([first, rest]), np.asarray(r1["dte"])[1:101], rtol=0, atol=1e-18)
+    np.testing.assert_allclose(
+        np.concatenate([first, rest]), np.asarray(r1["dte"])[1:101], rtol=0, atol=1e-18
+    )
     fmu.reset()
     if version == 2:
         fmu.setupExperiment(startTime=0.0)
@@ -134,7 +147,9 @@ def test_reset_and_reinitialise_and_fmu_state(unzipped, version):
     else:
         fmu.enterInitializationMode(startTime=0.0)
     fmu.exitInitializationMode()
-    np.testing.assert_array_equal(steps(0, 50), first, err_msg="reset + re-initialise differs from the first run")
+    np.testing.assert_array_equal(
+        steps(0, 50), first, err_msg="reset + re-initialise differs from the first run"
+    )
     fmu.terminate()
     fmu.freeInstance()
 
@@ -153,7 +168,9 @@ def test_invalid_parameter_and_nan_input_give_error_status(unzipped):
     fmu.instantiate(loggingOn=True, callbacks=log.callbacks)
     fmu.setupExperiment(startTime=0.0)
     _expect_error(fmu, lambda: fmu.setReal([vr["mass_pinion"]], [-1.0]), log, ["mass_pinion", "-1"])
-    _expect_error(fmu, lambda: fmu.setReal([vr["mesh_damping_ratio"]], [float("nan")]), log, ["mesh_damping_ratio"])
+    _expect_error(
+        fmu, lambda: fmu.setReal([vr["mesh_damping_ratio"]], [float("nan")]), log, ["mesh_damping_ratio"]
+    )
     _expect_error(fmu, lambda: fmu.setReal([vr["dte_acceleration"]], [1.0]), log, ["cannot be set"])
     _expect_error(fmu, lambda: fmu.setReal([100000], [1.0]), log, ["unknown"])
     fmu.enterInitializationMode()
@@ -187,8 +204,12 @@ def test_missing_or_corrupt_resource_table(unzipped, tmp_path, damage):
     fmu.instantiate(loggingOn=True, callbacks=log.callbacks)
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
-    _expect_error(fmu, fmu.exitInitializationMode, log,
-                  ["stiffness_table.bin", "not found" if damage == "missing" else "checksum"])
+    _expect_error(
+        fmu,
+        fmu.exitInitializationMode,
+        log,
+        ["stiffness_table.bin", "not found" if damage == "missing" else "checksum"],
+    )
     fmu.freeInstance()
     # the documented way out: the embedded table
     md, fmu, vr = _slave(d)
@@ -196,7 +217,9 @@ def test_missing_or_corrupt_resource_table(unzipped, tmp_path, damage):
     fmu.terminate()
     fmu.freeInstance()
     md, ref, _ = _slave(unzipped[2])
-    np.testing.assert_array_equal(y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table")
+    np.testing.assert_array_equal(
+        y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table"
+    )
     ref.terminate()
     ref.freeInstance()
 
@@ -212,8 +235,9 @@ def test_no_resource_location_uses_embedded_table(unzipped, tmp_path):
     log = Log()
     fmu.callbacks = log.callbacks
     # the raw API with a NULL resource location
-    fmu.component = fmu.fmi2Instantiate(b"noresource", fmi2CoSimulation, md.guid.encode(), None,
-                                        byref(log.callbacks), 0, 1)
+    fmu.component = fmu.fmi2Instantiate(
+        b"noresource", fmi2CoSimulation, md.guid.encode(), None, byref(log.callbacks), 0, 1
+    )
     assert fmu.component
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -227,8 +251,14 @@ def test_no_resource_location_uses_embedded_table(unzipped, tmp_path):
 def test_model_exchange_event_indicators_at_breakpoints(unzipped):
     from fmpy import simulate_fmu
 
-    r = simulate_fmu(unzipped[2], fmi_type="ModelExchange", stop_time=0.01, output_interval=1e-3,
-                     output=["mesh_stiffness"], record_events=True)
+    r = simulate_fmu(
+        unzipped[2],
+        fmi_type="ModelExchange",
+        stop_time=0.01,
+        output_interval=1e-3,
+        output=["mesh_stiffness"],
+        record_events=True,
+    )
     t = np.asarray(r["time"])
     # 0.01 s at 20 Hz = 1/5 revolution of the pinion = 3.2 mesh periods: 2 breakpoints each
     n_events = int(np.sum(np.diff(t) == 0.0))

@@ -28,7 +28,7 @@ def test_baseline_circles_and_contact_ratio():
         math.sqrt(p.r_a**2 - p.r_b**2) + math.sqrt(w.r_a**2 - w.r_b**2) - 0.09 * math.sin(a)
     ) / pair.base_pitch
     assert pair.contact_ratio == pytest.approx(eps, rel=1e-12)
-    assert pair.contact_ratio == pytest.approx(1.550, abs=5e-4)  # NOTES.md derived baseline
+    assert pair.contact_ratio == pytest.approx(1.550, abs=5e-4)  # closed form (s_E - s_A)/p_b on Table 1
     assert pair.center_distance == pytest.approx(0.09, rel=1e-14)
 
 

@@ -16,8 +16,15 @@ from tests.conftest import DRY, dry_result
 
 
 def test_high_contact_ratio_regions_are_two_and_three_pairs():
-    res = dry_result("gear.z1=60", "gear.z2=80", "gear.pressure_angle_deg=14", "gear.bore_radius_mm=40",
-                     "gear.bore_radius2_mm=60", "model.points_per_mesh=32", "crack.angle_deg=60")
+    res = dry_result(
+        "gear.z1=60",
+        "gear.z2=80",
+        "gear.pressure_angle_deg=14",
+        "gear.bore_radius_mm=40",
+        "gear.bore_radius2_mm=60",
+        "model.points_per_mesh=32",
+        "crack.angle_deg=60",
+    )
     c = res.cracked
     assert 2.0 < c.contact_ratio < 3.0
     single, double = c.region_masks()

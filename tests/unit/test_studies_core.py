@@ -34,7 +34,12 @@ def test_unknown_study_names_the_valid_ones(cfg):
 def test_cases_set_the_crack_type_and_the_swept_value(cfg):
     cases = studies.build_cases("depth", cfg)
     assert [(c.crack_type, c.value) for c in cases] == [
-        ("root", 30.0), ("root", 40.0), ("root", 50.0), ("surface", 30.0), ("surface", 40.0), ("surface", 50.0)
+        ("root", 30.0),
+        ("root", 40.0),
+        ("root", 50.0),
+        ("surface", 30.0),
+        ("surface", 40.0),
+        ("surface", 50.0),
     ]
     for c in cases:
         assert c.cfg.crack.type == c.crack_type
@@ -140,8 +145,14 @@ def test_relative_variation_formula():
 def _curves(kh, kc, single, double):
     n = len(kh)
     return studies.CaseCurves(
-        np.arange(n) * 2 * np.pi / n, np.asarray(kh, float), np.asarray(kc, float),
-        np.asarray(single, bool), np.asarray(double, bool), 2 * np.pi / 4, "dry", 0.1,
+        np.arange(n) * 2 * np.pi / n,
+        np.asarray(kh, float),
+        np.asarray(kc, float),
+        np.asarray(single, bool),
+        np.asarray(double, bool),
+        2 * np.pi / 4,
+        "dry",
+        0.1,
     )
 
 

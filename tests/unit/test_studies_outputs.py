@@ -67,11 +67,18 @@ def test_table_csvs_have_the_paper_columns(depth_run):
     assert tuple(rows[0]) == studies.REDUCTION_COLUMNS
     assert len(rows) == 1 + len(res.cases)
     col = rows[0].index("max_reduction_single_pct")
-    assert [float(r[col]) for r in rows[1:]] == pytest.approx(res.tables["reduction"].column(
-        "max_reduction_single_pct"), rel=1e-12)
+    assert [float(r[col]) for r in rows[1:]] == pytest.approx(
+        res.tables["reduction"].column("max_reduction_single_pct"), rel=1e-12
+    )
     rows = _csv_rows(out / "depth_sensitivity.csv")
     assert rows[0] == [
-        "parameter", "crack_type", "low", "high", "single_mean_pct", "single_peak_pct", "double_mean_pct",
+        "parameter",
+        "crack_type",
+        "low",
+        "high",
+        "single_mean_pct",
+        "single_peak_pct",
+        "double_mean_pct",
         "double_peak_pct",
     ]
     assert [r[1] for r in rows[1:]] == ["root", "surface"]
@@ -114,7 +121,13 @@ def test_path_study_writes_the_comparison_and_no_sensitivity(cfg, tmp_path):
 def test_run_cli_one_study(cfg, tmp_path, capsys):
     args = SimpleNamespace(name="angle", out=str(tmp_path), workers=1)
     assert studies.run_cli(args, cfg) == 0
-    for f in ("angle_curves.csv", "angle.png", "angle_reduction.csv", "angle_sensitivity.csv", "angle_tables.md"):
+    for f in (
+        "angle_curves.csv",
+        "angle.png",
+        "angle_reduction.csv",
+        "angle_sensitivity.csv",
+        "angle_tables.md",
+    ):
         assert (tmp_path / f).is_file(), f
     assert "study angle: 8 cases" in capsys.readouterr().out
 

@@ -53,8 +53,14 @@ def linear_jump_table(n=257, p=2.0):
         t = np.mod(t, TWO_PI)
         return 3e8 + 1e7 * t + np.where(t >= p, 5e7, 0.0)
 
-    tab = make_table(th, f(th), discontinuities=[{"angle_rad": 0.0, "kind": "contact_transition"},
-                                                 {"angle_rad": p, "kind": "surface_crack"}])
+    tab = make_table(
+        th,
+        f(th),
+        discontinuities=[
+            {"angle_rad": 0.0, "kind": "contact_transition"},
+            {"angle_rad": p, "kind": "surface_crack"},
+        ],
+    )
     return tab, f
 
 
@@ -211,8 +217,9 @@ def test_property_piecewise_linear_jump_is_exact(n, p, jump, x):
         tab = make_table(th, f(th), discontinuities=disc)
         xs = np.asarray(x)
         # contract exact up to rounding; skip points within 1e-9 rad of a jump (side is rounding-defined)
-        far = np.minimum(np.abs(np.mod(xs - p + np.pi, TWO_PI) - np.pi),
-                         np.abs(np.mod(xs + np.pi, TWO_PI) - np.pi))
+        far = np.minimum(
+            np.abs(np.mod(xs - p + np.pi, TWO_PI) - np.pi), np.abs(np.mod(xs + np.pi, TWO_PI) - np.pi)
+        )
         xs = xs[far > 1e-9]
         np.testing.assert_allclose(tab(xs), f(xs), rtol=1e-10)
 
@@ -245,8 +252,15 @@ def _ok():
         ({"discontinuities": [{"angle_rad": 1.0, "kind": "crack"}]}, "kind"),
         ({"discontinuities": [{"angle": 1.0, "kind": "surface_crack"}]}, "angle_rad"),
         ({"discontinuities": [{"angle_rad": float("nan"), "kind": "surface_crack"}]}, "angle_rad"),
-        ({"discontinuities": [{"angle_rad": 1.0, "kind": "surface_crack"},
-                              {"angle_rad": 1.001, "kind": "contact_transition"}]}, "segment"),
+        (
+            {
+                "discontinuities": [
+                    {"angle_rad": 1.0, "kind": "surface_crack"},
+                    {"angle_rad": 1.001, "kind": "contact_transition"},
+                ]
+            },
+            "segment",
+        ),
         ({"regularise_deg": -0.1}, "regularise_deg"),
         ({"regularise_deg": float("nan")}, "regularise_deg"),
         ({"regularise_deg": 0.5, "oversample": 1}, "oversample"),
@@ -256,8 +270,11 @@ def _ok():
     ],
 )
 def test_make_table_rejects_bad_input(kwargs, match):
-    base = {"angle_rad": grid(256), "k_raw": np.full(256, 3e8),
-            "discontinuities": [{"angle_rad": 1.0, "kind": "surface_crack"}]}
+    base = {
+        "angle_rad": grid(256),
+        "k_raw": np.full(256, 3e8),
+        "discontinuities": [{"angle_rad": 1.0, "kind": "surface_crack"}],
+    }
     base.update(kwargs)
     with pytest.raises(TableError, match=match):
         make_table(base.pop("angle_rad"), base.pop("k_raw"), **base)

@@ -83,8 +83,8 @@ def test_csv_export(tab, tmp_path):
     assert data.shape == (tab.n_angles, 2 + 2 * L)
     np.testing.assert_allclose(data[:, 0], np.degrees(tab.angle_rad), rtol=1e-15)
     assert np.array_equal(data[:, 1], tab.angle_rad)  # %.17g round-trips float64 exactly
-    assert np.array_equal(data[:, 2:2 + L].T.reshape(tab.k_raw.shape), tab.k_raw)
-    assert np.array_equal(data[:, 2 + L:].T.reshape(tab.k.shape), tab.k)
+    assert np.array_equal(data[:, 2 : 2 + L].T.reshape(tab.k_raw.shape), tab.k_raw)
+    assert np.array_equal(data[:, 2 + L :].T.reshape(tab.k.shape), tab.k)
     header = [ln for ln in path.read_text().splitlines() if ln.startswith("#")]
     text = "\n".join(header)
     assert tab.content_hash in text and "itvms_version" in text and "breakpoints_rad" in text
@@ -150,11 +150,14 @@ def test_hash_mismatch(tmp_path):
         StiffnessTable.load(tmp_path / "h2.npz")
 
 
-@pytest.mark.parametrize(("field", "value", "match"), [
-    ("format_version", 2, "format_version"),
-    ("format_version", None, "format_version"),
-    ("format", "something-else", "format"),
-])
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("format_version", 2, "format_version"),
+        ("format_version", None, "format_version"),
+        ("format", "something-else", "format"),
+    ],
+)
 def test_incompatible_format(tmp_path, field, value, match):
     path = tmp_path / "t.npz"
     t = table()

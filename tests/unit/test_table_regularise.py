@@ -65,7 +65,7 @@ def test_mean_kept_untouched_outside_and_jump_removed(p, width):
     th, k = smooth_with_jump(1024, p, -8e7)
     tab = make_table(th, k, discontinuities=[{"angle_rad": p, "kind": "surface_crack"}], regularise_deg=width)
     # requirement: revolution mean kept to 1e-9 relative (construction is exact up to rounding)
-    assert mean_rel(tab) <= 1e-9, "issue 4: regularisation must keep the revolution mean (1e-9 rel.)"
+    assert mean_rel(tab) <= 1e-9, "regularisation must keep the revolution mean (1e-9 rel.)"
     assert tab.breakpoints_rad.size == 0
     m = tab.metadata["grid"]["oversample"]
     assert 2 * math.radians(width / 2) / (TWO_PI / tab.n_angles) >= MIN_BLEND_CELLS
@@ -95,8 +95,9 @@ def test_c1_at_window_edges_and_jump(p, m):
     width = 1.0
     hw = math.radians(width) / 2
     th, k = smooth_with_jump(720, p, jump)
-    tab = make_table(th, k, discontinuities=[{"angle_rad": p, "kind": "surface_crack"}],
-                     regularise_deg=width, oversample=m)
+    tab = make_table(
+        th, k, discontinuities=[{"angle_rad": p, "kind": "surface_crack"}], regularise_deg=width, oversample=m
+    )
     h = TWO_PI / tab.n_angles
     x, s = _discrete_slopes(tab, p - 3 * hw, p + 3 * hw)
     ds = np.abs(np.diff(s))
@@ -125,8 +126,13 @@ def test_slope_kinks_converge_with_refinement():
     kinks = []
     for m in (16, 32, 64):
         th, k = smooth_with_jump(360, p, jump)
-        tab = make_table(th, k, discontinuities=[{"angle_rad": p, "kind": "surface_crack"}],
-                         regularise_deg=width, oversample=m)
+        tab = make_table(
+            th,
+            k,
+            discontinuities=[{"angle_rad": p, "kind": "surface_crack"}],
+            regularise_deg=width,
+            oversample=m,
+        )
         x, s = _discrete_slopes(tab, p - 1.5 * hw, p + 1.5 * hw)
         kinks.append(np.abs(np.diff(s)).max())
     # O(h): halving h halves the largest slope jump (C1); a C0 blend's kink would not shrink
@@ -139,8 +145,10 @@ def test_transitions_blended_only_on_request_and_shrink():
     th = grid(n)
     p_crack, p_tr = 1.0, 1.0 + math.radians(0.3)
     k = 4e8 * (1 + 0.1 * np.cos(th)) + np.where(th >= p_crack, -5e7, 0) + np.where(th >= p_tr, 1e8, 0)
-    disc = [{"angle_rad": p_crack, "kind": "surface_crack"},
-            {"angle_rad": p_tr, "kind": "contact_transition"}]
+    disc = [
+        {"angle_rad": p_crack, "kind": "surface_crack"},
+        {"angle_rad": p_tr, "kind": "contact_transition"},
+    ]
     with pytest.warns(UserWarning, match="shrunk"):
         tab = make_table(th, k, discontinuities=disc, regularise_deg=1.0)
     np.testing.assert_allclose(tab.breakpoints_rad, [p_tr])
@@ -163,13 +171,19 @@ def test_load_axis_blended_per_row():
     loads = np.array([500.0, 1500.0, 3000.0])
     th, k = smooth_with_jump(512, 3.0, -6e7)
     kk = np.stack([k * (f / 500.0) ** 0.1 for f in loads])
-    tab = make_table(th, kk, load_N=loads, discontinuities=[{"angle_rad": 3.0, "kind": "surface_crack"}],
-                     regularise_deg=0.5)
+    tab = make_table(
+        th,
+        kk,
+        load_N=loads,
+        discontinuities=[{"angle_rad": 3.0, "kind": "surface_crack"}],
+        regularise_deg=0.5,
+    )
     assert tab.k.shape == (3, tab.n_angles)
     assert mean_rel(tab) <= 1e-9
     for i in range(3):
-        row = make_table(th, kk[i], discontinuities=[{"angle_rad": 3.0, "kind": "surface_crack"}],
-                         regularise_deg=0.5)
+        row = make_table(
+            th, kk[i], discontinuities=[{"angle_rad": 3.0, "kind": "surface_crack"}], regularise_deg=0.5
+        )
         np.testing.assert_allclose(tab.k[i], row.k, rtol=1e-15)
 
 

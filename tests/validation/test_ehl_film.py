@@ -44,7 +44,7 @@ def test_film_against_pan_hamrock_and_dowson_higginson(grid_results, w, u, E):
 def test_baseline_within_notes_band(grid_results):
     r = grid_results[(1.478e5, 1.547, 231.3e9)]
     hc_ph, hmin_ph = pan_hamrock(1.478e5, R, 1.547, 231.3e9, LUB)
-    # NOTES.md: converged isothermal Newton solution +5..+15 % above PH h_c, +0..+8 % above PH h_min
+    # expected band: converged isothermal Newton solution +5..+15 % above PH h_c, +0..+8 % above PH h_min
     assert 0.05 <= r.h_central / hc_ph - 1 <= 0.15, "baseline h_c outside +5..15 % of Pan & Hamrock (1989)"
     assert 0.0 <= r.h_min / hmin_ph - 1 <= 0.08, "baseline h_min outside +0..8 % of Pan & Hamrock (1989)"
 

@@ -1,7 +1,7 @@
 """The FMU reproduces the scipy model of dynamics/ (docs/model/dynamics.md) in CS and ME, FMI 2 and 3.
 
 Reference: ``dynamics.integrate.simulate`` (DOP853, rtol 1e-6, stops at every breakpoint) on the
-baseline-like cracked-pair table, no warm-up, 0.1 s at 51.2 kHz. Criterion of issue 6: DTE within
+baseline-like cracked-pair table, no warm-up, 0.1 s at 51.2 kHz. Criterion: DTE within
 1 % RMS of its peak-to-peak. Measured: CS (RK4, 1 us) 5e-5, ME (CVode rtol 1e-9) 7e-8 of the
 peak-to-peak, so the 1 % bound has a wide margin but still catches a wrong equation, parameter or
 table evaluation (each of which moves the DTE by several percent).
@@ -33,16 +33,25 @@ def _rms_rel(t_ref, ref, t, y):
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
 def test_dte_matches_scipy_model(reference, version, fmi_type):
     t_ref = reference.t
-    r = fmpy.simulate_fmu(str(built_fmus()[version]), fmi_type=fmi_type, stop_time=float(t_ref[-1]),
-                          output_interval=1.0 / RATE, output=["dte", "mesh_force", "mesh_stiffness"],
-                          relative_tolerance=1e-9)
+    r = fmpy.simulate_fmu(
+        str(built_fmus()[version]),
+        fmi_type=fmi_type,
+        stop_time=float(t_ref[-1]),
+        output_interval=1.0 / RATE,
+        output=["dte", "mesh_force", "mesh_stiffness"],
+        relative_tolerance=1e-9,
+    )
     t = np.asarray(r["time"])
     for name in ("dte", "mesh_force"):
         err = _rms_rel(t_ref, reference[name], t, np.asarray(r[name]))
-        assert err < 0.01, (f"FMI {version} {fmi_type}: {name} RMS error {err:.2e} of the peak-to-peak vs "
-                            f"dynamics.integrate.simulate (criterion 1 %, issue 6)")
+        assert err < 0.01, (
+            f"FMI {version} {fmi_type}: {name} RMS error {err:.2e} of the peak-to-peak vs "
+            f"dynamics.integrate.simulate (criterion 1 %)"
+        )
     # the stiffness seen by both follows the same table (disagreement only at samples next to a jump)
-    k_err = np.median(np.abs(np.interp(t_ref, t, np.asarray(r["mesh_stiffness"])) - reference["mesh_stiffness"]))
+    k_err = np.median(
+        np.abs(np.interp(t_ref, t, np.asarray(r["mesh_stiffness"])) - reference["mesh_stiffness"])
+    )
     assert k_err < 1e-6 * np.mean(reference["mesh_stiffness"]), "mesh_stiffness differs from the scipy model"
 
 

@@ -49,7 +49,9 @@ def test_baseline_fmu_matches_itvms_simulate(baseline, version, fmi_type):
     )
     dte = np.interp(ref.t, np.asarray(r["time"]), np.asarray(r["dte"]))
     err = float(np.sqrt(np.mean((dte - ref["dte"]) ** 2)) / np.ptp(ref["dte"]))
-    assert err < 0.01, f"FMI {version} {fmi_type}: DTE RMS error {err:.2e} of p-p vs itvms simulate (issue 6: 1 %)"
+    assert err < 0.01, (
+        f"FMI {version} {fmi_type}: DTE RMS error {err:.2e} of p-p vs itvms simulate (criterion 1 %)"
+    )
 
 
 def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
@@ -73,4 +75,6 @@ def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
     )
     dte = np.interp(t_w + ref.t, np.asarray(r["time"]), np.asarray(r["dte"]))
     err = float(np.sqrt(np.mean((dte - ref["dte"]) ** 2)) / np.ptp(ref["dte"]))
-    assert err < 0.01, f"FMU (no start values) vs default itvms simulate: DTE RMS error {err:.2e} of p-p (issue 6)"
+    assert err < 0.01, (
+        f"FMU (no start values) vs default itvms simulate: DTE RMS error {err:.2e} of p-p (criterion 1 %)"
+    )

@@ -107,13 +107,28 @@ def test_valgrind_clean(tmp_path):
     vr = {v.name: v.valueReference for v in md.modelVariables}
     (tmp_path / "driver.c").write_text(DRIVER)
     exe = tmp_path / "driver"
-    subprocess.run(["gcc", "-g", "-O0", f"-I{fmi_include_dir()}", str(tmp_path / "driver.c"), "-o", str(exe), "-ldl"],
-                   check=True)
+    subprocess.run(
+        ["gcc", "-g", "-O0", f"-I{fmi_include_dir()}", str(tmp_path / "driver.c"), "-o", str(exe), "-ldl"],
+        check=True,
+    )
     so = tmp_path / "fmu" / "binaries" / "linux64" / "itvms_gear.so"
     res_uri = (tmp_path / "fmu" / "resources").as_uri()
-    cmd = ["valgrind", "--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect",
-           str(exe), str(so), md.guid, res_uri, str(vr["dte"]), str(vr["mass_pinion"]), str(vr["torque_drive"])]
+    cmd = [
+        "valgrind",
+        "--error-exitcode=99",
+        "--leak-check=full",
+        "--errors-for-leak-kinds=definite,indirect",
+        str(exe),
+        str(so),
+        md.guid,
+        res_uri,
+        str(vr["dte"]),
+        str(vr["mass_pinion"]),
+        str(vr["torque_drive"]),
+    ]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=110)
     assert r.returncode == 0, f"valgrind/driver exit {r.returncode}:\n{r.stdout}\n{r.stderr[-3000:]}"
     assert "ERROR SUMMARY: 0 errors" in r.stderr, r.stderr[-3000:]
-    assert "definitely lost: 0 bytes" in r.stderr or "All heap blocks were freed" in r.stderr, r.stderr[-2000:]
+    assert "definitely lost: 0 bytes" in r.stderr or "All heap blocks were freed" in r.stderr, r.stderr[
+        -2000:
+    ]

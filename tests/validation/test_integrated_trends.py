@@ -45,7 +45,9 @@ def test_stiffness_falls_as_G_grows():
 def test_larger_module_lower_stiffness_at_same_torque():
     def case(m):
         return integrated(
-            f"gear.module_mm={m}", f"gear.bore_radius_mm={10 * m / 4.5}", f"gear.bore_radius2_mm={12 * m / 4.5}"
+            f"gear.module_mm={m}",
+            f"gear.bore_radius_mm={10 * m / 4.5}",
+            f"gear.bore_radius2_mm={12 * m / 4.5}",
         )
 
     means = [case(m).summary()["cracked"]["mean"] for m in (2.0, 3.0, 4.5)]

@@ -156,7 +156,9 @@ def _integrated_or_skip():
     try:
         import itvms.integrated  # noqa: F401
     except ImportError as exc:
-        pytest.skip(f"integrated (lubricated + rough) model not available: import itvms.integrated failed ({exc})")
+        pytest.skip(
+            f"integrated (lubricated + rough) model not available: import itvms.integrated failed ({exc})"
+        )
 
 
 #: integrated model on a coarser EHL grid (64 instead of 256 nodes): a contact map costs ~0.5 s instead of
