@@ -33,6 +33,7 @@ __all__ = [
     "SixDofModel",
     "EightDofModel",
     "make_model",
+    "linear_natural_frequencies",
 ]
 
 #: contact regimes: LINEAR (no backlash), DRIVE (drive flank, delta > 0), GAP (-B <= delta <= 0),
@@ -701,3 +702,21 @@ def make_model(params: DynamicsParameters, table) -> GearModel:
             f"dynamics.model must be one of {', '.join(map(repr, _MODELS))}; got {params.model!r}"
         ) from None
     return cls(params, table)
+
+
+def linear_natural_frequencies(params: DynamicsParameters, k: float | None = None) -> np.ndarray:
+    """Undamped natural frequencies of the linearised model named by ``params.model``, Hz, ascending.
+
+    The same numbers as :meth:`GearModel.natural_frequencies` without a stiffness table: the linear
+    mass and stiffness matrices depend on the parameters only (mesh stiffness ``k``, default
+    ``params.k_mean``). Used to mark the modes on spectra.
+    """
+    try:
+        cls = _MODELS[params.model]
+    except KeyError:
+        raise ConfigError(
+            f"dynamics.model must be one of {', '.join(map(repr, _MODELS))}; got {params.model!r}"
+        ) from None
+    model = cls.__new__(cls)  # the matrices read only ``p``; no table evaluator needed
+    model.p = params
+    return model.natural_frequencies(k)

@@ -8,11 +8,22 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_curves", "plot_healthy_cracked"]
-
-
+from itvms.plots import STIFFNESS_LABEL, legend_outside, save_figure, shade_contact, wrapped_deg
 from itvms.plots import pyplot as _plt
-from itvms.plots import save_figure, wrapped_deg
+
+__all__ = ["plot_curves", "plot_healthy_cracked", "plot_model_comparison"]
+
+_XLABEL = "rotation angle of the cracked gear (°)"
+
+
+def _finish(fig, path, return_figure: bool):
+    """Save ``fig`` to ``path``; return the path, or ``(path, fig)`` left open when ``return_figure``."""
+    if return_figure:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path)
+        return path, fig
+    return save_figure(fig, path)
 
 
 def plot_curves(
@@ -23,56 +34,80 @@ def plot_curves(
     mesh_period_deg: float | None = None,
     window_deg: tuple[float, float] | None = None,
     styles: Sequence[str] | None = None,
-    ylabel: str = "mesh stiffness (10^8 N/m)",
-) -> Path:
-    """Plot named curves ``{label: (angle_rad, k_N_per_m)}`` against angle in degrees into ``path``."""
+    ylabel: str = STIFFNESS_LABEL,
+    meshing_interval_deg: float | None = None,
+    return_figure: bool = False,
+):
+    """Plot named curves ``{label: (angle_rad, k_N_per_m)}`` against angle in degrees into ``path``.
+
+    With ``mesh_period_deg`` and ``meshing_interval_deg`` (contact ratio x mesh period) the double-tooth
+    contact spans are shaded and the cracked tooth's meshing interval is marked (see
+    :func:`itvms.plots.shade_contact`); otherwise thin lines mark the mesh periods. The legend sits to
+    the right of the axes. Returns the path (and the open figure when ``return_figure``).
+    """
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.5, 3.8), dpi=130)
+    fig, ax = plt.subplots(figsize=(9.0, 4.0), dpi=130, layout="constrained")
     for i, (label, (ang, k)) in enumerate(curves.items()):
         st = styles[i % len(styles)] if styles else "-"
         a, kk = wrapped_deg(ang, k)
         ax.plot(a, kk / 1e8, st, lw=1.3, label=label)
     if window_deg is not None:
         ax.set_xlim(*window_deg)
-    if mesh_period_deg:
+    if mesh_period_deg and meshing_interval_deg:
+        shade_contact(ax, mesh_period_deg, meshing_interval_deg, ax.get_xlim())
+    elif mesh_period_deg:
         lo, hi = ax.get_xlim()
         for n in range(int(math.floor(lo / mesh_period_deg)), int(math.ceil(hi / mesh_period_deg)) + 1):
             ax.axvline(n * mesh_period_deg, color="0.85", lw=0.6, zorder=0)
-    ax.set_xlabel("rotation angle of the cracked gear (deg)")
+    ax.set_xlabel(_XLABEL)
     ax.set_ylabel(ylabel)
-    if title:
-        ax.set_title(title, fontsize=10)
+    ax.set_title(title or "mesh stiffness", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    legend_outside(ax, fontsize=8)
+    return _finish(fig, path, return_figure)
 
 
-def plot_healthy_cracked(path, result, *, window_periods: float = 3.0) -> Path:
-    """Healthy vs cracked curve of a :class:`itvms.stiffness.StiffnessResult` around the cracked tooth."""
+def _meshing_interval_deg(curve) -> float:
+    """Contact ratio x mesh period of a :class:`itvms.mesh.MeshCurve`, deg."""
+    return math.degrees(curve.contact_ratio * curve.mesh_period)
+
+
+def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_figure: bool = False):
+    """Healthy vs cracked curve of a :class:`itvms.stiffness.StiffnessResult` around the cracked tooth.
+
+    Shades the double-tooth contact spans and marks the cracked tooth's meshing interval. Returns the
+    path (and the open figure when ``return_figure``).
+    """
     h, c = result.healthy, result.cracked
     T = math.degrees(c.mesh_period)
     crack = result.cfg.crack
-    lab = f"{crack.type} crack {crack.depth_pct:g} %"
+    lab = f"{crack.type} crack, depth {crack.depth_pct:g} %"
     return plot_curves(
         path,
         {"healthy": (h.angle, h.k), lab: (c.angle, c.k)},
-        title=f"mesh stiffness ({result.label}) — {lab}",
+        title=f"Mesh stiffness, healthy vs cracked ({result.label} contact model)",
         mesh_period_deg=T,
         window_deg=(-1.0 * T, window_periods * T),
         styles=["k-", "r-"],
+        meshing_interval_deg=_meshing_interval_deg(c),
+        return_figure=return_figure,
     )
 
 
-def plot_model_comparison(path, results, crack_type: str) -> Path:
+def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool = False):
     """Paper Figs 6/7 analogue: (a)-(c) healthy vs cracked per model, (d) cracked under the three models.
 
     ``results`` maps a model label ('dry', 'lubricated', 'lubricated+rough') to a StiffnessResult.
+    Double-tooth contact spans are shaded and the cracked tooth's meshing interval is marked in every
+    panel; the legends are figure-level, below the panels. Returns the path (and the open figure when
+    ``return_figure``).
     """
     plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), dpi=120, sharex=True)
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.2), dpi=120, sharex=True, layout="constrained")
     first = next(iter(results.values()))
     T = math.degrees(first.cracked.mesh_period)
+    E = _meshing_interval_deg(first.cracked)
+    window = (-T, 2.5 * T)
 
     def wrapped(curve):
         a, k = wrapped_deg(curve.angle, curve.k)
@@ -82,21 +117,25 @@ def plot_model_comparison(path, results, crack_type: str) -> Path:
     for ax, (label, r), letter in zip(axes.flat[:3], results.items(), letters, strict=False):
         ax.plot(*wrapped(r.healthy), "k-", lw=1.2, label="healthy")
         ax.plot(*wrapped(r.cracked), "r-", lw=1.2, label=f"{crack_type} crack")
-        ax.set_title(f"({letter}) {label}", fontsize=9)
+        ax.set_title(f"({letter}) {label}: healthy vs cracked", fontsize=9, loc="left")
     ax = axes.flat[3]
-    for (label, r), st in zip(results.items(), ("k--", "b-", "r-"), strict=False):
-        ax.plot(*wrapped(r.cracked), st, lw=1.1, label=label)
-    ax.set_title("(d) cracked tooth, three contact models", fontsize=9)
-    for ax in axes.flat:
-        ax.set_xlim(-T, 2.5 * T)
+    model_styles = ("k--", "b-", "r-")
+    for (label, r), st in zip(results.items(), model_styles, strict=False):
+        ax.plot(*wrapped(r.cracked), st, lw=1.1, label=f"cracked, {label}")
+    ax.set_title("(d) cracked gear under the three contact models", fontsize=9, loc="left")
+    for i, ax in enumerate(axes.flat):
+        shade_contact(ax, T, E, window, labels=i == 0)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
     for ax in axes[1]:
-        ax.set_xlabel("rotation angle of the cracked gear (deg)")
+        ax.set_xlabel(_XLABEL)
     for ax in axes[:, 0]:
-        ax.set_ylabel("I-TVMS (10^8 N/m)")
+        ax.set_ylabel(STIFFNESS_LABEL)
+    h0, l0 = axes.flat[0].get_legend_handles_labels()
+    h3, l3 = axes.flat[3].get_legend_handles_labels()
+    fig.legend(h0 + h3, l0 + l3, loc="outside lower center", ncol=4, fontsize=8)
     fig.suptitle(
-        f"I-TVMS with and without a {crack_type} crack (paper Fig. {'6' if crack_type == 'root' else '7'})"
+        f"Integrated time-varying mesh stiffness with and without a {crack_type} crack "
+        f"(cf. Zhou et al. 2026, Machines 14, 759, Fig. {'6' if crack_type == 'root' else '7'})",
+        fontsize=11,
     )
-    fig.tight_layout()
-    return save_figure(fig, path)
+    return _finish(fig, path, return_figure)
