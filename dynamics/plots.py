@@ -128,7 +128,9 @@ def _pitch_lines(ax, z: int, label: bool = True):
             zorder=0,
             label=f"tooth pitch 360°/{z}" if (label and i == 1) else None,
         )
-    ax.axvline(0.0, color="k", lw=1.0, ls="--", zorder=1, label="cracked tooth enters contact" if label else None)
+    ax.axvline(
+        0.0, color="k", lw=1.0, ls="--", zorder=1, label="cracked tooth enters contact" if label else None
+    )
 
 
 def _revolution_panel(ax, deg, X, scale, color, style, label_prefix=""):
@@ -151,7 +153,9 @@ def _revolution_panel(ax, deg, X, scale, color, style, label_prefix=""):
             mean = np.nanmean(X, axis=0) * scale
             lo, hi = np.nanmin(X, axis=0) * scale, np.nanmax(X, axis=0) * scale
     cover = np.sum(np.isfinite(X), axis=0)
-    ax.fill_between(deg, lo, hi, color=color, alpha=0.25, lw=0, label=f"{label_prefix}min–max over revolutions")
+    ax.fill_between(
+        deg, lo, hi, color=color, alpha=0.25, lw=0, label=f"{label_prefix}min–max over revolutions"
+    )
     ax.plot(deg, mean, color=color, lw=0.8, label=f"{label_prefix}synchronous average")
     c0, c1 = int(cover.min()), int(cover.max())
     cov = f"{c1}" if c0 == c1 else f"{c0}–{c1}"
@@ -242,10 +246,25 @@ def plot_spectrum(
     ax.semilogy(f / 1e3, A + 1e-300, lw=0.5, color=color, label=label or "spectrum")
     mk = spectral_markers(p.mesh_frequency, p.shaft_frequency, fmax, sidebands=1)
     for i, h in enumerate(mk["harmonics"]):
-        ax.axvline(h / 1e3, color=_C_HARM, ls="--", lw=0.6, alpha=0.6, zorder=0, label="mesh harmonics $n f_m$" if i == 0 else None)
+        ax.axvline(
+            h / 1e3,
+            color=_C_HARM,
+            ls="--",
+            lw=0.6,
+            alpha=0.6,
+            zorder=0,
+            label="mesh harmonics $n f_m$" if i == 0 else None,
+        )
     nat = nat[nat <= fmax]
     for i, fn in enumerate(nat):
-        ax.axvline(fn / 1e3, color=_C_MODE, lw=1.0, alpha=0.7, zorder=0, label="natural frequencies" if i == 0 else None)
+        ax.axvline(
+            fn / 1e3,
+            color=_C_MODE,
+            lw=1.0,
+            alpha=0.7,
+            zorder=0,
+            label="natural frequencies" if i == 0 else None,
+        )
     if nat.size:
         top = ax.secondary_xaxis("top")
         top.set_xticks(nat / 1e3, [f"$f_{{{i + 1}}}$" for i in range(nat.size)], fontsize=7, color=_C_MODE)
@@ -297,7 +316,14 @@ def plot_sidebands(
     ax.axvline(fc, color=_C_HARM, ls="--", lw=0.8, zorder=0, label=f"mesh harmonic {harmonic} $f_m$")
     for j in range(1, orders + 1):
         for s in (-1, 1):
-            ax.axvline(fc + s * j * fs, color=_C_SIDE, ls=":", lw=0.8, zorder=0, label="sidebands $\\pm j f_s$" if (j, s) == (1, 1) else None)
+            ax.axvline(
+                fc + s * j * fs,
+                color=_C_SIDE,
+                ls=":",
+                lw=0.8,
+                zorder=0,
+                label="sidebands $\\pm j f_s$" if (j, s) == (1, 1) else None,
+            )
     ax.set_xlim(lo, hi)
     ax.set_xlabel("frequency (Hz)")
     _, unit, _ = _display(result, signal)
@@ -320,7 +346,10 @@ def dominant_harmonic(result, signal: str, fmax: float | None = None, orders: in
     f, A = spectrum(result[signal], result.rate_hz)
     n_max = max(1, int(fmax // p.mesh_frequency))
     j = np.concatenate([np.arange(-orders, 0), np.arange(1, orders + 1)])
-    score = [float(np.sum(np.interp(n * p.mesh_frequency + j * p.shaft_frequency, f, A))) for n in range(1, n_max + 1)]
+    score = [
+        float(np.sum(np.interp(n * p.mesh_frequency + j * p.shaft_frequency, f, A)))
+        for n in range(1, n_max + 1)
+    ]
     return int(np.argmax(score)) + 1
 
 
@@ -386,7 +415,9 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
     sig = result.vibration_signal
     _, unit, sname = _display(result, sig)
     nat = natural_frequencies_hz(p) if natural_hz is None else np.asarray(natural_hz, dtype=float)
-    runs = [("cracked", result, _C_CRACKED)] + ([("healthy", healthy, _C_HEALTHY)] if healthy is not None else [])
+    runs = [("cracked", result, _C_CRACKED)] + (
+        [("healthy", healthy, _C_HEALTHY)] if healthy is not None else []
+    )
     nrows = 2 + (2 if healthy is not None else 0)
     fig = plt.figure(figsize=(16, 3.4 * nrows + 0.8), layout="constrained")
     gs = fig.add_gridspec(nrows, 3, width_ratios=(1.15, 1.35, 0.75), height_ratios=[0.8] + [1] * (nrows - 1))
@@ -401,7 +432,9 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
     for name, r, c in runs:
         a0.plot(r.t * 1e3, r["dte"] * 1e6, lw=0.9 if name == "cracked" else 0.5, color=c, label=name)
     for i, te in enumerate(_entry_times(result)):
-        a0.axvline(te * 1e3, color="k", ls="--", lw=0.8, label="cracked tooth enters contact" if i == 0 else None)
+        a0.axvline(
+            te * 1e3, color="k", ls="--", lw=0.8, label="cracked tooth enters contact" if i == 0 else None
+        )
     a0.set_xlabel("time since end of warm-up (ms)")
     a0.set_ylabel("DTE (µm)")
     a0.set_title("(a) dynamic transmission error", fontsize=9, loc="left")
@@ -424,7 +457,9 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
         ar.set_title(f"({tag}) {name.upper()}: {what}", fontsize=8, loc="left")
         ar.grid(alpha=0.2)
         asp = fig.add_subplot(gs[row, 1], sharey=axes_sp[0] if axes_sp else None)
-        plot_spectrum(r, sig, ax=asp, fmax=fmax, natural_hz=nat, legend=False, color=c, label=f"{name} spectrum")
+        plot_spectrum(
+            r, sig, ax=asp, fmax=fmax, natural_hz=nat, legend=False, color=c, label=f"{name} spectrum"
+        )
         asp.set_title(f"{name.upper()}: spectrum of {sname}", fontsize=8, loc="left")
         asb = fig.add_subplot(gs[row, 2], sharey=axes_sb[0] if axes_sb else None)
         plot_sidebands(r, sig, ax=asb, harmonic=harmonic, legend=False, color=c, label=f"{name} spectrum")
@@ -441,7 +476,10 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
     seen.pop(f"{runs[0][0]} spectrum", None)
     fig.legend(
         list(seen.values()),
-        [k + (" (linearised model, mean mesh stiffness)" if k == "natural frequencies" else "") for k in seen],
+        [
+            k + (" (linearised model, mean mesh stiffness)" if k == "natural frequencies" else "")
+            for k in seen
+        ],
         loc="outside lower center",
         ncol=4,
         fontsize=8,

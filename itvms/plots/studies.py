@@ -13,7 +13,6 @@ import numpy as np
 __all__ = ["plot_study"]
 
 
-
 def plot_study(
     path: str | Path, result, *, title: str = "", periods: float = 3.0, return_figure: bool = False
 ):
@@ -27,17 +26,27 @@ def plot_study(
     double-tooth contact spans are shaded (legend entries). Returns the path (and the open figure when
     ``return_figure``).
     """
-    from itvms.plots import STIFFNESS_LABEL, family_colors, legend_outside, pyplot, save_figure, shade_contact
-    from itvms.plots import wrapped_deg
+    from itvms.errors import ConfigError
+    from itvms.plots import (
+        STIFFNESS_LABEL,
+        family_colors,
+        legend_outside,
+        pyplot,
+        save_figure,
+        shade_contact,
+        wrapped_deg,
+    )
     from itvms.studies import CRACK_TYPES, get_study, mesh_window_deg
 
     plt = pyplot()
     try:
         parameter = get_study(result.name).parameter
-    except Exception:  # a result built by hand may carry any name
+    except ConfigError:  # a result built by hand may carry any name
         parameter = "case"
 
-    fig, axes = plt.subplots(len(CRACK_TYPES), 1, figsize=(10.5, 7.6), dpi=120, sharex=True, layout="constrained")
+    fig, axes = plt.subplots(
+        len(CRACK_TYPES), 1, figsize=(10.5, 7.6), dpi=120, sharex=True, layout="constrained"
+    )
     for ax, ct, tag in zip(axes, CRACK_TYPES, "abcdefgh", strict=False):
         cases = [c for c in result.cases if c.crack_type == ct]
         curves = [result.curves[c.key] for c in cases]

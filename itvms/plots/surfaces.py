@@ -75,7 +75,9 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
     X, Y, Z = _grid(2.8, 1e-4 * 1e-3, L, seed, n)
     fig = plt.figure(figsize=(7, 5.4))
     lim = (float(Z.min()), float(Z.max()))
-    surf = _panel(fig, (1, 1, 1), X, Y, Z, f"$D$ = 2.8, $G$ = {_g_tex(1e-4)} mm, $R_q$ = {Z.std():.2f} µm", lim)
+    surf = _panel(
+        fig, (1, 1, 1), X, Y, Z, f"$D$ = 2.8, $G$ = {_g_tex(1e-4)} mm, $R_q$ = {Z.std():.2f} µm", lim
+    )
     _colorbar(fig, surf, fig.axes)
     fig.suptitle("Weierstrass–Mandelbrot tooth surface (cf. Zhou et al. 2026, Fig. 3d)", fontsize=11)
     paths.append(out / "wm_fig3d_D2.8_G1e-4.png")
