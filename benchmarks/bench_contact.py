@@ -9,7 +9,8 @@ from __future__ import annotations
 import statistics
 import time
 
-from itvms.contact import contact_stiffness, pan_hamrock_film, reduced_modulus, roelands_alpha
+from itvms.contact import contact_stiffness, pan_hamrock_film, reduced_modulus
+from itvms.ehl import Lubricant, roelands_alpha
 from itvms.surface import composite_stats, surface_stats, window_stats, wm_surface
 
 W, R, FW, U = 1.478e5, 7.388e-3, 0.02, 1.547
@@ -26,7 +27,7 @@ def _median(f, n):
 
 def main() -> None:
     ep = reduced_modulus(212e9, 0.289)
-    ph = pan_hamrock_film(R, U, 0.05, roelands_alpha(0.05, 1.96e8, 0.68))
+    ph = pan_hamrock_film(R, U, 0.05, roelands_alpha(Lubricant(0.05, 1.96e8, 0.68)))
     cache: dict = {}
 
     def film(w, E):

@@ -7,7 +7,6 @@ Target: <= 1 us per scalar evaluation (pure-Python path used inside ODE right-ha
 
 from __future__ import annotations
 
-import math
 import statistics
 import tempfile
 import time
@@ -15,9 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.table import StiffnessTable, make_table
-
-TWO_PI = 2.0 * math.pi
+from itvms.table import TWO_PI, StiffnessTable, make_table
 
 
 def build(loads=None, n=1024, z=16, width=0.5):

@@ -22,11 +22,11 @@ from dynamics.models import BACK, DRIVE, GAP, REGIMES, GearModel, Segment, make_
 from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.result import SimulationResult
 from itvms.errors import ConfigError, ConvergenceError
+from itvms.table import TWO_PI
 
 __all__ = ["METHODS", "Integrator", "simulate", "simulate_config", "shoot_periodic", "ShootingReport"]
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
-TWO_PI = 2.0 * math.pi
 
 
 def _check_settings(method: str, rtol: float, atol: float) -> None:

@@ -29,6 +29,7 @@ import numpy as np
 from fmu.variables import BOOLEANS, KINDS, PARAMETER_NAMES, STATE_NAMES, UNITS, Var, variables
 from itvms.atomic import atomic_write_bytes
 from itvms.errors import ConfigError, ItvmsError, TableError
+from itvms.table import TWO_PI
 
 __all__ = [
     "MODEL_IDENTIFIER",
@@ -51,7 +52,6 @@ C_DIR = Path(__file__).parent / "c"
 TEMPLATES = Path(__file__).parent / "templates"
 COMMON_SOURCES = ("fmi_common.c", "model.c", "stiffness_table.c", "table_data.c")
 HEADERS = ("fmi_common.h", "model.h", "stiffness_table.h", "table_data.h", "vars.h")
-TWO_PI = 2.0 * math.pi
 
 
 class FMUBuildError(ItvmsError, RuntimeError):

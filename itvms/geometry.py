@@ -27,7 +27,15 @@ from scipy.optimize import brentq
 
 from itvms.errors import GeometryError
 
-__all__ = ["GearGeometry", "GearPair", "inv", "inv_inverse", "build_gear", "build_pair"]
+__all__ = [
+    "GearGeometry",
+    "GearPair",
+    "inv",
+    "inv_inverse",
+    "working_pressure_angle",
+    "build_gear",
+    "build_pair",
+]
 
 
 def inv(alpha):
@@ -51,6 +59,15 @@ def inv_inverse(value: float) -> float:
         if abs(step) < 1e-15:
             break
     return a
+
+
+def working_pressure_angle(alpha: float, x1: float, x2: float, z1: int, z2: int) -> float:
+    """Working (operating) pressure angle of a zero-backlash pair, rad (ISO 21771:2007).
+
+    inv α_w = inv α + 2 tan α (x1 + x2)/(z1 + z2); α_w = α (to rounding) without profile shift.
+    """
+    val = float(inv(alpha)) + 2.0 * (x1 + x2) * math.tan(alpha) / (z1 + z2)
+    return inv_inverse(val)
 
 
 @dataclass(frozen=True)
@@ -343,9 +360,7 @@ class GearPair:
     def alpha_w(self) -> float:
         """Operating pressure angle (from the profile shifts, zero backlash), rad."""
         p, w = self.pinion, self.wheel
-        a = p.pressure_angle
-        val = float(inv(a)) + 2.0 * (p.x + w.x) * math.tan(a) / (p.z + w.z)
-        return inv_inverse(val)
+        return working_pressure_angle(p.pressure_angle, p.x, w.x, p.z, w.z)
 
     @property
     def center_distance(self) -> float:

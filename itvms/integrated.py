@@ -35,12 +35,10 @@ import numpy as np
 from scipy.interpolate import RectBivariateSpline
 
 from itvms.config import Config
+from itvms.ehl.formulas import PAN_HAMROCK_CENTRAL
 from itvms.geometry import GearPair
 
-__all__ = ["ContactMap", "build_contact_map", "PAN_HAMROCK_CENTRAL_EXPONENTS"]
-
-#: Pan & Hamrock (1989) central film H_c = 2.922 W^-0.166 U^0.692 G^0.470
-PAN_HAMROCK_CENTRAL_EXPONENTS = (-0.166, 0.692, 0.470)
+__all__ = ["ContactMap", "build_contact_map"]
 
 
 @dataclass(frozen=True)
@@ -97,7 +95,7 @@ class ContactMap:
 
 def _film_scaling(h_full: float, p_full: float, b_full: float, w: float, E: float):
     """Film callable of the Johnson fluid share, scaled from a full-load EHL solution (see module doc)."""
-    eW, eU, eG = PAN_HAMROCK_CENTRAL_EXPONENTS
+    _, eW, eU, eG = PAN_HAMROCK_CENTRAL
 
     def film(w_f: float, E_f: float):
         # W = w/(E R): W'/W = (w_f/w)(E/E_f); U = eta u/(E R): U'/U = E/E_f; G = alpha E: G'/G = E_f/E
@@ -135,9 +133,9 @@ def build_contact_map(
         curve at another total load needs its own map (:func:`itvms.stiffness.contact_model_for`).
     """
     from itvms.contact import contact_stiffness
-    from itvms.contact.hertz import hertz_half_width, reduced_modulus
     from itvms.ehl import Lubricant, pan_hamrock, solve_line_contact
     from itvms.errors import ConvergenceError
+    from itvms.hertz import hertz_half_width, reduced_modulus
 
     E = cfg.material.youngs_modulus_GPa * 1e9
     nu = cfg.material.poisson_ratio
@@ -180,7 +178,7 @@ def build_contact_map(
                 # reported in ContactMap.fallbacks (and in the stiffness summary)
                 h_c, _ = pan_hamrock(w, R, u, Er, lub)
                 H[i, j] = h_c
-                Pm[i, j] = 0.25 * math.pi * 2.0 * w / (math.pi * hertz_half_width(w, R, Er))
+                Pm[i, j] = w / (2.0 * hertz_half_width(w, R, Er))  # mean Hertz pressure
                 fallbacks.append({"s_m": float(s), "load_N": float(Fl), "reason": str(exc)})
                 continue
             if j == 0:

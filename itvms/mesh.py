@@ -143,7 +143,7 @@ def build_mesh_model(cfg, contact: ContactModel | None = None, *, n_gauss: int =
     gear_c = pair.pinion if cfg.crack.gear == "pinion" else pair.wheel
     crack = build_crack(gear_c, cfg.crack)
     if contact is None:
-        from itvms.contact.hertz import dry_hertz_stiffness
+        from itvms.hertz import dry_hertz_stiffness
 
         contact = DryContact(dry_hertz_stiffness(E, nu, b))
     return MeshModel(

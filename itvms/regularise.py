@@ -39,6 +39,7 @@ __all__ = [
     "blend",
 ]
 
+#: 2π, rad per revolution: the one definition (re-exported by :mod:`itvms.table` for dynamics and the FMU)
 TWO_PI = 2.0 * math.pi
 #: a blend window must span at least this many grid cells; ``make_table`` refines the grid to get there
 MIN_BLEND_CELLS = 16

@@ -41,7 +41,14 @@ from itvms.regularise import (
     revolution_integral,
 )
 
-__all__ = ["TABLE_FORMAT", "TABLE_FORMAT_VERSION", "DISCONTINUITY_KINDS", "StiffnessTable", "make_table"]
+__all__ = [
+    "TABLE_FORMAT",
+    "TABLE_FORMAT_VERSION",
+    "DISCONTINUITY_KINDS",
+    "StiffnessTable",
+    "make_table",
+    "TWO_PI",
+]
 
 TABLE_FORMAT = "itvms-stiffness-table"
 TABLE_FORMAT_VERSION = 1

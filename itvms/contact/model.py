@@ -31,9 +31,9 @@ from scipy.optimize import brentq
 
 from itvms.checks import positive
 from itvms.contact.asperity import gw_area_fraction, gw_integral, gw_load, gw_stiffness
-from itvms.contact.hertz import hertz_half_width
 from itvms.contact.oilfilm import bulk_modulus, oil_film_stiffness
 from itvms.errors import ConfigError, ConvergenceError
+from itvms.hertz import hertz_half_width
 from itvms.surface import SurfaceStats
 
 __all__ = ["FilmFunction", "ContactState", "contact_stiffness"]

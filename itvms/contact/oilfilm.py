@@ -18,7 +18,8 @@ Elastohydrodynamics*, 2007):
 so that B(0) = B0 and dB/dp(0) = B0'. This is the paper's mangled "B = [1 - 1/(1+B0') ln(1 + p/B0 (1+B0'))]
 (B0 + p (1+B0'))" with its minus signs and primes restored.
 
-Also a Pan & Hamrock (1989) central-film formula packaged as a film callable, for tests and fast estimates.
+Also the Pan & Hamrock (1989) central-film fit (:func:`itvms.ehl.pan_hamrock`) packaged as a film callable,
+for tests and fast estimates.
 """
 
 from __future__ import annotations
@@ -26,15 +27,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from itvms.contact.hertz import hertz_half_width
+from itvms.ehl.formulas import pan_hamrock
 from itvms.errors import ConfigError
+from itvms.hertz import hertz_half_width
 
 __all__ = [
     "tait_relative_volume",
     "bulk_modulus",
     "oil_film_stiffness",
-    "roelands_alpha",
-    "pan_hamrock_central_film",
     "pan_hamrock_film",
 ]
 
@@ -106,30 +106,11 @@ def oil_film_stiffness(B: float, A_n: float, h: float, tau: float = 0.0) -> floa
     return B * A_n * (1.0 - tau) / h
 
 
-def roelands_alpha(eta0: float, p0: float, Z: float) -> float:
-    """Initial pressure–viscosity coefficient of the Roelands law, α = Z (ln η0 + 9.67) / p0, 1/Pa."""
-    return Z * (math.log(eta0) + 9.67) / p0
-
-
-def pan_hamrock_central_film(
-    w: float, R: float, u: float, E_reduced: float, eta0: float, alpha: float
-) -> float:
-    """Pan & Hamrock (1989) central film thickness of an isothermal EHL line contact, m.
-
-    h_c / R = 2.922 W^-0.166 U^0.692 G^0.470 with W = w/(E'R), U = η0 u/(E'R), G = α E'
-    (Pan P., Hamrock B. J., J. Tribol. 111 (1989) 246–251; u is the mean entrainment velocity).
-    """
-    for name, v in (("w", w), ("R", R), ("u", u), ("E_reduced", E_reduced), ("eta0", eta0), ("alpha", alpha)):
-        if not (math.isfinite(v) and v > 0.0):
-            raise ConfigError(f"{name} must be in (0, inf) (SI units); got {v!r}")
-    W = w / (E_reduced * R)
-    U = eta0 * u / (E_reduced * R)
-    G = alpha * E_reduced
-    return R * 2.922 * W**-0.166 * U**0.692 * G**0.470
-
-
 def pan_hamrock_film(R: float, u: float, eta0: float, alpha: float) -> Callable[[float, float], tuple]:
     """Film callable ``film(w, E_eff) -> (h_mean, p_mean, b)`` from the Pan–Hamrock central-film formula.
+
+    ``alpha`` is the pressure-viscosity coefficient (1/Pa, e.g. :func:`itvms.ehl.roelands_alpha`) and
+    ``eta0`` the ambient viscosity (Pa s); R in m, u (mean entrainment speed) in m/s.
 
     The mean film over the Hertz zone is taken as the central film (the Hertz-zone film of a heavily loaded
     EHL contact is nearly parallel), the mean pressure over the zone as w / (2 b_H) and b as the Hertz
@@ -138,6 +119,6 @@ def pan_hamrock_film(R: float, u: float, eta0: float, alpha: float) -> Callable[
 
     def film(w: float, E_eff: float) -> tuple[float, float, float]:
         b = hertz_half_width(w, R, E_eff)
-        return pan_hamrock_central_film(w, R, u, E_eff, eta0, alpha), w / (2.0 * b), b
+        return pan_hamrock(w, R, u, E_eff, alpha, eta0=eta0)[0], w / (2.0 * b), b
 
     return film

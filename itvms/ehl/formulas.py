@@ -1,4 +1,7 @@
-"""Closed-form line-contact results: Hertz, and the Pan-Hamrock / Dowson-Higginson film fits.
+"""Closed-form film-thickness fits of a smooth EHL line contact: Pan-Hamrock and Dowson-Higginson.
+
+The one home of the film fits and their dimensionless groups (the Hertz formulas are in
+:mod:`itvms.hertz`, the lubricant laws in :mod:`itvms.ehl.lubricant`).
 
 Dimensionless groups (line contact, Hamrock's notation)::
 
@@ -12,19 +15,23 @@ curvature 1/R = 1/R1 + 1/R2.
 
 from __future__ import annotations
 
-import math
-
 from itvms.checks import positive
 from itvms.ehl.lubricant import Lubricant, roelands_alpha
 from itvms.errors import ConfigError
 
 __all__ = [
-    "reduced_modulus",
-    "hertz_line_contact",
+    "PAN_HAMROCK_CENTRAL",
+    "PAN_HAMROCK_MIN",
     "pan_hamrock",
     "dowson_higginson_hmin",
     "dimensionless_groups",
 ]
+
+
+#: Pan & Hamrock (1989) central film h_c/R = C W^eW U^eU G^eG as (C, eW, eU, eG)
+PAN_HAMROCK_CENTRAL = (2.922, -0.166, 0.692, 0.470)
+#: Pan & Hamrock (1989) minimum film h_min/R = C W^eW U^eU G^eG as (C, eW, eU, eG)
+PAN_HAMROCK_MIN = (1.714, -0.128, 0.694, 0.568)
 
 
 def _alpha_eta0(alpha, eta0) -> tuple[float, float]:
@@ -38,52 +45,6 @@ def _alpha_eta0(alpha, eta0) -> tuple[float, float]:
             "(or pass a Lubricant as alpha)"
         )
     return positive("alpha", alpha), positive("eta0", eta0)
-
-
-def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
-    """Reduced (plane-strain contact) modulus E' = 2 / [(1-nu1^2)/E1 + (1-nu2^2)/E2] [Pa].
-
-    With only ``E1, nu1`` given both bodies are of the same material and E' = E/(1 - nu^2).
-    Table 1 steel (212 GPa, 0.289) gives 231.3 GPa.
-    """
-    E1 = positive("E1", E1)
-    E2 = E1 if E2 is None else positive("E2", E2)
-    nu2 = nu1 if nu2 is None else nu2
-    for name, nu in (("nu1", nu1), ("nu2", nu2)):
-        if not (0.0 <= float(nu) < 0.5):
-            raise ConfigError(f"{name} (Poisson ratio) must be in [0, 0.5); got {nu!r}")
-    return 2.0 / ((1.0 - nu1**2) / E1 + (1.0 - nu2**2) / E2)
-
-
-def hertz_line_contact(w: float, R: float, E_reduced: float) -> tuple[float, float]:
-    """Hertz half-width and peak pressure of a line contact.
-
-    Parameters
-    ----------
-    w : float
-        Load per unit contact length [N/m].
-    R : float
-        Reduced radius of curvature [m].
-    E_reduced : float
-        Reduced modulus E' [Pa].
-
-    Returns
-    -------
-    b : float
-        Half-width ``sqrt(8 w R / (pi E'))`` [m].
-    p_H : float
-        Peak pressure ``2 w / (pi b)`` [Pa]; the pressure is ``p_H sqrt(1 - x^2/b^2)``.
-
-    References
-    ----------
-    K. L. Johnson, Contact Mechanics, Cambridge University Press, 1985, section 4.2 (Eqs. 4.43, 4.45
-    with E* = E'/2).
-    """
-    w = positive("w", w)
-    R = positive("R", R)
-    E = positive("E_reduced", E_reduced)
-    b = math.sqrt(8.0 * w * R / (math.pi * E))
-    return b, 2.0 * w / (math.pi * b)
 
 
 def dimensionless_groups(w: float, R: float, u: float, E_reduced: float, eta0: float, alpha: float):
@@ -122,8 +83,9 @@ def pan_hamrock(
     """
     alpha, eta0 = _alpha_eta0(alpha, eta0)
     W, U, G = dimensionless_groups(w, R, u, E_reduced, eta0, alpha)
-    hc = 2.922 * W**-0.166 * U**0.692 * G**0.470 * R
-    hmin = 1.714 * W**-0.128 * U**0.694 * G**0.568 * R
+    (c, ew, eu, eg), (cm, ewm, eum, egm) = PAN_HAMROCK_CENTRAL, PAN_HAMROCK_MIN
+    hc = c * W**ew * U**eu * G**eg * R
+    hmin = cm * W**ewm * U**eum * G**egm * R
     return hc, hmin
 
 

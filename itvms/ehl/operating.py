@@ -19,9 +19,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
-from itvms.ehl.formulas import reduced_modulus
+from itvms.geometry import working_pressure_angle
+from itvms.hertz import reduced_modulus
 
 __all__ = ["PitchPoint", "pitch_point_conditions"]
 
@@ -37,10 +36,6 @@ class PitchPoint:
     F_n: float  #: normal tooth force [N]
 
 
-def _inv(a: float) -> float:
-    return math.tan(a) - a
-
-
 def pitch_point_conditions(cfg) -> PitchPoint:
     """Pitch-point contact conditions of an :class:`itvms.config.Config` (Table 1 by default).
 
@@ -51,8 +46,7 @@ def pitch_point_conditions(cfg) -> PitchPoint:
     alpha = math.radians(g.pressure_angle_deg)
     rb1 = 0.5 * m * g.z1 * math.cos(alpha)
     rb2 = 0.5 * m * g.z2 * math.cos(alpha)
-    inv_w = _inv(alpha) + 2.0 * math.tan(alpha) * (g.x1 + g.x2) / (g.z1 + g.z2)
-    alpha_w = alpha if abs(inv_w - _inv(alpha)) < 1e-15 else brentq(lambda a: _inv(a) - inv_w, 1e-6, 1.5)
+    alpha_w = working_pressure_angle(alpha, g.x1, g.x2, g.z1, g.z2)
     rw1, rw2 = rb1 / math.cos(alpha_w), rb2 / math.cos(alpha_w)
     F_n = op.torque_Nm / rb1
     w = F_n / (g.face_width_mm * 1e-3)

@@ -36,10 +36,11 @@ from scipy.linalg import LinAlgError, lu_factor, lu_solve
 
 from itvms.checks import positive
 from itvms.ehl._blas import single_thread_blas
-from itvms.ehl.formulas import hertz_line_contact, pan_hamrock
+from itvms.ehl.formulas import pan_hamrock
 from itvms.ehl.kernel import deformation_matrix
 from itvms.ehl.lubricant import DH_A, DH_B, Lubricant, roelands_alpha
 from itvms.errors import ConfigError, ConvergenceError
+from itvms.hertz import hertz_line_contact
 
 __all__ = ["EHLResult", "solve_line_contact", "H_FLOOR_M"]
 

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from itvms.contact import contact_stiffness, pan_hamrock_film, reduced_modulus, roelands_alpha
+from itvms.contact import contact_stiffness, pan_hamrock_film, reduced_modulus
+from itvms.ehl import Lubricant, roelands_alpha
 from itvms.surface import composite_stats, surface_stats, window_stats, wm_surface
 
 GOLDEN = Path(__file__).parent / "golden" / "contact_surface.json"
@@ -32,7 +33,7 @@ def _compute() -> dict:
     out["stats"] = {}
     out["contact"] = {}
     ep = reduced_modulus(212e9, 0.289)
-    film = pan_hamrock_film(R, U, 0.05, roelands_alpha(0.05, 1.96e8, 0.68))
+    film = pan_hamrock_film(R, U, 0.05, roelands_alpha(Lubricant(0.05, 1.96e8, 0.68)))
     for D in (2.6, 2.7, 2.8):
         for G in (1e-4, 2e-4, 4e-4):
             key = f"D{D}_G{G:g}"

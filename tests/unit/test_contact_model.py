@@ -13,15 +13,15 @@ from itvms.contact import (
     gw_load,
     pan_hamrock_film,
     reduced_modulus,
-    roelands_alpha,
 )
+from itvms.ehl import Lubricant, roelands_alpha
 from itvms.errors import ConfigError, ConvergenceError
 from itvms.surface import composite_stats, surface_stats, wm_surface
 
 # baseline operating point from Table 1 (pitch point, whole load on one pair)
 W, R, FW, U = 1.478e5, 7.388e-3, 0.02, 1.547
 EP = reduced_modulus(212e9, 0.289)
-FILM = pan_hamrock_film(R, U, 0.05, roelands_alpha(0.05, 1.96e8, 0.68))
+FILM = pan_hamrock_film(R, U, 0.05, roelands_alpha(Lubricant(0.05, 1.96e8, 0.68)))
 B0, B0P = 1.5e9, 1.1
 
 

@@ -9,10 +9,10 @@ import pytest
 from itvms.contact.oilfilm import (
     bulk_modulus,
     oil_film_stiffness,
-    pan_hamrock_central_film,
     pan_hamrock_film,
     tait_relative_volume,
 )
+from itvms.ehl import pan_hamrock
 from itvms.errors import ConfigError
 
 B0, B0P = 1.5e9, 1.1
@@ -57,11 +57,11 @@ def test_oil_film_stiffness():
 
 def test_pan_hamrock_scalings():
     R, u, eta, a, E = 7.4e-3, 1.5, 0.05, 2.3e-8, 2.3e11
-    h = pan_hamrock_central_film(1.5e5, R, u, E, eta, a)
-    assert pan_hamrock_central_film(3e5, R, u, E, eta, a) / h == pytest.approx(2**-0.166)
-    assert pan_hamrock_central_film(1.5e5, R, 2 * u, E, eta, a) / h == pytest.approx(2**0.692)
+    h = pan_hamrock(1.5e5, R, u, E, a, eta0=eta)[0]
+    assert pan_hamrock(3e5, R, u, E, a, eta0=eta)[0] / h == pytest.approx(2**-0.166)
+    assert pan_hamrock(1.5e5, R, 2 * u, E, a, eta0=eta)[0] / h == pytest.approx(2**0.692)
     f = pan_hamrock_film(R, u, eta, a)
     hm, pm, b = f(1.5e5, E)
     assert hm == pytest.approx(h) and pm == pytest.approx(1.5e5 / (2 * b))
     with pytest.raises(ConfigError, match="u must be"):
-        pan_hamrock_central_film(1.5e5, R, -1.0, E, eta, a)
+        pan_hamrock_film(R, -1.0, eta, a)(1.5e5, E)

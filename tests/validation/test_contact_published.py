@@ -13,9 +13,9 @@ from itvms.contact import (
     hertz_max_pressure,
     pan_hamrock_film,
     reduced_modulus,
-    roelands_alpha,
     tait_relative_volume,
 )
+from itvms.ehl import Lubricant, roelands_alpha
 from itvms.surface import wm_surface
 
 W, R, U = 1.478e5, 7.388e-3, 1.547  # Table 1 pitch-point operating point (closed forms)
@@ -25,12 +25,16 @@ EP = reduced_modulus(212e9, 0.289)
 def test_baseline_hertz_numbers():
     # the reference values are quoted to 3-4 significant digits: tolerance = half a unit of the last quoted digit
     assert EP == pytest.approx(231.3e9, rel=3e-4), "E' = E/(1-nu^2) of Table 1"
-    assert hertz_half_width(W, R, EP) == pytest.approx(110e-6, rel=5e-3), "Hertz half-width b_H (Johnson 1985, eq. 4.43) of Table 1"
-    assert hertz_max_pressure(W, R, EP) == pytest.approx(0.858e9, rel=1e-3), "Hertz pressure p_H (Johnson 1985, eq. 4.45) of Table 1"
+    assert hertz_half_width(W, R, EP) == pytest.approx(110e-6, rel=5e-3), (
+        "Hertz half-width b_H (Johnson 1985, eq. 4.43) of Table 1"
+    )
+    assert hertz_max_pressure(W, R, EP) == pytest.approx(0.858e9, rel=1e-3), (
+        "Hertz pressure p_H (Johnson 1985, eq. 4.45) of Table 1"
+    )
 
 
 def test_pan_hamrock_baseline_film():
-    a = roelands_alpha(0.05, 1.96e8, 0.68)
+    a = roelands_alpha(Lubricant(0.05, 1.96e8, 0.68))
     assert a == pytest.approx(2.32e-8, rel=3e-3), "Roelands (1966) pressure-viscosity coefficient of Table 1"
     h, _, _ = pan_hamrock_film(R, U, 0.05, a)(W, EP)
     # Pan & Hamrock (1989) h_c ≈ 0.401 µm (3 digits quoted)

@@ -1,4 +1,7 @@
-"""Dry Hertzian line contact: half-width, mean pressure and the load-independent contact stiffness.
+"""Hertzian line contact: reduced modulus, half-width, peak pressure and the dry contact stiffness.
+
+The one home of these formulas: the EHL solver (:mod:`itvms.ehl`), the lubricated contact stiffness
+(:mod:`itvms.contact`) and the mesh model (:mod:`itvms.mesh`) all import them from here.
 
 References
 ----------
@@ -14,13 +17,20 @@ import math
 from itvms.checks import positive
 from itvms.errors import ConfigError
 
-__all__ = ["reduced_modulus", "hertz_half_width", "hertz_max_pressure", "dry_hertz_stiffness"]
+__all__ = [
+    "reduced_modulus",
+    "hertz_half_width",
+    "hertz_max_pressure",
+    "hertz_line_contact",
+    "dry_hertz_stiffness",
+]
 
 
 def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
     """EHL reduced modulus E' = 2 / [(1 - ν1²)/E1 + (1 - ν2²)/E2], Pa (the paper's E_e).
 
-    Note the factor 2: E' is twice the Hertz contact modulus E* of Johnson (1985). Gear 2 defaults to gear 1.
+    Note the factor 2: E' is twice the Hertz contact modulus E* of Johnson (1985). Gear 2 defaults to gear 1;
+    with one material E' = E/(1 - ν²) (Table 1 steel, 212 GPa and 0.289: 231.3 GPa).
     """
     E1 = positive("E1", E1, "Pa")
     E2 = E1 if E2 is None else positive("E2", E2, "Pa")
@@ -49,9 +59,19 @@ def hertz_half_width(w: float, R: float, E_reduced: float) -> float:
     return math.sqrt(8.0 * w * R / (math.pi * E_reduced))
 
 
+def hertz_line_contact(w: float, R: float, E_reduced: float) -> tuple[float, float]:
+    """Hertz half-width b_H and peak pressure p_H = 2 w / (π b_H) of a line contact, (m, Pa).
+
+    The pressure is p_H (1 - x²/b_H²)^(1/2); arguments as :func:`hertz_half_width` (Johnson 1985,
+    Eqs. 4.43 and 4.45 with E* = E'/2).
+    """
+    b = hertz_half_width(w, R, E_reduced)
+    return b, 2.0 * w / (math.pi * b)
+
+
 def hertz_max_pressure(w: float, R: float, E_reduced: float) -> float:
     """Maximum Hertz pressure p_H = 2 w / (π b_H), Pa (mean pressure over the zone is w / (2 b_H))."""
-    return 2.0 * w / (math.pi * hertz_half_width(w, R, E_reduced))
+    return hertz_line_contact(w, R, E_reduced)[1]
 
 
 def dry_hertz_stiffness(E: float, nu: float, face_width: float) -> float:
