@@ -53,6 +53,10 @@ def _check_range(key: str, value: float, lo: float | None, hi: float | None, *, 
         raise ConfigError(f"{key} must be in {rng}; got {value!r}")
 
 
+#: values of ``model.contact`` (itvms.contact.conjunction): the lubricated contact term of a tooth pair
+CONTACT_MODES = ("paper", "series")
+
+
 def _check_choice(key: str, value: str, choices: Iterable[str]):
     choices = tuple(choices)
     if value not in choices:
@@ -233,6 +237,9 @@ class EHLConfig:
 class ModelConfig:
     lubrication: bool = True
     roughness: bool = True
+    #: lubricated contact term: "series" = Hertz compliance in series with k_r + k_o, "paper" = k_r + k_o
+    #: alone (Zhou et al. 2026, Eq. 12); see itvms.contact.conjunction
+    contact: str = "series"
     #: points per mesh period along the angle axis of the stiffness curve
     points_per_mesh: int = 64
 
@@ -244,6 +251,7 @@ class ModelConfig:
                 "share of the lubricated contact); got model.lubrication = false"
             )
         _check_range("model.points_per_mesh", self.points_per_mesh, 4, 100_000)
+        _check_choice("model.contact", self.contact, CONTACT_MODES)
 
 
 @dataclass(frozen=True)

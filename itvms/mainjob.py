@@ -77,6 +77,20 @@ def _stiffness_models(cfg: Config, out: Path, figs: Path) -> dict:
     return summary
 
 
+def _contact_modes_figure(cfg: Config, path: Path) -> Path:
+    """Dry / paper / series I-TVMS of the configured crack (the two modes share one contact map)."""
+    from itvms.plots.stiffness import plot_contact_modes
+    from itvms.stiffness import compute_stiffness
+
+    results = {"dry (Hertz)": compute_stiffness(cfg.with_(model=MODELS["dry"]))}
+    lub = {"lubrication": True, "roughness": cfg.model.roughness}
+    results["paper: k_r + k_o"] = compute_stiffness(cfg.with_(model={**lub, "contact": "paper"}))
+    results["series: 1/k_H + 1/(k_r + k_o)"] = compute_stiffness(
+        cfg.with_(model={**lub, "contact": "series"})
+    )
+    return plot_contact_modes(path, results)
+
+
 def _simulate(cfg: Config, table, table_h, out: Path, figs: Path, quick: bool) -> dict:
     from dynamics.cli import _log_metadata, summary
     from dynamics.integrate import simulate_config
@@ -158,6 +172,7 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
             t.save(dirs["tables"] / f"table_{name}.npz")
             t.to_csv(dirs["tables"] / f"table_{name}.csv")
         plot_healthy_cracked(dirs["figures"] / "stiffness_configured.png", res)
+        _contact_modes_figure(cfg, dirs["figures"] / "fig_contact_modes.png")
         prog.step("tables")
 
         from itvms.plots.surfaces import plot_surfaces

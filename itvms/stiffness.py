@@ -15,6 +15,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from itvms.config import Config
+from itvms.contact.conjunction import SeriesContact
+from itvms.hertz import dry_hertz_stiffness
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
 
 __all__ = ["StiffnessResult", "compute_stiffness", "curve_stats", "model_label", "contact_model_for"]
@@ -35,8 +37,21 @@ def contact_model_for(cfg: Config, pair, load: float | None = None) -> ContactMo
     """
     if not cfg.model.lubrication:
         return None
-    base = replace(cfg, crack=type(cfg.crack)(), table=type(cfg.table)(), dynamics=type(cfg.dynamics)())
-    return _cached_contact_map(base, None if load is None else float(load))
+    # the map (k_r + k_o) does not depend on model.contact either: both modes share it
+    base = replace(
+        cfg,
+        crack=type(cfg.crack)(),
+        table=type(cfg.table)(),
+        dynamics=type(cfg.dynamics)(),
+        model=replace(cfg.model, contact=type(cfg.model)().contact),
+    )
+    interface = _cached_contact_map(base, None if load is None else float(load))
+    if cfg.model.contact == "paper":
+        return interface
+    k_h = dry_hertz_stiffness(
+        cfg.material.youngs_modulus_GPa * 1e9, cfg.material.poisson_ratio, pair.face_width
+    )
+    return SeriesContact(interface, k_h)
 
 
 @functools.lru_cache(maxsize=16)
@@ -183,6 +198,7 @@ def table_metadata(cfg: Config, pair, label: str) -> dict:
             "label": label,
             "lubrication": cfg.model.lubrication,
             "roughness": cfg.model.roughness,
+            "contact": cfg.model.contact,
             "crack": {
                 "type": c.type,
                 "depth_pct": c.depth_pct,

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_curves", "plot_healthy_cracked"]
+__all__ = ["plot_curves", "plot_healthy_cracked", "plot_model_comparison", "plot_contact_modes"]
 
 
 from itvms.plots import pyplot as _plt
@@ -99,4 +99,41 @@ def plot_model_comparison(path, results, crack_type: str) -> Path:
         f"I-TVMS with and without a {crack_type} crack (paper Fig. {'6' if crack_type == 'root' else '7'})"
     )
     fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def plot_contact_modes(path, results: Mapping[str, object], *, title: str | None = None) -> Path:
+    """Dry / paper / series I-TVMS over the mesh cycle: (a) healthy, (b) cracked (``model.contact`` modes).
+
+    ``results`` maps a legend label (e.g. ``"dry (Hertz)"``, ``"paper: k_r + k_o"``,
+    ``"series: Hertz + (k_r + k_o)"``) to an :class:`itvms.stiffness.StiffnessResult`; the window spans one
+    mesh period before to 2.5 after the cracked tooth enters contact. The legend sits below the panels.
+    """
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), dpi=120, sharey=True)
+    first = next(iter(results.values()))
+    T = math.degrees(first.cracked.mesh_period)
+    styles = ("k--", "b-", "r-", "g-.", "m:")
+    for ax, which, letter in zip(axes, ("healthy", "cracked"), "ab", strict=True):
+        for (label, r), st in zip(results.items(), styles, strict=False):
+            curve = getattr(r, which)
+            a, k = wrapped_deg(curve.angle, curve.k)
+            ax.plot(a, k / 1e8, st, lw=1.2, label=label)
+        ax.set_xlim(-T, 2.5 * T)
+        for n in range(-1, 3):
+            ax.axvline(n * T, color="0.85", lw=0.6, zorder=0)
+        crack = first.cfg.crack
+        name = (
+            "healthy pair" if which == "healthy" else f"{crack.type} crack {crack.depth_pct:g} % on tooth 0"
+        )
+        ax.set_title(f"({letter}) {name}", fontsize=9)
+        ax.set_xlabel("rotation angle of the cracked gear (deg); grey lines: mesh periods")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("I-TVMS (10^8 N/m)")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.suptitle(
+        title or "I-TVMS: dry Hertz vs lubricated contact, paper (k_r + k_o) vs series mode", fontsize=10
+    )
+    fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
     return save_figure(fig, path)

@@ -28,8 +28,10 @@ def _means(res):
     return s["mean"], s["single_mean"], s["double_mean"]
 
 
-def test_stiffness_rises_with_torque():
-    lo, hi = _means(integrated("operating.torque_Nm=50")), _means(integrated("operating.torque_Nm=100"))
+@pytest.mark.parametrize("mode", ["series", "paper"])
+def test_stiffness_rises_with_torque(mode):
+    c = f"model.contact={mode}"
+    lo, hi = _means(integrated(c, "operating.torque_Nm=50")), _means(integrated(c, "operating.torque_Nm=100"))
     assert all(h > l for h, l in zip(hi, lo, strict=True)), (lo, hi)
     # "the influence in the double-tooth region is significantly greater than in the single-tooth region"
     assert hi[2] - lo[2] > hi[1] - lo[1], "paper 3.6: torque influence larger in the double-tooth region"
@@ -93,3 +95,24 @@ def test_roughness_is_deterministic_for_a_seed():
     c = compute_stiffness(load_config(overrides=["surface.seed=4"])).cracked.k
     np.testing.assert_array_equal(a, b)
     assert np.max(np.abs(c - a) / a) > 1e-6
+
+
+def test_series_lubricated_is_softer_than_dry_paper_stiffer():
+    """Series mode: 1/k_c = 1/k_h + 1/(k_r + k_o) adds a positive compliance to every pair of the dry model
+    (Johnson 1985, springs in series), so its I-TVMS lies below the dry one at every angle. Paper mode (k_c = k_r + k_o replacing k_h = 3.6e9 N/m) lies above it (Zhou et al. 2026, Figs 6-7)."""
+    dry = dry_result()
+    for rough in ("true", "false"):
+        series = integrated("model.contact=series", f"model.roughness={rough}")
+        paper = integrated("model.contact=paper", f"model.roughness={rough}")
+        for curve in ("healthy", "cracked"):
+            k_d, k_s, k_p = (getattr(r, curve).k for r in (dry, series, paper))
+            assert np.all(k_s < k_d), (
+                f"series mode ({curve}, rough={rough}) must be softer than dry everywhere"
+            )
+            assert np.all(k_p > k_d), (
+                f"paper mode ({curve}, rough={rough}) is stiffer than dry (k_r + k_o > k_h)"
+            )
+        assert series.summary()["healthy"]["mean"] > 0.95 * dry.summary()["healthy"]["mean"], (
+            "series mode: the layer (k_r + k_o >= 3e9 N/m) can lower a pair by at most ~k_h/(k_h + 3e9) of its "
+            "contact share; a >5 % drop of the mean means the layer compliance is double-counted"
+        )
