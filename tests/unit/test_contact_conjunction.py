@@ -79,3 +79,15 @@ def test_contact_mode_is_validated_naming_the_key_and_choices():
     assert load_config(overrides=["model.contact=paper"]).model.contact == "paper"
     with pytest.raises(ConfigError, match=r"model\.contact must be one of 'paper', 'series'; got 'hertz'"):
         load_config(overrides=["model.contact=hertz"])
+
+
+def test_contact_modes_figure_is_written(tmp_path):
+    from itvms.plots.stiffness import plot_contact_modes
+    from itvms.stiffness import compute_stiffness
+
+    cfg = load_config(
+        overrides=["model.lubrication=false", "model.roughness=false", "model.points_per_mesh=8"]
+    )
+    r = compute_stiffness(cfg)
+    out = plot_contact_modes(tmp_path / "modes.png", {"dry": r, "paper": r, "series": r})
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
