@@ -13,9 +13,9 @@ from itvms.contact import (
     hertz_max_pressure,
     pan_hamrock_film,
     reduced_modulus,
-    roelands_alpha,
     tait_relative_volume,
 )
+from itvms.ehl import Lubricant, roelands_alpha
 from itvms.surface import wm_surface
 
 W, R, U = 1.478e5, 7.388e-3, 1.547  # Table 1 pitch-point operating point (closed forms)
@@ -34,7 +34,7 @@ def test_baseline_hertz_numbers():
 
 
 def test_pan_hamrock_baseline_film():
-    a = roelands_alpha(0.05, 1.96e8, 0.68)
+    a = roelands_alpha(Lubricant(0.05, 1.96e8, 0.68))
     assert a == pytest.approx(2.32e-8, rel=3e-3), "Roelands (1966) pressure-viscosity coefficient of Table 1"
     h, _, _ = pan_hamrock_film(R, U, 0.05, a)(W, EP)
     # Pan & Hamrock (1989) h_c ≈ 0.401 µm (3 digits quoted)
