@@ -44,8 +44,8 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
 
     from dynamics.integrate import simulate
-    from dynamics.params import parameters_from_table
     from dynamics.synthetic import baseline_like_table
+    from tests.support import dyn_params
 
     if a.table:
         from itvms.table import StiffnessTable
@@ -55,7 +55,7 @@ def main(argv=None) -> int:
         table = baseline_like_table()
     print(f"table {table!r}")
     for model in a.models.split(","):
-        p = parameters_from_table(table, model=model)
+        p = dyn_params(table, model=model)
         walls, nfev = [], 0
         for _ in range(a.repeats):
             r = simulate(

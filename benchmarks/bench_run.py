@@ -17,7 +17,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="short simulations (as the smoke test)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as d:
-        cmd = [sys.executable, "-m", "itvms.cli", "run", "--out", d] + (["--quick"] if args.quick else [])
+        cmd = [sys.executable, "-m", "itvms.app", "run", "--out", d] + (["--quick"] if args.quick else [])
         t = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         print(f"itvms run{' --quick' if args.quick else ''}: {time.perf_counter() - t:.1f} s wall")

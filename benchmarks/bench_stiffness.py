@@ -29,13 +29,13 @@ def main() -> None:
     args = ap.parse_args()
     warnings.simplefilter("ignore")
     from itvms.config import load_config
-    from itvms.mesh import build_mesh_model, mesh_stiffness
-    from itvms.stiffness import _cached_contact_map, build_table, compute_stiffness
+    from itvms.mesh import mesh_stiffness
+    from itvms.stiffness import _cached_contact_map, build_table, compute_stiffness, mesh_model_for
 
     dry = load_config(overrides=["model.lubrication=false", "model.roughness=false"])
 
     def dry_rev():
-        mesh_stiffness(build_mesh_model(dry), 64)
+        mesh_stiffness(mesh_model_for(dry), 64)
 
     def dry_table():
         build_table(dry)

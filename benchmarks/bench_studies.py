@@ -29,12 +29,12 @@ MODELS = {
 def time_path_isolated(cfg, repeat: int = 5) -> dict[str, dict[str, float]]:
     """Median wall time of the cracked curve (tooth compliance + mesh stiffness) per crack type and path,
     on one shared contact model (as in the study worker), single process."""
-    from itvms.geometry import build_pair
-    from itvms.mesh import build_mesh_model, mesh_stiffness
-    from itvms.stiffness import contact_model_for
+    from itvms.assembly import assemble
+    from itvms.mesh import mesh_stiffness
+    from itvms.stiffness import contact_model_for, mesh_model_for
 
     base = cfg.with_(crack={"type": "root"})
-    contact = contact_model_for(base, build_pair(base))
+    contact = contact_model_for(base, assemble(base).pair())
     out: dict[str, dict[str, float]] = {}
     for ct in ("root", "surface"):
         out[ct] = {}
@@ -43,7 +43,7 @@ def time_path_isolated(cfg, repeat: int = 5) -> dict[str, dict[str, float]]:
             ts = []
             for _ in range(repeat):
                 t0 = time.perf_counter()
-                mesh_stiffness(build_mesh_model(c, contact), c.model.points_per_mesh, angle_gear=c.crack.gear)
+                mesh_stiffness(mesh_model_for(c, contact), c.model.points_per_mesh, angle_gear=c.crack.gear)
                 ts.append(time.perf_counter() - t0)
             out[ct][path] = statistics.median(ts)
     return out

@@ -4,19 +4,22 @@ Reads an :class:`itvms.table.StiffnessTable` (never the stiffness core). Equatio
 ``docs/model/dynamics.md``.
 
 >>> from dynamics import simulate, parameters_from_table            # doctest: +SKIP
->>> res = simulate(table, parameters_from_table(table), duration_s=0.2)  # doctest: +SKIP
+>>> res = simulate(table, parameters_from_table(table, settings), duration_s=0.2)  # doctest: +SKIP
+
+``settings``: SI dynamics settings (:data:`dynamics.params.SETTINGS`), e.g.
+``itvms.assembly.assemble(cfg).dynamics``.
 >>> res.signals()["dte"]                                              # doctest: +SKIP
 """
 
-from dynamics.integrate import METHODS, Integrator, ShootingReport, shoot_periodic, simulate, simulate_config
+from dynamics.integrate import METHODS, Integrator, ShootingReport, shoot_periodic, simulate
 from dynamics.models import EightDofModel, GearModel, OneDofModel, Segment, SixDofModel, make_model
-from dynamics.params import DEFAULTS, MODELS, DynamicsParameters, parameters_from_table
+from dynamics.params import MODELS, SETTINGS, DynamicsParameters, parameters_from_table
 from dynamics.result import SimulationResult
 
 __all__ = [
     "METHODS",
     "MODELS",
-    "DEFAULTS",
+    "SETTINGS",
     "DynamicsParameters",
     "parameters_from_table",
     "GearModel",
@@ -29,6 +32,5 @@ __all__ = [
     "ShootingReport",
     "shoot_periodic",
     "simulate",
-    "simulate_config",
     "SimulationResult",
 ]

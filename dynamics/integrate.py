@@ -19,11 +19,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from dynamics.models import BACK, DRIVE, GAP, REGIMES, GearModel, Segment, make_model
-from dynamics.params import DynamicsParameters, parameters_from_table
+from dynamics.params import DynamicsParameters
 from dynamics.result import SimulationResult
 from itvms.errors import ConfigError, ConvergenceError
 
-__all__ = ["METHODS", "Integrator", "simulate", "simulate_config", "shoot_periodic", "ShootingReport"]
+__all__ = ["METHODS", "Integrator", "simulate", "shoot_periodic", "ShootingReport"]
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 TWO_PI = 2.0 * math.pi
@@ -413,8 +413,8 @@ def simulate(
     ----------
     table : itvms.table.StiffnessTable
         Mesh stiffness over one revolution of the cracked gear.
-    params : DynamicsParameters, optional
-        Default :func:`~dynamics.params.parameters_from_table` with the default config.
+    params : DynamicsParameters
+        From :func:`~dynamics.params.parameters_from_table` (required).
     method : str
         ``solve_ivp`` method: ``"DOP853"`` (default), ``"RK45"``, ``"RK23"``, ``"Radau"``, ``"BDF"``,
         ``"LSODA"``.
@@ -447,7 +447,7 @@ def simulate(
         The solver failed (scipy's message) or the RHS budget was exceeded.
     """
     if params is None:
-        params = parameters_from_table(table)
+        raise ConfigError("simulate needs params: build them with dynamics.params.parameters_from_table")
     _check_settings(method, rtol, atol)
     for name, v, lo, hi in (
         ("duration_s", duration_s, 0.0, 1e4),
@@ -506,26 +506,3 @@ def simulate(
     return SimulationResult(
         t=t_rec, signals_=signals, states=states, state_names=model.state_names, params=params, info=info
     )
-
-
-def simulate_config(table, cfg, **kwargs) -> SimulationResult:
-    """:func:`simulate` with every setting taken from a run configuration (``itvms.config.Config``).
-
-    ``kwargs`` override single settings (e.g. ``duration_s``). Unknown ``[dynamics]`` keys that the
-    config may carry later (``shooting``) are read when present.
-    """
-    d = cfg.dynamics
-    params = parameters_from_table(
-        table, d, torque_Nm=cfg.operating.torque_Nm, speed_rpm=cfg.operating.speed_rpm
-    )
-    opts = dict(
-        method=d.method,
-        rtol=d.rtol,
-        atol=d.atol,
-        duration_s=d.duration_s,
-        rate_hz=d.rate_hz,
-        warmup_revs=d.warmup_revs,
-        shooting=bool(getattr(d, "shooting", False)),
-    )
-    opts.update(kwargs)
-    return simulate(table, params, **opts)

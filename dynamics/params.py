@@ -1,4 +1,4 @@
-"""Physical parameters of the lumped vibration model (SI), derived from the table and the config.
+"""Physical parameters of the lumped vibration model (SI), derived from the table and SI settings.
 
 Every default and formula is stated in ``docs/model/dynamics.md`` section 6. The geometry comes from
 ``table.metadata["geometry"]`` only (the dynamics layer never imports the stiffness core).
@@ -10,6 +10,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from typing import Any
+
+import numpy as np
 
 from itvms.checks import in_range, positive
 from itvms.errors import ConfigError, TableError
@@ -25,7 +27,7 @@ def _in_range(name: str, value: Any, lo: float, hi: float) -> float:
 
 __all__ = [
     "MODELS",
-    "DEFAULTS",
+    "SETTINGS",
     "DynamicsParameters",
     "blank_mass_inertia",
     "shaft_torsional_stiffness",
@@ -35,13 +37,22 @@ __all__ = [
 #: model names accepted by :func:`dynamics.models.make_model`
 MODELS = ("1dof", "6dof", "8dof")
 
-#: defaults of the values the ``[dynamics]`` config section does not (yet) carry; SI units
-DEFAULTS: dict[str, float] = {
-    "ste_amplitude_m": 0.0,
-    "motor_inertia": 0.05,  # kg m^2, assumed (rotor of a ~15 kW four-pole induction motor)
-    "load_inertia": 0.10,  # kg m^2, assumed (brake / load rotor)
-    "shaft_length": 0.10,  # m, assumed length of both shafts for k_s = G J / L
-    "shaft_damping_ratio": 0.02,  # assumed light structural damping
+#: attributes (or keys) of the SI settings :func:`parameters_from_table` reads, with their units
+#: (an :class:`itvms.assembly.DynamicsSettings` has them all; the values and defaults come from the
+#: ``[dynamics]`` config section through :func:`itvms.assembly.assemble`)
+SETTINGS: dict[str, str] = {
+    "model": "'1dof', '6dof' or '8dof'",
+    "mesh_damping_ratio": "-",
+    "bearing_stiffness": "N/m",
+    "bearing_damping": "N s/m",
+    "backlash": "m",
+    "ste_amplitude": "m",
+    "motor_inertia": "kg m^2",
+    "load_inertia": "kg m^2",
+    "shaft_stiffness1": "N m/rad (0 = derive from the bore)",
+    "shaft_stiffness2": "N m/rad (0 = derive from the bore)",
+    "shaft_length": "m",
+    "shaft_damping_ratio": "-",
 }
 
 _GEOMETRY_KEYS = (
@@ -133,9 +144,9 @@ class DynamicsParameters:
     motor_inertia, load_inertia : float
         ``I_m``, ``I_L``, kg m^2 (8dof).
     shaft_stiffness1, shaft_stiffness2 : float
-        ``k_s1`` (motor-pinion), ``k_s2`` (wheel-load), N m/rad (8dof). The class defaults are
-        round numbers for direct construction; :func:`parameters_from_table` derives them from the
-        bores (``G pi d^4 / (32 L)``, baseline 5.29e3 / 2.07e5 N m/rad).
+        ``k_s1`` (motor-pinion), ``k_s2`` (wheel-load), N m/rad (8dof). :func:`parameters_from_table`
+        derives them from the bores when the settings give 0 (``G pi d^4 / (32 L)``, baseline
+        5.29e3 / 2.07e5 N m/rad).
     shaft_damping_ratio : float
         ``zeta_s`` in [0, 1] (8dof).
     """
@@ -153,16 +164,16 @@ class DynamicsParameters:
     torque: float
     omega1: float
     k_mean: float
-    mesh_damping_ratio: float = 0.07
-    bearing_stiffness: float = 6.6e8
-    bearing_damping: float = 1.8e3
-    backlash: float = 0.0
-    ste_amplitude: float = 0.0
-    motor_inertia: float = DEFAULTS["motor_inertia"]
-    load_inertia: float = DEFAULTS["load_inertia"]
-    shaft_stiffness1: float = 1.0e4
-    shaft_stiffness2: float = 1.0e5
-    shaft_damping_ratio: float = DEFAULTS["shaft_damping_ratio"]
+    mesh_damping_ratio: float
+    bearing_stiffness: float
+    bearing_damping: float
+    backlash: float
+    ste_amplitude: float
+    motor_inertia: float
+    load_inertia: float
+    shaft_stiffness1: float
+    shaft_stiffness2: float
+    shaft_damping_ratio: float
 
     def __post_init__(self) -> None:
         if self.model not in MODELS:
@@ -299,76 +310,85 @@ def _geometry(table) -> Mapping[str, Any]:
 def _mean_stiffness(table, force: float) -> float:
     if getattr(table, "load_N", None) is None or table.n_loads == 1:
         return float(table.mean())
-    import numpy as np
-
     return float(np.mean(table(table.angle_rad, np.full(table.angle_rad.shape, force))))
 
 
-def parameters_from_table(
-    table,
-    dynamics=None,
-    *,
-    torque_Nm: float | None = None,
-    speed_rpm: float | None = None,
-    **overrides: Any,
-) -> DynamicsParameters:
-    """Build the model parameters from a stiffness table and the ``[dynamics]`` config section.
+def _setting(settings: Any, name: str) -> Any:
+    if isinstance(settings, Mapping):
+        if name in settings:
+            return settings[name]
+    elif hasattr(settings, name):
+        return getattr(settings, name)
+    raise ConfigError(
+        f"dynamics settings lack {name!r} ({SETTINGS[name]}); pass an itvms.assembly.DynamicsSettings "
+        f"or a mapping with the keys {', '.join(SETTINGS)}"
+    )
+
+
+def parameters_from_table(table, settings: Any, **overrides: Any) -> DynamicsParameters:
+    """Build the model parameters from a stiffness table and the SI dynamics settings.
 
     Parameters
     ----------
     table : itvms.table.StiffnessTable
-        Gives the geometry (``metadata["geometry"]``), the angle gear, the operating point and the
-        mean stiffness.
-    dynamics : itvms.config.DynamicsConfig, optional
-        Model choice, damping, bearings, backlash. Keys that the config does not carry (yet) use
-        :data:`DEFAULTS` (``ste_amplitude_um``, ``motor_inertia_kgm2``, ``load_inertia_kgm2``,
-        ``shaft_stiffness1_Nm_rad``, ``shaft_stiffness2_Nm_rad`` (0 = derive), ``shaft_length_mm``,
-        ``shaft_damping_ratio``).
-    torque_Nm, speed_rpm : float, optional
-        Operating point; default ``table.metadata["operating"]``.
+        Gives the geometry (``metadata["geometry"]``), the angle gear, the mean stiffness and the
+        default operating point (``metadata["operating"]``: ``torque_Nm``, ``speed_rpm``, the table
+        file's units).
+    settings : object or Mapping
+        SI settings with the attributes (or keys) of :data:`SETTINGS` (``model``,
+        ``mesh_damping_ratio``, ``bearing_stiffness`` N/m, ``bearing_damping`` N s/m, ``backlash`` m,
+        ``ste_amplitude`` m, ``motor_inertia``/``load_inertia`` kg m^2, ``shaft_stiffness1``/
+        ``shaft_stiffness2`` N m/rad (0 = derive ``G pi d^4/(32 L)`` with d = 2 x bore radius),
+        ``shaft_length`` m, ``shaft_damping_ratio``): an :class:`itvms.assembly.DynamicsSettings`.
     **overrides
-        Any :class:`DynamicsParameters` field in SI units (applied last).
+        Any :class:`DynamicsParameters` field in SI units (applied last). ``torque`` (N m) and
+        ``omega1`` (rad/s) set the operating point instead of the table's; the mean stiffness is
+        taken at the overriding torque.
 
     Returns
     -------
     DynamicsParameters
     """
-    if dynamics is None:
-        from itvms.config import DynamicsConfig
-
-        dynamics = DynamicsConfig()
+    known = {f.name for f in fields(DynamicsParameters)}
+    for k in overrides:
+        if k not in known:
+            raise ConfigError(f"unknown dynamics parameter {k!r}; known: {', '.join(sorted(known))}")
     geo = _geometry(table)
     meta = table.metadata
     op = meta.get("operating") or {}
-    torque = torque_Nm if torque_Nm is not None else op.get("torque_Nm")
-    speed = speed_rpm if speed_rpm is not None else op.get("speed_rpm")
-    if torque is None or speed is None:
-        raise TableError(
-            'the operating point is unknown: pass torque_Nm/speed_rpm or set metadata["operating"]'
-        )
-    torque = _positive("torque_Nm", torque)
-    omega1 = _positive("speed_rpm", speed) * 2.0 * math.pi / 60.0
+    if "torque" in overrides:
+        torque = overrides["torque"]
+    elif op.get("torque_Nm") is not None:
+        torque = op["torque_Nm"]
+    else:
+        torque = None
+    if "omega1" in overrides:
+        omega1 = overrides["omega1"]
+    elif op.get("speed_rpm") is not None:
+        omega1 = _positive("speed_rpm", op["speed_rpm"]) * 2.0 * math.pi / 60.0  # table-file unit
+    else:
+        omega1 = None
+    if torque is None or omega1 is None:
+        raise TableError('the operating point is unknown: pass torque/omega1 or set metadata["operating"]')
+    torque = _positive("torque", torque)
+    omega1 = _positive("omega1", omega1)
     b = float(geo["face_width_m"])
     rho = float(geo["density_kg_m3"])
     m1, I1 = blank_mass_inertia(float(geo["pitch_radius1_m"]), float(geo["bore_radius1_m"]), b, rho)
     m2, I2 = blank_mass_inertia(float(geo["pitch_radius2_m"]), float(geo["bore_radius2_m"]), b, rho)
     rb1 = _positive("base_radius1_m", geo["base_radius1_m"])
     E, nu = float(geo["youngs_modulus_Pa"]), float(geo["poisson_ratio"])
-
-    def opt(name: str, default: float) -> float:
-        return float(getattr(dynamics, name, default))
-
-    L = opt("shaft_length_mm", DEFAULTS["shaft_length"] * 1e3) * 1e-3
-    ks1 = opt("shaft_stiffness1_Nm_rad", 0.0) or shaft_torsional_stiffness(
+    S = {name: _setting(settings, name) for name in SETTINGS}
+    L = float(S["shaft_length"])
+    ks1 = float(S["shaft_stiffness1"]) or shaft_torsional_stiffness(
         2.0 * float(geo["bore_radius1_m"]), L, E, nu
     )
-    ks2 = opt("shaft_stiffness2_Nm_rad", 0.0) or shaft_torsional_stiffness(
+    ks2 = float(S["shaft_stiffness2"]) or shaft_torsional_stiffness(
         2.0 * float(geo["bore_radius2_m"]), L, E, nu
     )
-    angle_gear = meta.get("angle_gear", "pinion")
     values = dict(
-        model=dynamics.model,
-        angle_gear=angle_gear,
+        model=S["model"],
+        angle_gear=meta.get("angle_gear", "pinion"),
         z1=int(geo["z1"]),
         z2=int(geo["z2"]),
         rb1=rb1,
@@ -380,20 +400,16 @@ def parameters_from_table(
         torque=torque,
         omega1=omega1,
         k_mean=_mean_stiffness(table, torque / rb1),
-        mesh_damping_ratio=dynamics.mesh_damping_ratio,
-        bearing_stiffness=dynamics.bearing_stiffness_N_m,
-        bearing_damping=dynamics.bearing_damping_N_s_m,
-        backlash=dynamics.backlash_um * 1e-6,
-        ste_amplitude=opt("ste_amplitude_um", DEFAULTS["ste_amplitude_m"] * 1e6) * 1e-6,
-        motor_inertia=opt("motor_inertia_kgm2", DEFAULTS["motor_inertia"]),
-        load_inertia=opt("load_inertia_kgm2", DEFAULTS["load_inertia"]),
+        mesh_damping_ratio=float(S["mesh_damping_ratio"]),
+        bearing_stiffness=float(S["bearing_stiffness"]),
+        bearing_damping=float(S["bearing_damping"]),
+        backlash=float(S["backlash"]),
+        ste_amplitude=float(S["ste_amplitude"]),
+        motor_inertia=float(S["motor_inertia"]),
+        load_inertia=float(S["load_inertia"]),
         shaft_stiffness1=ks1,
         shaft_stiffness2=ks2,
-        shaft_damping_ratio=opt("shaft_damping_ratio", DEFAULTS["shaft_damping_ratio"]),
+        shaft_damping_ratio=float(S["shaft_damping_ratio"]),
     )
     values.update(overrides)
-    known = {f.name for f in fields(DynamicsParameters)}
-    for k in overrides:
-        if k not in known:
-            raise ConfigError(f"unknown dynamics parameter {k!r}; known: {', '.join(sorted(known))}")
     return DynamicsParameters(**values)

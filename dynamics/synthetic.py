@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from itvms.table import make_table
+
 __all__ = [
     "baseline_geometry",
     "baseline_metadata",
@@ -18,6 +20,7 @@ __all__ = [
     "sine_table",
     "square_wave_table",
     "baseline_like_table",
+    "baseline_settings",
 ]
 
 
@@ -49,6 +52,26 @@ def baseline_geometry() -> dict:
     }
 
 
+def baseline_settings() -> dict:
+    """SI dynamics settings of the baseline (a fixture mirroring the ``[dynamics]`` defaults of
+    ``itvms/config.py``; ``tests/unit/test_architecture.py`` checks it equals
+    ``itvms.assembly.assemble(Config()).dynamics``)."""
+    return {
+        "model": "6dof",
+        "mesh_damping_ratio": 0.07,
+        "bearing_stiffness": 6.6e8,
+        "bearing_damping": 1.8e3,
+        "backlash": 0.0,
+        "ste_amplitude": 0.0,
+        "motor_inertia": 0.05,
+        "load_inertia": 0.10,
+        "shaft_stiffness1": 0.0,
+        "shaft_stiffness2": 0.0,
+        "shaft_length": 0.1,
+        "shaft_damping_ratio": 0.02,
+    }
+
+
 def baseline_metadata(torque_Nm: float = 100.0, speed_rpm: float = 1200.0, **extra) -> dict:
     """Table metadata with the baseline geometry and operating point."""
     md = {
@@ -63,8 +86,6 @@ def baseline_metadata(torque_Nm: float = 100.0, speed_rpm: float = 1200.0, **ext
 
 
 def _make(angle, k, discontinuities=(), metadata=None):
-    from itvms.table import make_table
-
     return make_table(
         angle, k, discontinuities=list(discontinuities), metadata=metadata or baseline_metadata()
     )

@@ -26,6 +26,8 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from dynamics.params import DynamicsParameters, parameters_from_table
+from dynamics.synthetic import baseline_settings
 from fmu.variables import BOOLEANS, KINDS, PARAMETER_NAMES, STATE_NAMES, UNITS, Var, variables
 from itvms.atomic import atomic_write_bytes
 from itvms.errors import ConfigError, ItvmsError, TableError
@@ -181,15 +183,15 @@ def _atomic_write_bytes(path: Path, data: bytes) -> None:
 
 
 def default_start_values(
-    table: Any, params: Mapping[str, float] | None = None, dynamics: Any = None
+    table: Any, params: DynamicsParameters | Mapping[str, float] | None = None, dynamics: Any = None
 ) -> dict[str, float]:
     """Start values (SI) of every parameter, input and state: the baseline of ``docs/model/dynamics.md``.
 
-    The physical parameters are those of :func:`dynamics.params.parameters_from_table` (geometry and
-    operating point from the table metadata, the ``[dynamics]`` section from ``dynamics``, else from
-    ``metadata["config"]["dynamics"]``, else the defaults), so the FMU with no inputs set runs the
-    same model as ``itvms simulate``. ``params`` overrides any value by FMU variable name. The state
-    start values are the static equilibrium at ``theta_a = 0`` (section 5).
+    ``params`` is either the :class:`~dynamics.params.DynamicsParameters` to embed (what the face
+    passes: the same model as ``itvms simulate``), or a mapping overriding values by FMU variable
+    name on top of :func:`dynamics.params.parameters_from_table` of the table with the SI settings
+    ``dynamics`` (default :func:`dynamics.synthetic.baseline_settings`). The state start values are
+    the static equilibrium at ``theta_a = 0`` (section 5).
 
     Raises
     ------
@@ -198,16 +200,11 @@ def default_start_values(
     TableError
         Geometry or operating point missing from the metadata.
     """
-    from dynamics.params import parameters_from_table
-    from itvms.config import DynamicsConfig
-
     arr = table_arrays(table)
-    meta = arr["metadata"]
-    if dynamics is None:
-        dyn = (meta.get("config") or {}).get("dynamics")
-        known = set(DynamicsConfig.__dataclass_fields__)
-        dynamics = DynamicsConfig(**{k: v for k, v in (dyn or {}).items() if k in known})
-    p = parameters_from_table(_TableView(arr), dynamics)
+    if isinstance(params, DynamicsParameters):
+        p, params = params, None
+    else:
+        p = parameters_from_table(_TableView(arr), baseline_settings() if dynamics is None else dynamics)
     start: dict[str, float] = {
         "mass_pinion": p.m1,
         "mass_wheel": p.m2,
@@ -580,7 +577,7 @@ def _md3(vars_: list[Var], guid: str, stop: float, step: float) -> str:
 
 def build_fmu(
     table: Any,
-    params: dict | None,
+    params: DynamicsParameters | dict | None,
     out_dir: str | os.PathLike,
     fmi_version: int | str = 2,
 ) -> list[Path]:
@@ -591,8 +588,8 @@ def build_fmu(
     table : StiffnessTable or mapping
         The stiffness table to embed (and to ship as ``resources/stiffness_table.bin``); see
         :func:`table_arrays`.
-    params : dict or None
-        Overrides of the parameter / input start values by FMU variable name (SI units), e.g.
+    params : DynamicsParameters, dict or None
+        The parameters to embed (:class:`~dynamics.params.DynamicsParameters`), or overrides of the parameter / input start values by FMU variable name (SI units), e.g.
         ``{"mesh_damping_ratio": 0.05, "internal_step": 5e-7}``; ``None`` = the baseline.
     out_dir : path-like
         Directory for the ``.fmu`` files (created if missing).

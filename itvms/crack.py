@@ -125,14 +125,18 @@ def _y_of_x(gear: GearGeometry):
     return y_at, float(X0), float(X1)
 
 
-def build_crack(gear: GearGeometry, crack_cfg) -> CrackGeometry | None:
-    """Crack geometry from a :class:`itvms.config.CrackConfig` on ``gear``; None for ``type = none``."""
-    kind = crack_cfg.type
-    if kind == "none" or crack_cfg.depth_pct == 0.0:
+def build_crack(gear: GearGeometry, spec) -> CrackGeometry | None:
+    """Crack geometry on ``gear``; None for ``type = none`` or zero depth.
+
+    ``spec`` has ``type``, ``depth`` (fraction of the half-thickness), ``angle`` (rad), ``location``
+    (fraction) and ``path`` (an :class:`itvms.assembly.CrackSpec`).
+    """
+    kind = spec.type
+    if kind == "none" or spec.depth == 0.0:
         return None
-    depth = crack_cfg.depth_pct / 100.0
-    ups = math.radians(crack_cfg.angle_deg)
-    loc = crack_cfg.location
+    depth = float(spec.depth)
+    ups = float(spec.angle)
+    loc = float(spec.location)
     x_E, y_E, r_E = _profile_at(gear, kind, loc)
     q = depth * y_E / math.sin(ups)
     x_G = x_E - q * math.cos(ups)
@@ -145,8 +149,8 @@ def build_crack(gear: GearGeometry, crack_cfg) -> CrackGeometry | None:
     if x_G <= gear.bore_radius:
         raise CrackError(
             f"the crack tip would lie inside the hub bore (x_G = {x_G * 1e3:.3f} mm from the centre, bore radius "
-            f"{gear.bore_radius * 1e3:.3f} mm): reduce crack.depth_pct ({crack_cfg.depth_pct:g}) or increase "
-            f"crack.angle_deg ({crack_cfg.angle_deg:g})"
+            f"{gear.bore_radius * 1e3:.3f} mm): reduce crack.depth_pct ({depth * 100.0:g}) or increase "
+            f"crack.angle_deg ({math.degrees(ups):g})"
         )
     if x_G < x_root:
         warnings.warn(
@@ -161,10 +165,10 @@ def build_crack(gear: GearGeometry, crack_cfg) -> CrackGeometry | None:
     breaks = [x_G]
     # where the limit line meets the healthy profile (F): sign changes of y(x) - y_lim(x)
     xs = np.linspace(max(x_G, x_root), x_tip, 400)
-    prov = CrackGeometry(kind, crack_cfg.path, depth, ups, loc, x_E, y_E, r_E, x_G, y_G, x_B, y_B, ())
+    prov = CrackGeometry(kind, spec.path, depth, ups, loc, x_E, y_E, r_E, x_G, y_G, x_B, y_B, ())
     diff = np.array([y_at(x) for x in xs]) - prov.limit(xs)
     for i in np.nonzero(np.sign(diff[:-1]) * np.sign(diff[1:]) < 0)[0]:
         xf = brentq(lambda x: y_at(x) - float(prov.limit(x)), xs[i], xs[i + 1], xtol=1e-15)
         breaks.append(xf)
     breaks = tuple(sorted(b for b in breaks if x_root < b < x_tip))
-    return CrackGeometry(kind, crack_cfg.path, depth, ups, loc, x_E, y_E, r_E, x_G, y_G, x_B, y_B, breaks)
+    return CrackGeometry(kind, spec.path, depth, ups, loc, x_E, y_E, r_E, x_G, y_G, x_B, y_B, breaks)

@@ -460,28 +460,44 @@ class GearPair:
         }
 
 
-def build_gear(z, module, pressure_angle, x, rack, bore_radius) -> GearGeometry:
+def build_gear(z, module, pressure_angle, x, ha, hf, rho_f, bore_radius) -> GearGeometry:
+    """One gear (SI: module m, pressure angle rad, bore radius m; rack coefficients in modules)."""
     return GearGeometry(
         z=int(z),
         module=float(module),
         pressure_angle=float(pressure_angle),
         x=float(x),
-        ha=rack.addendum_coef,
-        hf=rack.dedendum_coef,
-        rho_f=rack.tip_radius_coef,
+        ha=float(ha),
+        hf=float(hf),
+        rho_f=float(rho_f),
         bore_radius=float(bore_radius),
     )
 
 
-def build_pair(cfg) -> GearPair:
-    """Gear pair from a :class:`itvms.config.Config` (the only place geometry reads the config)."""
-    g = cfg.gear
-    m = g.module_mm * 1e-3
-    a = math.radians(g.pressure_angle_deg)
+def build_pair(
+    *,
+    z1: int,
+    z2: int,
+    module: float,
+    pressure_angle: float,
+    face_width: float,
+    x1: float = 0.0,
+    x2: float = 0.0,
+    bore_radius1: float,
+    bore_radius2: float,
+    ha: float,
+    hf: float,
+    rho_f: float,
+) -> GearPair:
+    """Validated gear pair from SI inputs (module, face width, bore radii in m; pressure angle in rad).
+
+    ``ha``, ``hf``, ``rho_f``: basic-rack addendum, dedendum and cutter tip radius in units of the
+    module. :func:`itvms.assembly.assemble` derives these from a configuration.
+    """
     pair = GearPair(
-        pinion=build_gear(g.z1, m, a, g.x1, cfg.rack, g.bore_radius_mm * 1e-3),
-        wheel=build_gear(g.z2, m, a, g.x2, cfg.rack, g.bore_radius2_mm * 1e-3),
-        face_width=g.face_width_mm * 1e-3,
+        pinion=build_gear(z1, module, pressure_angle, x1, ha, hf, rho_f, bore_radius1),
+        wheel=build_gear(z2, module, pressure_angle, x2, ha, hf, rho_f, bore_radius2),
+        face_width=float(face_width),
     )
     pair.validate()
     return pair

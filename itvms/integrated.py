@@ -34,8 +34,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import RectBivariateSpline
 
-from itvms.config import Config
+from itvms.assembly import EHLSettings, Material, OperatingPoint, SurfaceSpec
+from itvms.assembly import Lubricant as LubricantSpec
+from itvms.contact import contact_stiffness
+from itvms.contact.hertz import hertz_half_width, reduced_modulus
+from itvms.ehl import Lubricant, pan_hamrock, solve_line_contact
+from itvms.errors import ConvergenceError
 from itvms.geometry import GearPair
+from itvms.surface import composite_stats, window_stats, wm_surface
 
 __all__ = ["ContactMap", "build_contact_map", "PAN_HAMROCK_CENTRAL_EXPONENTS"]
 
@@ -110,20 +116,35 @@ def _film_scaling(h_full: float, p_full: float, b_full: float, w: float, E: floa
     return film
 
 
+def _wm(surface: SurfaceSpec, seed: int):
+    """W-M surface of one flank (seed ``seed``) from the SI surface spec."""
+    return wm_surface(surface.D, surface.G, surface.L, seed=seed, gamma=surface.gamma, ridges=surface.ridges)
+
+
 def build_contact_map(
-    cfg: Config,
     pair: GearPair,
+    material: Material,
+    lubricant: LubricantSpec,
+    operating: OperatingPoint,
+    surface: SurfaceSpec,
+    ehl: EHLSettings,
     *,
+    roughness: bool,
     n_ehl: int = 9,
     n_contact: int = 33,
     n_loads: int = 5,
     load_range: tuple[float, float] = (0.2, 1.1),
     total_load: float | None = None,
 ) -> ContactMap:
-    """Contact map of the configured pair (lubricated, with or without roughness).
+    """Contact map of ``pair`` (lubricated, with or without roughness).
 
     Parameters
     ----------
+    pair : GearPair
+    material, lubricant, operating, surface, ehl
+        SI inputs from :func:`itvms.assembly.assemble`.
+    roughness : bool
+        Add the asperity (mixed-EHL) share of the W-M surfaces.
     n_ehl : int
         Positions along the path at which the EHL problem is solved.
     n_contact : int
@@ -134,21 +155,13 @@ def build_contact_map(
         Total normal mesh force F, N (default T/r_b1). Pair loads outside the grid are clamped, so a
         curve at another total load needs its own map (:func:`itvms.stiffness.contact_model_for`).
     """
-    from itvms.contact import contact_stiffness
-    from itvms.contact.hertz import hertz_half_width, reduced_modulus
-    from itvms.ehl import Lubricant, pan_hamrock, solve_line_contact
-    from itvms.errors import ConvergenceError
-
-    E = cfg.material.youngs_modulus_GPa * 1e9
-    nu = cfg.material.poisson_ratio
-    Er = reduced_modulus(E, nu)
+    Er = reduced_modulus(material.E, material.nu)
     b = pair.face_width
-    lub = Lubricant(cfg.lubricant.eta0_Pas, cfg.lubricant.p0_Pa, cfg.lubricant.Z, cfg.lubricant.rho0_kg_m3)
-    omega1 = cfg.operating.speed_rpm * 2.0 * math.pi / 60.0
-    F = cfg.operating.torque_Nm / pair.pinion.r_b if total_load is None else float(total_load)
+    lub = Lubricant(lubricant.eta0, lubricant.p0, lubricant.Z, lubricant.rho0)
+    omega1 = operating.omega1
+    F = operating.torque / pair.pinion.r_b if total_load is None else float(total_load)
     loads = F * np.geomspace(load_range[0], load_range[1], n_loads)
     s_e = np.linspace(pair.s_start, pair.s_end, n_ehl)
-    ehl = cfg.ehl
 
     # 1. smooth EHL films on the coarse grid
     H = np.empty((n_ehl, n_loads))
@@ -196,13 +209,11 @@ def build_contact_map(
 
     # 2-3. local roughness and contact stiffness on the fine grid
     s_c = np.linspace(pair.s_start, pair.s_end, n_contact)
-    rough = cfg.model.roughness
+    rough = bool(roughness)
     stats = [None] * n_contact
     if rough:
-        from itvms.surface import composite_stats, surface_from_config, window_stats
-
-        surf1 = surface_from_config(cfg.surface)
-        surf2 = surface_from_config(cfg.surface, seed=cfg.surface.seed + 1)
+        surf1 = _wm(surface, surface.seed)
+        surf2 = _wm(surface, surface.seed + 1)
         L = pair.line_of_action_length
         for i, s in enumerate(s_c):
             R = float(pair.curvature_radius(s))
@@ -213,8 +224,8 @@ def build_contact_map(
     K = np.empty((n_contact, n_loads))
     Hc = np.empty((n_contact, n_loads))
     Fa = np.empty((n_contact, n_loads))
-    B0 = cfg.lubricant.B0_GPa * 1e9
-    B0p = cfg.lubricant.B0_prime
+    B0 = lubricant.B0
+    B0p = lubricant.B0_prime
     for i, s in enumerate(s_c):
         R = float(pair.curvature_radius(s))
         for j, Fl in enumerate(loads):

@@ -24,9 +24,10 @@ from typing import Protocol
 import numpy as np
 
 from itvms.compliance import ToothCompliance
+from itvms.contact.hertz import dry_hertz_stiffness
 from itvms.crack import build_crack
 from itvms.errors import ConvergenceError
-from itvms.geometry import GearPair, build_pair
+from itvms.geometry import GearPair
 
 __all__ = ["ContactModel", "DryContact", "MeshModel", "MeshCurve", "build_mesh_model", "mesh_stiffness"]
 
@@ -130,31 +131,49 @@ class MeshCurve:
         return single, double
 
 
-def build_mesh_model(cfg, contact: ContactModel | None = None, *, n_gauss: int = 24) -> MeshModel:
-    """Mesh model from a config (dry Hertz contact unless ``contact`` is given)."""
-    pair = build_pair(cfg)
-    E = cfg.material.youngs_modulus_GPa * 1e9
-    nu = cfg.material.poisson_ratio
+def build_mesh_model(
+    pair: GearPair,
+    material,
+    crack,
+    torque: float,
+    contact: ContactModel | None = None,
+    *,
+    n_gauss: int = 24,
+) -> MeshModel:
+    """Mesh model of ``pair`` (dry Hertz contact unless ``contact`` is given).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gear pair (:meth:`itvms.assembly.Assembly.pair`).
+    material : itvms.assembly.Material
+        ``E`` (Pa) and ``nu`` of both gears.
+    crack : itvms.assembly.CrackSpec
+        The crack (``type = "none"`` = healthy) and the gear / tooth it is on.
+    torque : float
+        Input torque on the pinion, N m.
+    contact : ContactModel, optional
+        Contact compliance of a tooth pair (default: dry Hertz).
+    """
+    E, nu = material.E, material.nu
     b = pair.face_width
 
     def tooth(gear, crack=None):
         return ToothCompliance(gear, E, nu, b, crack=crack, n_gauss=n_gauss)
 
-    gear_c = pair.pinion if cfg.crack.gear == "pinion" else pair.wheel
-    crack = build_crack(gear_c, cfg.crack)
+    gear_c = pair.pinion if crack.gear == "pinion" else pair.wheel
+    crack_geom = build_crack(gear_c, crack)
     if contact is None:
-        from itvms.contact.hertz import dry_hertz_stiffness
-
         contact = DryContact(dry_hertz_stiffness(E, nu, b))
     return MeshModel(
         pair=pair,
         pinion_healthy=tooth(pair.pinion),
         wheel_healthy=tooth(pair.wheel),
         contact=contact,
-        cracked=tooth(gear_c, crack) if crack is not None else None,
-        crack_gear=cfg.crack.gear,
-        crack_tooth=cfg.crack.tooth,
-        torque=cfg.operating.torque_Nm,
+        cracked=tooth(gear_c, crack_geom) if crack_geom is not None else None,
+        crack_gear=crack.gear,
+        crack_tooth=crack.tooth,
+        torque=float(torque),
     )
 
 

@@ -14,50 +14,67 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from itvms.assembly import Assembly, as_assembly
 from itvms.config import Config
+from itvms.integrated import build_contact_map
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
+from itvms.table import make_table
 
-__all__ = ["StiffnessResult", "compute_stiffness", "curve_stats", "model_label", "contact_model_for"]
+__all__ = [
+    "StiffnessResult",
+    "compute_stiffness",
+    "build_table",
+    "curve_stats",
+    "model_label",
+    "contact_model_for",
+    "mesh_model_for",
+    "healthy_of",
+]
 
 
-def model_label(cfg: Config) -> str:
+def model_label(cfg: Config | Assembly) -> str:
     """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``."""
-    if not cfg.model.lubrication:
-        return "dry"
-    return "lubricated+rough" if cfg.model.roughness else "lubricated"
+    return as_assembly(cfg).model.label
 
 
-def contact_model_for(cfg: Config, pair, load: float | None = None) -> ContactModel | None:
+def contact_model_for(cfg: Config | Assembly, pair=None, load: float | None = None) -> ContactModel | None:
     """The contact model named by ``[model]`` (None = dry Hertz, built by the mesh layer).
 
-    The contact does not depend on the crack, so the map is cached per configuration without its
-    ``[crack]`` section (healthy and cracked curves, and studies over crack parameters, share it).
+    The contact does not depend on the crack, so the map is cached per set of contact inputs
+    (healthy and cracked curves, and studies over crack parameters, share it). ``pair`` is
+    accepted for compatibility; the pair is rebuilt from the (cached) gear inputs.
     """
-    if not cfg.model.lubrication:
+    a = as_assembly(cfg)
+    if not a.model.lubrication:
         return None
-    base = replace(cfg, crack=type(cfg.crack)(), table=type(cfg.table)(), dynamics=type(cfg.dynamics)())
-    return _cached_contact_map(base, None if load is None else float(load))
+    key = (a.gear, a.material, a.lubricant, a.operating, a.surface, a.ehl, a.model.roughness)
+    return _cached_contact_map(key, None if load is None else float(load))
 
 
 @functools.lru_cache(maxsize=16)
-def _cached_contact_map(cfg: Config, total_load: float | None):
-    from itvms.geometry import build_pair
-    from itvms.integrated import build_contact_map
-
+def _cached_contact_map(key: tuple, total_load: float | None):
+    gear, material, lubricant, operating, surface, ehl, roughness = key
     # the load grid spans the pair loads of this total load (0.2-1.1 F), so nothing is clamped
-    return build_contact_map(cfg, build_pair(cfg), total_load=total_load)
+    return build_contact_map(
+        gear.pair(), material, lubricant, operating, surface, ehl, roughness=roughness, total_load=total_load
+    )
 
 
 @dataclass(frozen=True)
 class StiffnessResult:
     """Healthy and cracked mesh stiffness over one revolution of the angle gear."""
 
-    cfg: Config
+    cfg: Config | Assembly
     healthy: MeshCurve
     cracked: MeshCurve
     model: MeshModel
     label: str
     extras: dict = field(default_factory=dict)
+
+    @property
+    def assembly(self) -> Assembly:
+        """The SI inputs of this result."""
+        return as_assembly(self.cfg)
 
     def summary(self) -> dict:
         """The `itvms stiffness --json` summary (N/m; reductions in percent)."""
@@ -68,7 +85,7 @@ class StiffnessResult:
             "model": self.label,
             "angle_gear": c.angle_gear,
             "contact_ratio": c.contact_ratio,
-            "mesh_frequency_hz": self.cfg.operating.speed_rpm / 60.0 * self.cfg.gear.z1,
+            "mesh_frequency_hz": self.assembly.operating.omega1 / (2.0 * math.pi) * self.assembly.gear.z1,
             "normal_load_N": c.normal_load,
             "healthy": {
                 **curve_stats(h.k, single, double, whole=True),
@@ -96,18 +113,26 @@ def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray, *, whole:
     }
 
 
-def compute_stiffness(
-    cfg: Config, *, points_per_mesh: int | None = None, load: float | None = None
-) -> StiffnessResult:
-    """Healthy and cracked mesh stiffness of ``cfg`` over one revolution of the cracked gear."""
-    ppm = cfg.model.points_per_mesh if points_per_mesh is None else int(points_per_mesh)
-    from itvms.geometry import build_pair
+def mesh_model_for(cfg: Config | Assembly, contact: ContactModel | None = None, pair=None) -> MeshModel:
+    """:func:`itvms.mesh.build_mesh_model` of a Config (or its assembly), dry unless ``contact`` is given."""
+    a = as_assembly(cfg)
+    return build_mesh_model(
+        a.pair() if pair is None else pair, a.material, a.crack, a.operating.torque, contact
+    )
 
-    pair = build_pair(cfg)
-    contact = contact_model_for(cfg, pair, load)
-    model = build_mesh_model(cfg, contact)
+
+def compute_stiffness(
+    cfg: Config | Assembly, *, points_per_mesh: int | None = None, load: float | None = None
+) -> StiffnessResult:
+    """Healthy and cracked mesh stiffness of ``cfg`` (a Config, or its :func:`~itvms.assembly.assemble`)
+    over one revolution of the cracked gear."""
+    a = as_assembly(cfg)
+    ppm = a.model.points_per_mesh if points_per_mesh is None else int(points_per_mesh)
+    pair = a.pair()
+    contact = contact_model_for(a, pair, load)
+    model = mesh_model_for(a, contact, pair)
     healthy_model = replace(model, cracked=None)
-    gear = cfg.crack.gear
+    gear = a.crack.gear
     cracked = mesh_stiffness(model, ppm, angle_gear=gear, load=load)
     healthy = mesh_stiffness(healthy_model, ppm, angle_gear=gear, load=load)
     extras = {}
@@ -117,16 +142,14 @@ def compute_stiffness(
             "film_thickness_range_healthy_m": list(contact.film_range(healthy)),
             **partner_effect(healthy, cracked, contact),
         }
-    return StiffnessResult(cfg, healthy, cracked, model, model_label(cfg), extras)
+    return StiffnessResult(cfg, healthy, cracked, model, a.model.label, extras)
 
 
-def _curve(cfg: Config, *, load: float | None = None) -> tuple[MeshCurve, object]:
-    """The one mesh-stiffness curve of ``cfg`` (cracked as configured), and its gear pair."""
-    from itvms.geometry import build_pair
-
-    pair = build_pair(cfg)
-    model = build_mesh_model(cfg, contact_model_for(cfg, pair, load))
-    return mesh_stiffness(model, cfg.model.points_per_mesh, angle_gear=cfg.crack.gear, load=load), pair
+def _curve(a: Assembly, *, load: float | None = None) -> tuple[MeshCurve, object]:
+    """The one mesh-stiffness curve of ``a`` (cracked as configured), and its gear pair."""
+    pair = a.pair()
+    model = mesh_model_for(a, contact_model_for(a, pair, load), pair)
+    return mesh_stiffness(model, a.model.points_per_mesh, angle_gear=a.crack.gear, load=load), pair
 
 
 def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str, float]:
@@ -157,48 +180,54 @@ def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str,
     }
 
 
-def table_metadata(cfg: Config, pair, label: str) -> dict:
+def table_metadata(cfg: Config | Assembly, pair, label: str) -> dict:
     """Metadata of a stiffness table (docs/INTERFACES.md section 1)."""
-    from itvms.config import config_to_dict
-
+    a = as_assembly(cfg)
     geo = pair.summary()
     geo.update(
         {
-            "youngs_modulus_Pa": cfg.material.youngs_modulus_GPa * 1e9,
-            "poisson_ratio": cfg.material.poisson_ratio,
-            "density_kg_m3": cfg.material.density_kg_m3,
+            "youngs_modulus_Pa": a.material.E,
+            "poisson_ratio": a.material.nu,
+            "density_kg_m3": a.material.rho,
         }
     )
-    gear = cfg.crack.gear
-    z = cfg.gear.z1 if gear == "pinion" else cfg.gear.z2
-    c = cfg.crack
+    c = a.crack
+    z = a.gear.z1 if c.gear == "pinion" else a.gear.z2
     return {
-        "angle_gear": gear,
+        "angle_gear": c.gear,
         "angle_zero": "tooth 0 enters contact (start of the path of contact); the cracked tooth "
         "(model.crack.tooth) enters at tooth x mesh period",
         "mesh_period_rad": 2.0 * math.pi / z,
         "geometry": geo,
-        "operating": {"torque_Nm": cfg.operating.torque_Nm, "speed_rpm": cfg.operating.speed_rpm},
+        "operating": dict(a.operating_record),
         "model": {
             "label": label,
-            "lubrication": cfg.model.lubrication,
-            "roughness": cfg.model.roughness,
+            "lubrication": a.model.lubrication,
+            "roughness": a.model.roughness,
             "crack": {
                 "type": c.type,
-                "depth_pct": c.depth_pct,
-                "angle_deg": c.angle_deg,
+                "depth_pct": a.record["crack"]["depth_pct"],
+                "angle_deg": a.record["crack"]["angle_deg"],
                 "location_pct": c.location * 100.0,
                 "path": c.path,
                 "gear": c.gear,
                 "tooth": c.tooth,
             },
         },
-        "config": config_to_dict(cfg),
+        "config": a.record,
     }
 
 
+def healthy_of(cfg: Config | Assembly) -> Config | Assembly:
+    """The same run without the crack (``crack.type = "none"``)."""
+    if isinstance(cfg, Config):
+        return cfg.with_(crack={"type": "none"})
+    record = {**cfg.record, "crack": {**cfg.record["crack"], "type": "none"}}
+    return replace(cfg, crack=replace(cfg.crack, type="none"), record=record, is_baseline=False)
+
+
 def build_table(
-    cfg: Config,
+    cfg: Config | Assembly,
     *,
     healthy: bool = False,
     loads_N=None,
@@ -207,22 +236,22 @@ def build_table(
 ):
     """Stiffness table of the configured pair (cracked, or ``healthy``) for the dynamics and the FMU.
 
-    ``loads_N`` (total normal mesh force values, N) adds a load axis; default ``cfg.table.loads_N``,
-    empty = one curve at the operating torque. ``regularise_deg`` defaults to ``cfg.table.regularise_deg``.
+    ``cfg`` is a Config or its :func:`~itvms.assembly.assemble`. ``loads_N`` (total normal mesh force
+    values, N) adds a load axis; default ``cfg.table.loads_N``, empty = one curve at the operating
+    torque. ``regularise_deg`` defaults to ``cfg.table.regularise_deg``.
     """
-    from itvms.table import make_table
-
     if healthy:
-        cfg = cfg.with_(crack={"type": "none"})
-    loads = tuple(cfg.table.loads_N if loads_N is None else loads_N)
-    width = cfg.table.regularise_deg if regularise_deg is None else float(regularise_deg)
+        cfg = healthy_of(cfg)
+    a = as_assembly(cfg)
+    loads = tuple(a.table.loads if loads_N is None else loads_N)
+    width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
     if result is not None and result.cfg == cfg:
         curve, pair = (result.healthy if healthy else result.cracked), result.model.pair
     else:
-        curve, pair = _curve(cfg)
-    meta = table_metadata(cfg, pair, model_label(cfg))
+        curve, pair = _curve(a)
+    meta = table_metadata(a, pair, a.model.label)
     if loads:
-        k_raw = np.vstack([_curve(cfg, load=F)[0].k for F in loads])
+        k_raw = np.vstack([_curve(a, load=F)[0].k for F in loads])
         load_axis = np.asarray(loads, dtype=float)
     else:
         k_raw = curve.k
@@ -234,5 +263,5 @@ def build_table(
         discontinuities=list(curve.discontinuities),
         metadata=meta,
         regularise_deg=width,
-        regularise_transitions=cfg.table.regularise_transitions,
+        regularise_transitions=a.table.regularise_transitions,
     )

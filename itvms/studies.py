@@ -40,8 +40,11 @@ from typing import Any
 
 import numpy as np
 
+from itvms.assembly import assemble
 from itvms.config import Config, CrackConfig
 from itvms.errors import ConfigError
+from itvms.mesh import build_mesh_model, mesh_stiffness
+from itvms.stiffness import contact_model_for
 
 __all__ = [
     "CRACK_TYPES",
@@ -70,8 +73,7 @@ __all__ = [
     "path_table",
     "run_study",
     "run_all",
-    "run_cli",
-    "write_study",
+    "with_files",
 ]
 
 #: panels of every figure: (a) root crack, (b) surface crack
@@ -298,25 +300,27 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
         ``wall_s`` (wall time of the cracked curve: cracked-tooth compliance + load-shared mesh
         stiffness, s) and ``shared_s`` (contact model + healthy curve, shared by the group, s).
     """
-    from itvms.geometry import build_pair
-    from itvms.mesh import build_mesh_model, mesh_stiffness
-    from itvms.stiffness import contact_model_for, model_label
-
     if not jobs:
         return []
     key = contact_key(jobs[0][0])
     if any(contact_key(c) != key for c, _ in jobs):
         raise ValueError("compute_cases: the jobs of one group must share their contact key")
-    ppm = key.model.points_per_mesh
-    gear = key.crack.gear
+    ka = assemble(key)
+    ppm = ka.model.points_per_mesh
+    gear = ka.crack.gear
     t0 = time.perf_counter()
-    contact = contact_model_for(key, build_pair(key))
-    healthy = mesh_stiffness(build_mesh_model(key, contact), ppm, angle_gear=gear)
+    pair = ka.pair()
+    contact = contact_model_for(ka, pair)
+    healthy = mesh_stiffness(
+        build_mesh_model(pair, ka.material, ka.crack, ka.operating.torque, contact), ppm, angle_gear=gear
+    )
     shared = time.perf_counter() - t0
     out = []
     for cfg, label in jobs:
         t1 = time.perf_counter()
-        cracked = mesh_stiffness(build_mesh_model(cfg, contact), ppm, angle_gear=gear)
+        a = assemble(cfg)
+        model = build_mesh_model(a.pair(), a.material, a.crack, a.operating.torque, contact)
+        cracked = mesh_stiffness(model, ppm, angle_gear=gear)
         wall = time.perf_counter() - t1
         single, double = cracked.region_masks()
         out.append(
@@ -328,7 +332,7 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
                 "single": np.asarray(single, dtype=bool),
                 "double": np.asarray(double, dtype=bool),
                 "mesh_period": float(cracked.mesh_period),
-                "model": model_label(cfg),
+                "model": a.model.label,
                 "wall_s": wall,
                 "shared_s": shared,
             }
@@ -698,42 +702,19 @@ def write_curves_csv(path: str | Path, result: StudyResult) -> Path:
     return path
 
 
-def write_study(result: StudyResult, out_dir: str | Path) -> tuple[Path, ...]:
-    """Write the CSV of the curves, the PNG figure and the CSV + Markdown tables of ``result``."""
-    from itvms.plots.studies import plot_study
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    study = STUDIES[result.name]
-    files = [write_curves_csv(out / f"{result.name}_curves.csv", result)]
-    files.append(
-        plot_study(out / f"{result.name}.png", result, title=f"{study.figure}: I-TVMS vs {study.title}")
-    )
-    md = [f"## Study `{result.name}`: {study.title} ({study.figure}), model {result.model}", ""]
-    for tname, tab in result.tables.items():
-        stem = "path_comparison" if tname == "path" else f"{result.name}_{tname}"
-        files.append(tab.to_csv(out / f"{stem}.csv"))
-        md.append(tab.to_markdown())
-    p = out / f"{result.name}_tables.md"
-    p.write_text("\n".join(md), encoding="utf-8")
-    files.append(p)
-    return tuple(files)
-
-
-def _with_files(result: StudyResult, files: Iterable[Path]) -> StudyResult:
+def with_files(result: StudyResult, files: Iterable[Path]) -> StudyResult:
     return replace(result, files=tuple(files))
 
 
 def run_study(
     name: str,
     cfg: Config,
-    out_dir: str | Path | None = None,
     executor: Executor | None = None,
     *,
     workers: int | None = None,
     chunk: int | None = None,
 ) -> StudyResult:
-    """Run study ``name`` about the baseline ``cfg``; write its outputs into ``out_dir`` if given.
+    """Run study ``name`` about the baseline ``cfg`` (computation only; :mod:`itvms.app.studies` writes the files).
 
     Parameters
     ----------
@@ -741,8 +722,6 @@ def run_study(
         One of :data:`STUDY_NAMES`.
     cfg : Config
         Baseline configuration (model flags, gear pair, crack defaults ...).
-    out_dir : path, optional
-        Output directory (created); nothing is written when None.
     executor : concurrent.futures.Executor, optional
         Where the cases run; default a ``ProcessPoolExecutor(max_workers=workers or os.cpu_count())``
         created and shut down here.
@@ -756,15 +735,11 @@ def run_study(
     outs = _run_jobs(
         [c.cfg for c in cases], [c.key for c in cases], executor, workers, f"study {name}", chunk
     )
-    res = _assemble(study, cases, outs)
-    if out_dir is not None:
-        res = _with_files(res, write_study(res, out_dir))
-    return res
+    return _assemble(study, cases, outs)
 
 
 def run_all(
     cfg: Config,
-    out_dir: str | Path | None = None,
     executor: Executor | None = None,
     *,
     workers: int | None = None,
@@ -773,83 +748,20 @@ def run_all(
 ) -> dict[str, StudyResult]:
     """Run the studies ``names`` (default all) on one executor, computing shared cases once.
 
-    Also writes ``sensitivity.csv`` / ``tables.md`` (all studies together) and ``timing.json``.
+    Computation only; :func:`itvms.app.studies.run_all` also writes the files.
     """
     studies = [get_study(n) for n in names]
     per = [build_cases(s.name, cfg) for s in studies]
     flat = [c for cs in per for c in cs]
-    t0 = time.perf_counter()
     outs = _run_jobs(
         [c.cfg for c in flat], [f"{c.study}:{c.key}" for c in flat], executor, workers, "studies", chunk
     )
-    wall = time.perf_counter() - t0
     results: dict[str, StudyResult] = {}
     i = 0
     for s, cs in zip(studies, per, strict=True):
         results[s.name] = _assemble(s, cs, outs[i : i + len(cs)])
         i += len(cs)
-    if out_dir is not None:
-        out = Path(out_dir)
-        for n, r in results.items():
-            results[n] = _with_files(r, write_study(r, out))
-        _write_combined(results, out, wall, len(flat), len({c.cfg for c in flat}))
     return results
-
-
-def _write_combined(
-    results: Mapping[str, StudyResult], out: Path, wall: float, n_cases: int, n_unique: int
-) -> None:
-    import json
-
-    sens = [r.tables["sensitivity"] for r in results.values() if "sensitivity" in r.tables]
-    model = "/".join(sorted({r.model for r in results.values()}))
-    md = [f"# Parameter studies (paper section 3), model {model}", ""]
-    if sens:
-        combined = Table(
-            f"Tables 5-6: relative variation (k_high - k_low)/k_low x 100 %, model: {model}",
-            SENSITIVITY_COLUMNS,
-            tuple(r for t in sens for r in t.rows),
-        )
-        combined.to_csv(out / "sensitivity.csv")
-        md.append(combined.to_markdown())
-    for r in results.values():
-        for tname, t in r.tables.items():
-            if tname != "sensitivity":
-                md.append(t.to_markdown())
-    (out / "tables.md").write_text("\n".join(md), encoding="utf-8")
-    timing = {
-        "model": model,
-        "wall_s": wall,
-        "cases": n_cases,
-        "unique_cases": n_unique,
-        "case_wall_s": {f"{n}:{k}": cv.wall_s for n, r in results.items() for k, cv in r.curves.items()},
-    }
-    (out / "timing.json").write_text(json.dumps(timing, indent=2), encoding="utf-8")
-
-
-def run_cli(args, cfg: Config) -> int:
-    """``itvms study NAME|all [--out DIR] [--workers N]``; returns the exit code (0).
-
-    Raises
-    ------
-    ConfigError
-        Unknown study name (the message lists the valid names).
-    """
-    name = args.name
-    out = Path(getattr(args, "out", None) or "out/studies")
-    workers = getattr(args, "workers", None)
-    if name != "all":
-        get_study(name)
-    t0 = time.perf_counter()
-    if name == "all":
-        results = run_all(cfg, out, workers=workers)
-    else:
-        results = {name: run_study(name, cfg, out, workers=workers)}
-    wall = time.perf_counter() - t0
-    for n, r in results.items():
-        print(f"study {n}: {len(r.cases)} cases ({r.model}) -> {', '.join(p.name for p in r.files)}")
-    print(f"wrote {out} in {wall:.1f} s")
-    return 0
 
 
 def mesh_window_deg(curves: CaseCurves, periods: float = 3.0) -> tuple[float, float]:

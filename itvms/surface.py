@@ -16,7 +16,7 @@ with :math:`r\\cos(\\theta - \\theta_m) = x\\cos\\theta_m + y\\sin\\theta_m`, so
 ``x`` is the rolling direction (along the tooth profile), ``y`` the face-width direction.
 
 Units: SI (metres) everywhere. The run configuration gives ``surface.G`` in the unit of ``surface.L_mm``
-(millimetres); :func:`surface_from_config` converts it (see ``docs/model/contact.md`` for why).
+(millimetres); :func:`itvms.assembly.assemble` converts it (see ``docs/model/contact.md`` for why).
 
 Asperity statistics follow Nayak (1971), Bush, Gibson & Thomas (1975) and McCool (1986) for an isotropic
 Gaussian surface described by the profile spectral moments :math:`m_0, m_2, m_4`.
@@ -42,20 +42,16 @@ import numpy as np
 from itvms.errors import ConfigError
 
 __all__ = [
-    "G_CONFIG_UNIT_M",
     "DEFAULT_CUTOFF_M",
     "WMSurface",
     "SurfaceStats",
     "wm_surface",
-    "surface_from_config",
     "surface_stats",
     "stats_from_moments",
     "window_stats",
     "composite_stats",
 ]
 
-#: metres per unit of the configuration's ``surface.G`` (G is read in the unit of L, i.e. millimetres)
-G_CONFIG_UNIT_M = 1e-3
 #: default short-wavelength cut-off L_s of the W–M series, m (lateral resolution of an optical profiler)
 DEFAULT_CUTOFF_M = 1e-6
 #: Nayak's lower bound on the bandwidth parameter for which the summit-height variance is positive
@@ -292,25 +288,6 @@ def wm_surface(
     phases = rng.uniform(0.0, 2.0 * math.pi, size=(int(ridges), n_max + 1))
     phases.setflags(write=False)
     return WMSurface(D, G, L, gamma, int(ridges), n_max, cutoff, int(seed), phases)
-
-
-def surface_from_config(
-    surface_cfg: Any, *, seed: int | None = None, cutoff: float = DEFAULT_CUTOFF_M
-) -> WMSurface:
-    """W–M surface from an :class:`itvms.config.SurfaceConfig`.
-
-    ``surface.G`` is read in millimetres (the unit of ``surface.L_mm``), see :data:`G_CONFIG_UNIT_M`.
-    ``seed`` overrides ``surface.seed`` (use ``seed + 1`` etc. for the mating flank).
-    """
-    return wm_surface(
-        surface_cfg.D,
-        surface_cfg.G * G_CONFIG_UNIT_M,
-        surface_cfg.L_mm * 1e-3,
-        seed=surface_cfg.seed if seed is None else seed,
-        gamma=surface_cfg.gamma,
-        ridges=surface_cfg.ridges,
-        cutoff=cutoff,
-    )
 
 
 # ---------------------------------------------------------------------------------------------

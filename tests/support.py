@@ -1,20 +1,31 @@
 """Test helpers shared by the tiers: how a test builds model inputs without repeating the assembly.
 
 Tests construct dynamics parameters through :func:`dyn_params` so that the one place turning a
-configuration into SI parameters is exercised, and a change of that step is made once here.
+configuration into SI parameters (:func:`itvms.assembly.assemble`) is exercised, and a change of
+that step is made once here.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from dynamics.params import parameters_from_table
+from itvms.assembly import assemble
+from itvms.config import Config, DynamicsConfig
 
 
 def dyn_params(table: Any, cfg: Any = None, **overrides: Any):
     """Dynamics parameters of ``table`` with the configuration ``cfg`` (default: the baseline).
 
-    ``overrides`` are :class:`dynamics.params.DynamicsParameters` fields in SI units.
+    ``overrides`` are :class:`dynamics.params.DynamicsParameters` fields in SI units (``torque`` N m
+    and ``omega1`` rad/s replace the table's operating point). ``cfg`` may also be a mapping of
+    ``[dynamics]`` keys (config units), e.g. ``{"model": "1dof"}``.
     """
-    dynamics = None if cfg is None else cfg.dynamics
-    return parameters_from_table(table, dynamics, **overrides)
+    if cfg is None:
+        cfg = Config()
+    elif isinstance(cfg, DynamicsConfig):
+        cfg = replace(Config(), dynamics=cfg.validate() or cfg)
+    elif not isinstance(cfg, Config):
+        cfg = Config().with_(dynamics=dict(cfg))
+    return parameters_from_table(table, assemble(cfg).dynamics, **overrides)

@@ -1,4 +1,4 @@
-"""Operating point of the tooth contact at the pitch point, from the run configuration.
+"""Operating point of the tooth contact at the pitch point, from the gear pair and the SI operating point.
 
 At the pitch point of a spur gear pair (whole load on one tooth pair, pure rolling)::
 
@@ -19,8 +19,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
 from itvms.ehl.formulas import reduced_modulus
 
 __all__ = ["PitchPoint", "pitch_point_conditions"]
@@ -37,27 +35,26 @@ class PitchPoint:
     F_n: float  #: normal tooth force [N]
 
 
-def _inv(a: float) -> float:
-    return math.tan(a) - a
+def pitch_point_conditions(pair, material, operating) -> PitchPoint:
+    """Pitch-point contact conditions of ``pair`` (Table 1 by default).
 
-
-def pitch_point_conditions(cfg) -> PitchPoint:
-    """Pitch-point contact conditions of an :class:`itvms.config.Config` (Table 1 by default).
+    Parameters
+    ----------
+    pair : itvms.geometry.GearPair
+        Gives the base radii, face width and the working pressure angle ``pair.alpha_w``.
+    material : itvms.assembly.Material
+        ``E`` Pa and ``nu`` (same for both gears).
+    operating : itvms.assembly.OperatingPoint
+        Pinion torque ``torque`` N m and speed ``omega1`` rad/s.
 
     Table 1 gives w = 1.478e5 N/m, R = 7.388 mm, u = 1.547 m/s, E' = 231.3 GPa.
     """
-    g, op, mat = cfg.gear, cfg.operating, cfg.material
-    m = g.module_mm * 1e-3
-    alpha = math.radians(g.pressure_angle_deg)
-    rb1 = 0.5 * m * g.z1 * math.cos(alpha)
-    rb2 = 0.5 * m * g.z2 * math.cos(alpha)
-    inv_w = _inv(alpha) + 2.0 * math.tan(alpha) * (g.x1 + g.x2) / (g.z1 + g.z2)
-    alpha_w = alpha if abs(inv_w - _inv(alpha)) < 1e-15 else brentq(lambda a: _inv(a) - inv_w, 1e-6, 1.5)
+    alpha_w = pair.alpha_w
+    rb1, rb2 = pair.pinion.r_b, pair.wheel.r_b
     rw1, rw2 = rb1 / math.cos(alpha_w), rb2 / math.cos(alpha_w)
-    F_n = op.torque_Nm / rb1
-    w = F_n / (g.face_width_mm * 1e-3)
+    F_n = operating.torque / rb1
+    w = F_n / pair.face_width
     R = rw1 * rw2 * math.sin(alpha_w) / (rw1 + rw2)
-    omega1 = op.speed_rpm * 2.0 * math.pi / 60.0
-    u = omega1 * rw1 * math.sin(alpha_w)
-    E = reduced_modulus(mat.youngs_modulus_GPa * 1e9, mat.poisson_ratio)
+    u = operating.omega1 * rw1 * math.sin(alpha_w)
+    E = reduced_modulus(material.E, material.nu)
     return PitchPoint(w=w, R=R, u=u, E_reduced=E, F_n=F_n)

@@ -10,6 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.plots import pyplot, save_figure, wrapped_deg
+from itvms.studies import CRACK_TYPES, mesh_window_deg
+
 __all__ = ["plot_study"]
 
 _STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (1, 1)))
@@ -23,9 +26,6 @@ def plot_study(path: str | Path, result, *, title: str = "", periods: float = 3.
     rotation angle of the cracked gear over ``periods`` mesh periods centred on the cracked tooth's
     meshing interval (shaded); thin vertical lines mark the mesh periods.
     """
-    from itvms.plots import pyplot, save_figure, wrapped_deg
-    from itvms.studies import CRACK_TYPES, mesh_window_deg
-
     plt = pyplot()
 
     fig, axes = plt.subplots(len(CRACK_TYPES), 1, figsize=(9.5, 7.0), dpi=120, sharex=True)

@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from dynamics.integrate import simulate
-from dynamics.params import parameters_from_table
 from dynamics.synthetic import baseline_like_table
+from tests.support import dyn_params
 
 GOLDEN = Path(__file__).parent / "golden" / "dyn_baseline_v1.json"
 KEYS = ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4", "dte_mean", "dte_pp")
@@ -32,7 +32,7 @@ def compute() -> dict:
     table = baseline_like_table()
     out = {"table_hash": table.content_hash}
     for model, sig in CASES.items():
-        p = parameters_from_table(table, model=model)
+        p = dyn_params(table, model=model)
         r = simulate(table, p, duration_s=0.05, rate_hz=51_200, warmup_revs=2)
         d = r.diagnostics()
         out[model] = {

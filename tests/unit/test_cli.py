@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from itvms.cli import main
+from itvms.app.cli import main
 
 DRY = ["--set", "model.lubrication=false", "--set", "model.roughness=false"]
 

@@ -8,9 +8,9 @@ import warnings
 import numpy as np
 import pytest
 
+from itvms.assembly import assemble
 from itvms.compliance import FoundationRangeWarning, ToothCompliance, beam_integrals, sainsot_coefficients
 from itvms.config import load_config
-from itvms.geometry import build_pair
 
 E, NU, B = 212e9, 0.289, 0.02
 
@@ -42,7 +42,7 @@ def test_uniform_cantilever_limit(beta):
 
 def test_quadrature_refinement_reaches_1e_6():
     """The issue asks for 1e-6 relative accuracy shown by refinement: compare n against n = 64."""
-    pair = build_pair(load_config())
+    pair = assemble(load_config()).pair()
     g = pair.pinion
     r = np.linspace(g.r_form * 1.0001, g.r_a, 9)
     with warnings.catch_warnings():
@@ -65,8 +65,8 @@ def test_cracked_quadrature_refinement():
     cfg = load_config(overrides=["crack.type=surface"])
     from itvms.crack import build_crack
 
-    g = build_pair(cfg).pinion
-    crack = build_crack(g, cfg.crack)
+    g = assemble(cfg).pair().pinion
+    crack = build_crack(g, assemble(cfg).crack)
     r = np.linspace(crack.r_E, g.r_a, 7)
     ref = ToothCompliance(g, E, NU, B, crack=crack, n_gauss=64, warn_range=False).compliance(r)
     val = ToothCompliance(g, E, NU, B, crack=crack, n_gauss=24, warn_range=False).compliance(r)
@@ -74,7 +74,7 @@ def test_cracked_quadrature_refinement():
 
 
 def test_compliance_grows_towards_the_tip():
-    pair = build_pair(load_config())
+    pair = assemble(load_config()).pair()
     g = pair.pinion
     tc = ToothCompliance(g, E, NU, B)
     r = np.linspace(g.r_form, g.r_a, 20)
@@ -91,13 +91,13 @@ def test_sainsot_coefficients_and_range_warning():
     # L* = A/th^2 + B h^2 + C h/th + D/th + E h + F with the published row for L*
     L = -5.574e-5 / 0.15**2 - 1.9986e-3 * 9 - 2.3015e-4 * 3 / 0.15 + 4.7702e-3 / 0.15 + 0.0271 * 3 + 6.8045
     assert c["L"] == pytest.approx(L, rel=1e-14)
-    g = build_pair(load_config(overrides=["gear.bore_radius_mm=25"])).pinion
+    g = assemble(load_config(overrides=["gear.bore_radius_mm=25"])).pair().pinion
     with pytest.warns(FoundationRangeWarning, match="P\\*"):
         ToothCompliance(g, E, NU, B)
 
 
 def test_contact_off_the_involute_is_rejected():
-    g = build_pair(load_config()).pinion
+    g = assemble(load_config()).pair().pinion
     tc = ToothCompliance(g, E, NU, B)
     with pytest.raises(ValueError, match="contact radius"):
         tc.compliance([g.r_a * 1.01])

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from itvms.assembly import assemble
 from itvms.config import load_config
 from itvms.crack import build_crack
 from itvms.errors import ConfigError
-from itvms.geometry import build_pair
 from tests.conftest import dry_result
 
 
@@ -79,8 +79,8 @@ def test_zero_depth_and_no_crack_equal_healthy():
 
 def test_crack_geometry_definition():
     cfg = load_config(overrides=["crack.type=root", "crack.depth_pct=40", "crack.angle_deg=45"])
-    g = build_pair(cfg).pinion
-    c = build_crack(g, cfg.crack)
+    g = assemble(cfg).pair().pinion
+    c = build_crack(g, assemble(cfg).crack)
     q = c.length
     assert q * math.sin(c.angle) == pytest.approx(0.4 * c.y_E, rel=1e-12)  # depth = penetration / y_E
     assert c.x_G == pytest.approx(c.x_E - q * math.cos(c.angle), rel=1e-12)

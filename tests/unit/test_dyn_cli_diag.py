@@ -94,7 +94,7 @@ def test_bad_signal_rejected():
 
 
 def _args(**kw):
-    from dynamics.cli import add_arguments
+    from itvms.app.simulate import add_arguments
 
     ap = argparse.ArgumentParser()
     add_arguments(ap)
@@ -105,8 +105,8 @@ def _args(**kw):
 
 
 def test_cli_json(capsys, tmp_path):
-    from dynamics.cli import SUMMARY_KEYS, run
     from dynamics.synthetic import baseline_like_table
+    from itvms.app.simulate import SUMMARY_KEYS, run
     from itvms.config import load_config
 
     cfg = load_config(overrides=["dynamics.model=1dof", "dynamics.warmup_revs=0.5"])
@@ -125,8 +125,8 @@ def test_cli_json(capsys, tmp_path):
 
 
 def test_cli_text(capsys):
-    from dynamics.cli import run
     from dynamics.synthetic import baseline_like_table
+    from itvms.app.simulate import run
     from itvms.config import load_config
 
     cfg = load_config(overrides=["dynamics.model=1dof", "dynamics.warmup_revs=0"])
@@ -142,14 +142,14 @@ def test_plot_helpers_smoke(tmp_path):
     import matplotlib.pyplot as plt
 
     from dynamics.integrate import simulate
-    from dynamics.params import parameters_from_table
     from dynamics.plots import plot_compare
     from dynamics.synthetic import baseline_like_table
+    from tests.support import dyn_params
 
     t_c, t_h = baseline_like_table(), baseline_like_table(dip=0.0)
     kw = dict(duration_s=0.05, rate_hz=51200, warmup_revs=0.5)
-    rc = simulate(t_c, parameters_from_table(t_c, model="1dof"), **kw)
-    rh = simulate(t_h, parameters_from_table(t_h, model="1dof"), **kw)
+    rc = simulate(t_c, dyn_params(t_c, model="1dof"), **kw)
+    rh = simulate(t_h, dyn_params(t_h, model="1dof"), **kw)
     for fig in (rc.plot(), rc.plot_revolutions(), rc.plot_spectrum(), plot_compare(rh, rc)):
         fig.savefig(tmp_path / "f.png")
         plt.close(fig)

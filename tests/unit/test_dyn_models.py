@@ -7,8 +7,8 @@ import pytest
 
 from dynamics.integrate import simulate
 from dynamics.models import Segment, make_model
-from dynamics.params import parameters_from_table
 from dynamics.synthetic import baseline_like_table, constant_table
+from tests.support import dyn_params
 
 K_CONST = 3.6e8
 
@@ -64,7 +64,7 @@ def _force(p, model):
 
 @pytest.mark.parametrize("name", ["1dof", "6dof", "8dof"])
 def test_exported_matrices_match_the_equations(ctable, name):
-    p = parameters_from_table(ctable, model=name)
+    p = dyn_params(ctable, model=name)
     m = make_model(p, ctable)
     M, K, C, T = _independent_matrices(p, name)
     np.testing.assert_allclose(m.mass_matrix(), M, rtol=1e-14)
@@ -76,7 +76,7 @@ def test_exported_matrices_match_the_equations(ctable, name):
 @pytest.mark.parametrize("name", ["1dof", "6dof", "8dof"])
 def test_rhs_is_the_linear_system_for_constant_stiffness(ctable, name):
     """z' = [v; T M^-1 (f - K u - C u')] at random states (constant k, no backlash, no STE)."""
-    p = parameters_from_table(ctable, model=name)
+    p = dyn_params(ctable, model=name)
     m = make_model(p, ctable)
     M, K, C, T = _independent_matrices(p, name)
     f = _force(p, name)
@@ -97,7 +97,7 @@ def test_rhs_is_the_linear_system_for_constant_stiffness(ctable, name):
 @pytest.mark.parametrize("name", ["1dof", "6dof", "8dof"])
 def test_initial_state_is_static_equilibrium(name):
     table = baseline_like_table()
-    p = parameters_from_table(table, model=name)
+    p = dyn_params(table, model=name)
     m = make_model(p, table)
     z0 = m.initial_state()
     a = m.rhs(Segment(lo=0.0, hi=float(table.breakpoints_rad[1])))(0.0, z0)
@@ -108,7 +108,7 @@ def test_initial_state_is_static_equilibrium(name):
 
 
 def test_natural_frequencies_include_rigid_mode(ctable):
-    p = parameters_from_table(ctable, model="1dof")
+    p = dyn_params(ctable, model="1dof")
     f = make_model(p, ctable).natural_frequencies(K_CONST)
     assert f[0] == pytest.approx(0.0, abs=1e-3)
     assert f[1] == pytest.approx(np.sqrt(K_CONST / p.equivalent_mass) / (2 * np.pi), rel=1e-12)
@@ -116,9 +116,7 @@ def test_natural_frequencies_include_rigid_mode(ctable):
 
 def test_signals_contract():
     table = baseline_like_table()
-    r = simulate(
-        table, parameters_from_table(table, model="6dof"), duration_s=0.01, rate_hz=10_000, warmup_revs=0.2
-    )
+    r = simulate(table, dyn_params(table, model="6dof"), duration_s=0.01, rate_hz=10_000, warmup_revs=0.2)
     s = r.signals()
     assert r.t.shape == (100,) and np.allclose(np.diff(r.t), 1e-4)
     for name in ("angle", "speed1", "speed2", "dte", "mesh_force", "mesh_stiffness", "y1", "ay1", "ay2"):
@@ -143,7 +141,7 @@ def test_wheel_as_angle_gear_reads_the_wheel_angle():
     n = 24 * 64
     ang = np.arange(n) * 2 * np.pi / n
     table = make_table(ang, 3.6e8 * (1 + 0.1 * np.sin(24 * ang)), metadata=md)
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     assert p.z_a == 24 and p.omega_a == pytest.approx(p.omega1 * p.rb1 / p.rb2)
     r = simulate(table, p, duration_s=0.005, rate_hz=20_000, warmup_revs=0)
     theta2 = p.omega2 * r.t + (p.rb1 * r.state("phi1") - r.state("q")) / p.rb2
@@ -162,7 +160,7 @@ def test_load_axis_stiffness_at_current_mesh_force():
     base = 3.6e8 * (1 + 0.1 * np.sin(16 * ang))
     k = np.stack([base, 1.2 * base])  # 20 % stiffer at 5 kN
     table = make_table(ang, k, load_N=loads, metadata=baseline_metadata())
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     F0 = p.nominal_force
     assert p.k_mean == pytest.approx(np.mean(table(ang, np.full(n, F0))), rel=1e-12)
     r = simulate(table, p, duration_s=0.01, rate_hz=20_000, warmup_revs=0.5)
@@ -178,7 +176,7 @@ def test_load_axis_stiffness_at_current_mesh_force():
 def test_cli_writes_mcap(tmp_path, capsys):
     import argparse
 
-    from dynamics.cli import add_arguments, run
+    from itvms.app.simulate import add_arguments, run
     from itvms.config import load_config
 
     ap = argparse.ArgumentParser()

@@ -12,6 +12,7 @@ from dynamics.params import DynamicsParameters, blank_mass_inertia, parameters_f
 from dynamics.synthetic import baseline_like_table, constant_table
 from itvms.config import DynamicsConfig
 from itvms.errors import ConfigError, TableError
+from tests.support import dyn_params
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,7 @@ def test_blank_mass_and_inertia_by_hand():
 
 
 def test_baseline_derived_values(table):
-    p = parameters_from_table(table)
+    p = dyn_params(table)
     assert p.model == "6dof" and p.angle_gear == "pinion"
     assert p.rb1 == pytest.approx(0.03383, abs=1e-5)  # r_b1 = m z1 cos(alpha)/2 = 33.83 mm
     assert p.rb2 == pytest.approx(0.05074, abs=1e-5)
@@ -45,7 +46,7 @@ def test_baseline_derived_values(table):
 
 def test_config_values_are_used(table):
     cfg = DynamicsConfig(model="1dof", mesh_damping_ratio=0.1, bearing_stiffness_N_m=1e8, backlash_um=20.0)
-    p = parameters_from_table(table, cfg, torque_Nm=50.0, speed_rpm=600.0)
+    p = dyn_params(table, cfg, torque=50.0, omega1=600 * 2 * math.pi / 60)
     assert (p.model, p.mesh_damping_ratio, p.bearing_stiffness) == ("1dof", 0.1, 1e8)
     assert p.backlash == pytest.approx(20e-6)
     assert p.torque == 50.0 and p.omega1 == pytest.approx(600 * 2 * math.pi / 60)
@@ -64,26 +65,26 @@ def test_config_values_are_used(table):
 )
 def test_bad_parameters_rejected_with_name_range_value(table, field, value, text):
     with pytest.raises(ConfigError) as exc:
-        parameters_from_table(table, **{field: value})
+        dyn_params(table, **{field: value})
     assert text in str(exc.value)
 
 
 def test_unknown_override_rejected(table):
     with pytest.raises(ConfigError, match="unknown dynamics parameter 'stiffnes'"):
-        parameters_from_table(table, stiffnes=1.0)
+        dyn_params(table, stiffnes=1.0)
 
 
 def test_missing_geometry_rejected():
     t = constant_table()
     bad = type("T", (), {"metadata": {"operating": {"torque_Nm": 1.0, "speed_rpm": 1.0}}})()
     with pytest.raises(TableError, match=r'metadata\["geometry"\] is missing'):
-        parameters_from_table(bad)
+        dyn_params(bad)
     from itvms.table import make_table
 
     md = dict(t.metadata)
     md["geometry"] = {k: v for k, v in md["geometry"].items() if k != "bore_radius2_m"}
     with pytest.raises(TableError, match="lacks bore_radius2_m"):
-        parameters_from_table(make_table(t.angle_rad, t.k_raw, metadata=md))
+        dyn_params(make_table(t.angle_rad, t.k_raw, metadata=md))
 
 
 @pytest.mark.parametrize(
@@ -98,12 +99,12 @@ def test_missing_geometry_rejected():
 )
 def test_bad_settings_rejected(table, kwargs, text):
     with pytest.raises(ConfigError) as exc:
-        simulate(table, **kwargs)
+        simulate(table, dyn_params(table), **kwargs)
     assert text in str(exc.value)
 
 
 def test_bad_initial_state_rejected(table):
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     with pytest.raises(ConfigError, match="initial state must be 4 finite numbers"):
         simulate(table, p, y0=np.array([0.0, np.nan, 0.0, 0.0]), warmup_revs=0, duration_s=1e-3)
 
@@ -111,13 +112,13 @@ def test_bad_initial_state_rejected(table):
 def test_too_stiff_model_stops_with_budget(table):
     from itvms.errors import ConvergenceError
 
-    p = parameters_from_table(table, model="6dof", bearing_stiffness=1e16)
+    p = dyn_params(table, model="6dof", bearing_stiffness=1e16)
     with pytest.raises(ConvergenceError, match="max_nfev"):
         simulate(table, p, warmup_revs=0, duration_s=0.01, max_nfev=20_000)
 
 
 def test_parameters_frozen_and_with(table):
-    p = parameters_from_table(table)
+    p = dyn_params(table)
     with pytest.raises(AttributeError):
         p.torque = 1.0  # type: ignore[misc]
     q = p.with_(torque=50.0)
@@ -125,10 +126,8 @@ def test_parameters_frozen_and_with(table):
     assert isinstance(q, DynamicsParameters)
 
 
-def test_proposed_config_keys_are_read_when_present(table):
-    """Keys the [dynamics] section may gain (docs/model/dynamics.md section 6) are honoured."""
-    import dataclasses
-
+def test_dynamics_config_keys_are_read(table):
+    """The [dynamics] keys of docs/model/dynamics.md section 6 reach the parameters (SI)."""
     extra = dict(
         ste_amplitude_um=2.0,
         motor_inertia_kgm2=0.2,
@@ -138,8 +137,8 @@ def test_proposed_config_keys_are_read_when_present(table):
         shaft_length_mm=200.0,
         shaft_damping_ratio=0.05,
     )
-    cfg = type("Cfg", (), {**dataclasses.asdict(DynamicsConfig(model="8dof")), **extra})()
-    p = parameters_from_table(table, cfg)
+    cfg = DynamicsConfig(model="8dof", **extra)
+    p = dyn_params(table, cfg)
     assert p.ste_amplitude == pytest.approx(2e-6)
     assert (p.motor_inertia, p.load_inertia, p.shaft_stiffness1, p.shaft_damping_ratio) == (
         0.2,
@@ -150,7 +149,17 @@ def test_proposed_config_keys_are_read_when_present(table):
     # 0 = derived G pi d^4 / (32 L) with d = 2 * 20 mm, L = 200 mm
     G = 212e9 / (2 * 1.289)
     assert p.shaft_stiffness2 == pytest.approx(G * math.pi * 0.04**4 / (32 * 0.2), rel=1e-12)
-    # without the keys: defaults, shafts derived at L = 100 mm
-    q = parameters_from_table(table, DynamicsConfig(model="8dof"))
+    # the defaults: shafts derived at L = 100 mm, shafts derived at L = 100 mm
+    q = dyn_params(table, DynamicsConfig(model="8dof"))
     assert q.shaft_stiffness1 == pytest.approx(G * math.pi * 0.016**4 / (32 * 0.1), rel=1e-12)
     assert q.motor_inertia == 0.05 and q.ste_amplitude == 0.0
+
+
+def test_settings_missing_key_named(table):
+    with pytest.raises(ConfigError, match="dynamics settings lack 'mesh_damping_ratio'"):
+        parameters_from_table(table, {"model": "6dof"})
+
+
+def test_simulate_needs_params(table):
+    with pytest.raises(ConfigError, match="simulate needs params"):
+        simulate(table)

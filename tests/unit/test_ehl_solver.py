@@ -141,8 +141,8 @@ def test_severe_roughness_hits_floor_without_nan(base):
 
 
 def test_cli_json(capsys):
+    from itvms.app import ehl as cli
     from itvms.config import load_config
-    from itvms.ehl import cli
 
     p = argparse.ArgumentParser()
     cli.add_arguments(p)
@@ -161,8 +161,8 @@ def test_cli_json(capsys):
 
 
 def test_cli_bad_value():
+    from itvms.app import ehl as cli
     from itvms.config import load_config
-    from itvms.ehl import cli
 
     p = argparse.ArgumentParser()
     cli.add_arguments(p)
@@ -171,12 +171,17 @@ def test_cli_bad_value():
 
 
 def test_pitch_point_profile_shift():
+    from itvms.assembly import assemble
     from itvms.config import load_config
     from itvms.ehl.operating import pitch_point_conditions
 
-    a = pitch_point_conditions(load_config())
-    b = pitch_point_conditions(load_config(overrides=["gear.x1=0.3", "gear.x2=0.2"]))
+    def pitch(cfg):
+        a = assemble(cfg)
+        return pitch_point_conditions(a.pair(), a.material, a.operating)
+
+    a = pitch(load_config())
+    b = pitch(load_config(overrides=["gear.x1=0.3", "gear.x2=0.2"]))
     # positive shift sum: larger working pressure angle -> larger curvature radii and speed
     assert b.R > a.R and b.u > a.u and b.w == a.w
-    c = pitch_point_conditions(load_config(overrides=["gear.x1=0.3", "gear.x2=-0.3"]))
+    c = pitch(load_config(overrides=["gear.x1=0.3", "gear.x2=-0.3"]))
     assert c.R == pytest.approx(a.R, rel=1e-12)

@@ -70,9 +70,9 @@ def test_variables_names_units(fmus, version):
 
 
 def test_start_values_are_the_dynamics_baseline(fmus):
-    from dynamics.params import parameters_from_table
+    from tests.support import dyn_params
 
-    p = parameters_from_table(reference_table())
+    p = dyn_params(reference_table())
     md = read_model_description(str(fmus[2]))
     start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
     assert start["mass_pinion"] == pytest.approx(p.m1, rel=1e-15)

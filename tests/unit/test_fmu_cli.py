@@ -1,11 +1,11 @@
-"""`itvms fmu build` entry points (fmu/cli.py)."""
+"""`itvms fmu build` entry points (itvms/app/fmu.py)."""
 
 from __future__ import annotations
 
 import argparse
 
-from fmu.cli import add_arguments, run
 from fmu.testing import reference_table
+from itvms.app.fmu import add_arguments, run
 from itvms.config import Config
 
 

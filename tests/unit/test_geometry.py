@@ -7,18 +7,21 @@ import math
 import numpy as np
 import pytest
 
+from itvms.assembly import assemble
 from itvms.config import load_config
 from itvms.errors import ConfigError, GeometryError
-from itvms.geometry import build_gear, build_pair, inv, inv_inverse
+from itvms.geometry import build_gear, inv, inv_inverse
 
 
 def _gear(z, x=0.0, m=4.5e-3, alpha_deg=20.0):
     rack = load_config().rack
-    return build_gear(z, m, math.radians(alpha_deg), x, rack, 5e-3)
+    return build_gear(
+        z, m, math.radians(alpha_deg), x, rack.addendum_coef, rack.dedendum_coef, rack.tip_radius_coef, 5e-3
+    )
 
 
 def test_baseline_circles_and_contact_ratio():
-    pair = build_pair(load_config())
+    pair = assemble(load_config()).pair()
     p, w = pair.pinion, pair.wheel
     a = math.radians(20)
     assert p.r_b == pytest.approx(0.5 * 4.5e-3 * 16 * math.cos(a), rel=1e-15)
@@ -90,7 +93,7 @@ def test_inv_inverse_roundtrip():
 
 def test_profile_shift_operating_pressure_angle():
     cfg = load_config(overrides=["gear.x1=0.3", "gear.x2=0.1"])
-    pair = build_pair(cfg)
+    pair = assemble(cfg).pair()
     a = math.radians(20)
     # inv(aw) = inv(a) + 2 (x1 + x2) tan(a) / (z1 + z2)
     assert float(inv(pair.alpha_w)) == pytest.approx(float(inv(a)) + 2 * 0.4 * math.tan(a) / 40, rel=1e-12)
@@ -99,9 +102,9 @@ def test_profile_shift_operating_pressure_angle():
 
 def test_bad_geometry_is_rejected_with_a_clear_message():
     with pytest.raises(GeometryError, match="bore radius"):
-        build_pair(load_config(overrides=["gear.bore_radius_mm=31"]))
+        assemble(load_config(overrides=["gear.bore_radius_mm=31"])).pair()
     with pytest.raises(GeometryError, match="pointed"):
-        build_pair(load_config(overrides=["gear.z1=10", "gear.x1=1.2"]))
+        assemble(load_config(overrides=["gear.z1=10", "gear.x1=1.2"])).pair()
     with pytest.raises(ConfigError, match=r"gear\.z1"):
         load_config(overrides=["gear.z1=3"])
     with pytest.raises(ConfigError, match=r"gear\.module_mm.*got -1"):

@@ -11,7 +11,8 @@ import pytest
 from itvms.config import load_config
 from itvms.crack import CrackWarning
 from itvms.errors import CrackError, GeometryError
-from itvms.mesh import build_mesh_model, mesh_stiffness
+from itvms.mesh import mesh_stiffness
+from itvms.stiffness import mesh_model_for
 from tests.conftest import DRY, dry_result
 
 
@@ -46,22 +47,22 @@ def test_crack_tooth_index_shifts_the_cracked_interval():
 
 
 def test_cracked_model_on_the_other_gear_axis_is_rejected():
-    model = build_mesh_model(load_config(overrides=DRY))
+    model = mesh_model_for(load_config(overrides=DRY))
     with pytest.raises(ValueError, match="angle_gear must be the gear carrying the crack"):
         mesh_stiffness(model, 16, angle_gear="wheel")
 
 
 def test_pinion_tip_beyond_T2_is_interference():
     with pytest.raises(GeometryError, match="T1T2"):
-        build_mesh_model(load_config(overrides=DRY + ["gear.z1=100", "gear.z2=12", "gear.bore_radius2_mm=5"]))
+        mesh_model_for(load_config(overrides=DRY + ["gear.z1=100", "gear.z2=12", "gear.bore_radius2_mm=5"]))
 
 
 def test_crack_tip_in_the_bore_is_rejected_and_below_root_warns():
     with pytest.raises(CrackError, match="hub bore"):
-        build_mesh_model(
+        mesh_model_for(
             load_config(overrides=DRY + ["crack.angle_deg=5", "crack.depth_pct=90", "crack.location_pct=100"])
         )
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
-        build_mesh_model(load_config(overrides=DRY + ["crack.angle_deg=10", "crack.location_pct=80"]))
+        mesh_model_for(load_config(overrides=DRY + ["crack.angle_deg=10", "crack.location_pct=80"]))
     assert any(issubclass(w.category, CrackWarning) for w in rec)

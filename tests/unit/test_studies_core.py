@@ -125,7 +125,7 @@ class CountingExecutor(Executor):
 def test_run_all_computes_shared_cases_once(cfg):
     ex = CountingExecutor()
     try:
-        res = studies.run_all(cfg, None, ex, names=("depth", "angle"))
+        res = studies.run_all(cfg, ex, names=("depth", "angle"))
     finally:
         ex.shutdown()
     n_cases = sum(len(r.cases) for r in res.values())

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from itvms import studies
+from itvms.app import studies as app_studies
 from itvms.config import load_config
 from itvms.errors import ConfigError
 
@@ -27,7 +28,7 @@ def cfg():
 def depth_run(cfg, tmp_path_factory):
     out = tmp_path_factory.mktemp("depth")
     with ThreadPoolExecutor(max_workers=2) as ex:
-        res = studies.run_study("depth", cfg, out, executor=ex)
+        res = app_studies.run_study("depth", cfg, out, executor=ex)
     return res, out
 
 
@@ -109,7 +110,7 @@ def test_png_figure(depth_run):
 
 def test_path_study_writes_the_comparison_and_no_sensitivity(cfg, tmp_path):
     with ThreadPoolExecutor(max_workers=2) as ex:
-        res = studies.run_study("path", cfg, tmp_path, executor=ex)
+        res = app_studies.run_study("path", cfg, tmp_path, executor=ex)
     assert "sensitivity" not in res.tables and not (tmp_path / "path_sensitivity.csv").exists()
     rows = _csv_rows(tmp_path / "path_comparison.csv")
     assert tuple(rows[0]) == studies.PATH_COLUMNS
@@ -120,7 +121,7 @@ def test_path_study_writes_the_comparison_and_no_sensitivity(cfg, tmp_path):
 
 def test_run_cli_one_study(cfg, tmp_path, capsys):
     args = SimpleNamespace(name="angle", out=str(tmp_path), workers=1)
-    assert studies.run_cli(args, cfg) == 0
+    assert app_studies.run_cli(args, cfg) == 0
     for f in (
         "angle_curves.csv",
         "angle.png",
@@ -134,13 +135,13 @@ def test_run_cli_one_study(cfg, tmp_path, capsys):
 
 def test_run_cli_unknown_study(cfg, tmp_path):
     with pytest.raises(ConfigError, match="valid names: path, depth, location, angle, G, D, torque, module"):
-        studies.run_cli(SimpleNamespace(name="nope", out=str(tmp_path), workers=1), cfg)
+        app_studies.run_cli(SimpleNamespace(name="nope", out=str(tmp_path), workers=1), cfg)
     assert not any(tmp_path.iterdir())
 
 
 def test_run_cli_all_with_the_default_process_pool(cfg, tmp_path):
     args = SimpleNamespace(name="all", out=str(tmp_path), workers=2)
-    assert studies.run_cli(args, cfg) == 0
+    assert app_studies.run_cli(args, cfg) == 0
     for n in studies.STUDY_NAMES:
         assert (tmp_path / f"{n}.png").is_file() and (tmp_path / f"{n}_curves.csv").is_file()
     rows = _csv_rows(tmp_path / "sensitivity.csv")

@@ -7,13 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from itvms.config import SurfaceConfig
+from itvms.assembly import G_CONFIG_UNIT_M, assemble
+from itvms.config import Config, SurfaceConfig
 from itvms.errors import ConfigError
 from itvms.surface import (
-    G_CONFIG_UNIT_M,
     composite_stats,
     stats_from_moments,
-    surface_from_config,
     surface_stats,
     window_stats,
     wm_surface,
@@ -174,7 +173,7 @@ def test_window_stats_local_and_bounded():
         window_stats(s, 0.0, 2e-4, detrend="quadratic")
 
 
-def test_surface_from_config_reads_G_in_mm():
-    s = surface_from_config(SurfaceConfig())
+def test_assembly_reads_surface_G_in_mm():
+    s = assemble(Config(surface=SurfaceConfig(seed=5))).surface
     assert s.G == pytest.approx(1e-4 * G_CONFIG_UNIT_M) and s.L == pytest.approx(1e-3)
-    assert surface_from_config(SurfaceConfig(), seed=5).seed == 5
+    assert G_CONFIG_UNIT_M == 1e-3 and s.seed == 5

@@ -13,8 +13,8 @@ import pytest
 from scipy.integrate import cumulative_simpson
 
 from dynamics.integrate import simulate
-from dynamics.params import parameters_from_table
 from dynamics.synthetic import sine_table, square_wave_table
+from tests.support import dyn_params
 
 K0, REL, Z = 3.6e8, 0.15, 16
 
@@ -46,7 +46,7 @@ def _energy_terms(r, p, dk_dtheta):
 
 def test_energy_balance_with_parametric_term():
     table = sine_table(K0, REL, Z)
-    p = parameters_from_table(table, model="6dof")
+    p = dyn_params(table, model="6dof")
     # start with unloaded teeth (large transient) to exercise every term
     y0 = np.zeros(12)
     r = simulate(table, p, duration_s=4e-3, rate_hz=4e6, warmup_revs=0, rtol=1e-11, atol=1e-18, y0=y0)
@@ -74,7 +74,7 @@ def test_energy_balance_with_parametric_term():
 def test_energy_jumps_at_breakpoints():
     """Square-wave stiffness: between breakpoints k' = 0; at a breakpoint E jumps by 1/2 dk delta^2."""
     table = square_wave_table(dip=0.15)
-    p = parameters_from_table(table, model="6dof")
+    p = dyn_params(table, model="6dof")
     r = simulate(table, p, duration_s=0.01, rate_hz=2e6, warmup_revs=0.5, rtol=1e-11, atol=1e-18)
     E, p_ext, p_diss, _ = _energy_terms(r, p, lambda th: 0.0 * th)
     th = np.unwrap(r["angle"])
@@ -111,7 +111,7 @@ def test_energy_jumps_at_breakpoints():
 @pytest.mark.parametrize("name", ["6dof", "8dof"])
 def test_rigid_body_momentum_is_conserved(name):
     table = square_wave_table(dip=0.15)
-    p = parameters_from_table(table, model=name)
+    p = dyn_params(table, model=name)
     from dynamics.models import make_model
 
     m = make_model(p, table)

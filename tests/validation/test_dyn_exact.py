@@ -14,8 +14,8 @@ import pytest
 from scipy.linalg import eigh, expm
 
 from dynamics.integrate import simulate
-from dynamics.params import parameters_from_table
 from dynamics.synthetic import constant_table, square_wave_table
+from tests.support import dyn_params
 
 K_CONST = 3.6e8
 
@@ -34,7 +34,7 @@ def _damped_step(t, F, k, m, c):
 
 
 def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable):
-    p = parameters_from_table(ctable, model="1dof")
+    p = dyn_params(ctable, model="1dof")
     me = 1.0 / (p.rb1**2 / p.I1 + p.rb2**2 / p.I2)
     c = 2 * 0.07 * math.sqrt(K_CONST * me)
     r = simulate(
@@ -50,7 +50,7 @@ def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable):
 
 def test_6dof_torsion_with_rigid_bearings_is_the_same_oscillator(ctable):
     # bearings 1e4 x stiffer than the mesh: the torsional mode shifts by ~ k_m/k_b ~ 4e-5 relative
-    p = parameters_from_table(ctable, model="6dof", bearing_stiffness=3.6e12, bearing_damping=0.0)
+    p = dyn_params(ctable, model="6dof", bearing_stiffness=3.6e12, bearing_damping=0.0)
     me = p.equivalent_mass
     c = p.mesh_damping
     y0 = np.zeros(12)
@@ -75,7 +75,7 @@ def _matrices_6dof(p, km):
 
 def test_6dof_transient_matches_matrix_exponential(ctable):
     """Constant stiffness: the 6-DOF model is LTI; compare with expm of the state matrix."""
-    p = parameters_from_table(ctable, model="6dof")
+    p = dyn_params(ctable, model="6dof")
     M, K, C, T = _matrices_6dof(p, K_CONST)
     f = np.array([0, 0, p.torque, 0, 0, -p.load_torque])
     n = 6
@@ -109,7 +109,7 @@ def test_6dof_transient_matches_matrix_exponential(ctable):
 
 def test_6dof_eigenfrequencies_from_free_vibration(ctable):
     """Start on each undamped mode shape: the response is u(t) = phi cos(w t) with w from eigh(K, M)."""
-    p = parameters_from_table(ctable, model="6dof", mesh_damping_ratio=0.0, bearing_damping=0.0)
+    p = dyn_params(ctable, model="6dof", mesh_damping_ratio=0.0, bearing_damping=0.0)
     M, K, _, T = _matrices_6dof(p, K_CONST)
     w2, V = eigh(K, M)
     from dynamics.models import make_model
@@ -140,7 +140,7 @@ def test_6dof_eigenfrequencies_from_free_vibration(ctable):
 def test_low_speed_dte_is_static_transmission_error():
     """At 20 rpm (mesh 5.3 Hz << mesh mode 6 kHz) the DTE follows F0 / k(theta) between the jumps."""
     table = square_wave_table(dip=0.15, speed_rpm=20.0)
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     r = simulate(table, p, duration_s=0.3, rate_hz=5000, warmup_revs=0)
     k = table(r["angle"])
     ste = p.nominal_force / k
@@ -159,7 +159,9 @@ def test_backlash_free_flight_and_contact_loss():
     the gap m_e q'' = F0 exactly (free flight)."""
     table = constant_table(K_CONST)
     d0 = 2956.0 / K_CONST
-    p = parameters_from_table(table, model="1dof", speed_rpm=21_000.0, backlash=50e-6, ste_amplitude=0.5 * d0)
+    p = dyn_params(
+        table, model="1dof", omega1=21_000.0 * 2.0 * math.pi / 60.0, backlash=50e-6, ste_amplitude=0.5 * d0
+    )
     r = simulate(table, p, duration_s=0.01, rate_hz=500_000, warmup_revs=2)
     gap = r["contact"] == 0
     assert r.info["contact_events"] > 0 and gap.sum() > 10, "expected contact loss"
@@ -173,7 +175,7 @@ def test_backlash_free_flight_and_contact_loss():
 
 def test_backlash_without_separation_equals_linear_mesh():
     table = square_wave_table(dip=0.15)
-    p0 = parameters_from_table(table, model="1dof")
+    p0 = dyn_params(table, model="1dof")
     r0 = simulate(table, p0, duration_s=0.02, rate_hz=20_000, warmup_revs=0.5, rtol=1e-9, atol=1e-16)
     r1 = simulate(
         table,
@@ -214,7 +216,7 @@ def _matrices_8dof(p, km):
 
 def test_8dof_transient_matches_matrix_exponential(ctable):
     """Motor and load on torsional shafts: LTI for constant k; compare with expm (shaft terms incl.)."""
-    p = parameters_from_table(ctable, model="8dof")
+    p = dyn_params(ctable, model="8dof")
     M, K, C, T, f = _matrices_8dof(p, K_CONST)
     n = 8
     A = np.zeros((2 * n + 1, 2 * n + 1))

@@ -8,8 +8,8 @@ import pytest
 
 from dynamics.integrate import Integrator, shoot_periodic, simulate
 from dynamics.models import make_model
-from dynamics.params import parameters_from_table
 from dynamics.synthetic import baseline_like_table
+from tests.support import dyn_params
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +18,7 @@ def table():
 
 
 def test_methods_agree_at_tight_tolerance(table):
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     kw = dict(duration_s=0.004, rate_hz=50_000, warmup_revs=0.1, atol=1e-18)
     ref = simulate(table, p, method="DOP853", rtol=1e-12, **kw)
     pp = np.ptp(ref["dte"])
@@ -34,7 +34,7 @@ def test_methods_agree_at_tight_tolerance(table):
 
 def test_default_tolerance_is_accurate(table):
     """Default rtol 1e-6 against a 1e-11 reference: DTE and bearing acceleration errors."""
-    p = parameters_from_table(table, model="6dof")
+    p = dyn_params(table, model="6dof")
     kw = dict(duration_s=0.02, rate_hz=51_200, warmup_revs=0.5)
     ref = simulate(table, p, rtol=1e-11, atol=1e-18, **kw)
     r = simulate(table, p, **kw)
@@ -47,7 +47,7 @@ def test_default_tolerance_is_accurate(table):
 
 def test_integration_stops_exactly_at_breakpoints(table):
     """Every recorded sample sits on the correct side of the jumps: k in use = table value."""
-    p = parameters_from_table(table, model="6dof")
+    p = dyn_params(table, model="6dof")
     r = simulate(table, p, duration_s=0.05, rate_hz=51_200, warmup_revs=0.5)
     np.testing.assert_array_equal(r["mesh_stiffness"], table(r["angle"]))
     # one breakpoint event per transition passed: 32 per revolution
@@ -56,7 +56,7 @@ def test_integration_stops_exactly_at_breakpoints(table):
 
 
 def test_shooting_gives_a_periodic_state(table):
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     integ = Integrator(make_model(p, table), rtol=1e-9, atol=1e-18)
     m = integ.model
     y0 = m.initial_state()
@@ -72,7 +72,7 @@ def test_shooting_gives_a_periodic_state(table):
 
 
 def test_simulate_with_shooting_reports_residual(table):
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     r = simulate(table, p, duration_s=0.01, rate_hz=20_000, warmup_revs=1, shooting=True)
     sh = r.info["shooting"]
     assert sh["converged"] and sh["residual"] < 1e-4
@@ -81,7 +81,7 @@ def test_simulate_with_shooting_reports_residual(table):
 def test_solver_failure_raises_with_scipy_message(table, monkeypatch):
     from itvms.errors import ConvergenceError
 
-    p = parameters_from_table(table, model="1dof")
+    p = dyn_params(table, model="1dof")
     import dynamics.integrate as di
 
     def failing(*a, **k):

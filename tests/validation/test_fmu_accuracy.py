@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from fmu.testing import built_fmus, reference_table
+from tests.support import dyn_params
 
 RATE = 51200.0
 
@@ -22,7 +23,9 @@ RATE = 51200.0
 def reference():
     from dynamics.integrate import simulate
 
-    return simulate(reference_table(), warmup_revs=0.0, duration_s=0.1, rate_hz=RATE)
+    return simulate(
+        reference_table(), dyn_params(reference_table()), warmup_revs=0.0, duration_s=0.1, rate_hz=RATE
+    )
 
 
 def _rms_rel(t_ref, ref, t, y):

@@ -23,15 +23,15 @@ RATE = 51200.0
 
 @pytest.fixture(scope="module")
 def baseline(tmp_path_factory):
-    from dynamics.integrate import simulate_config
-    from fmu import cli as fmu_cli
+    from itvms.app import fmu as fmu_cli
+    from itvms.app.simulate import simulate_run
     from itvms.stiffness import build_table
 
     cfg = load_config(overrides=["dynamics.warmup_revs=0", "dynamics.duration_s=0.04"])
     table = build_table(cfg)
     out = tmp_path_factory.mktemp("fmu_baseline")
     assert fmu_cli.run(argparse.Namespace(table=None, fmi="both", out=str(out)), cfg, table) == 0
-    ref = simulate_config(table, cfg, rate_hz=RATE)
+    ref = simulate_run(table, cfg, rate_hz=RATE)
     return ref, {2: out / "itvms_gear-fmi2.fmu", 3: out / "itvms_gear-fmi3.fmu"}
 
 
@@ -57,14 +57,14 @@ def test_baseline_fmu_matches_itvms_simulate(baseline, version, fmi_type):
 def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
     """Default `itvms simulate` (3 warm-up revolutions, then the record): the FMU started at t = 0 with its
     defaults reaches the same response; FMU time t_w + t corresponds to the record at t."""
-    from dynamics.integrate import simulate_config
-    from fmu import cli as fmu_cli
+    from itvms.app import fmu as fmu_cli
+    from itvms.app.simulate import simulate_run
     from itvms.stiffness import build_table
 
     cfg = load_config(overrides=["dynamics.duration_s=0.03"])
     table = build_table(cfg)
     assert fmu_cli.run(argparse.Namespace(table=None, fmi="2", out=str(tmp_path)), cfg, table) == 0
-    ref = simulate_config(table, cfg, rate_hz=RATE)
+    ref = simulate_run(table, cfg, rate_hz=RATE)
     t_w = ref.info["t_start_s"]
     r = fmpy.simulate_fmu(
         str(tmp_path / "itvms_gear-fmi2.fmu"),

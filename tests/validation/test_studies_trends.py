@@ -45,7 +45,7 @@ def _decreasing(x):
 def dry():
     cfg = load_config(overrides=DRY)
     with ThreadPoolExecutor(max_workers=2) as ex:
-        return studies.run_all(cfg, None, ex, names=("path", "depth", "location", "angle", "module"))
+        return studies.run_all(cfg, ex, names=("path", "depth", "location", "angle", "module"))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -175,7 +175,7 @@ def integrated():
     cfg = load_config(overrides=INTEGRATED)
     # processes, not threads: the EHL solves hold the GIL for most of their time
     with ProcessPoolExecutor(max_workers=2) as ex:
-        return studies.run_all(cfg, None, ex, names=("G", "D", "torque", "module"))
+        return studies.run_all(cfg, ex, names=("G", "D", "torque", "module"))
 
 
 @pytest.mark.parametrize("crack_type", studies.CRACK_TYPES)

@@ -6,8 +6,16 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
+from itvms.app import ehl, fmu, mainjob, simulate, studies
+from itvms.assembly import assemble
+from itvms.atomic import atomic_savetxt
 from itvms.config import Config
 from itvms.errors import ConfigError
+from itvms.plots.stiffness import plot_healthy_cracked
+from itvms.stiffness import build_table, compute_stiffness
+from itvms.table import StiffnessTable
 
 __all__ = ["dispatch"]
 
@@ -49,8 +57,6 @@ def _print_summary(s: dict) -> None:
 
 
 def cmd_stiffness(args, cfg: Config) -> int:
-    from itvms.stiffness import build_table, compute_stiffness
-
     res = compute_stiffness(cfg)
     summary = res.summary()
     if res.label != "dry":
@@ -67,8 +73,6 @@ def cmd_stiffness(args, cfg: Config) -> int:
     if args.csv:
         _write_curves_csv(args.csv, res)
     if args.plot:
-        from itvms.plots.stiffness import plot_healthy_cracked
-
         plot_healthy_cracked(args.plot, res)
     if args.json:
         _emit_json(summary)
@@ -78,10 +82,6 @@ def cmd_stiffness(args, cfg: Config) -> int:
 
 
 def _write_curves_csv(path, res) -> None:
-    import numpy as np
-
-    from itvms.atomic import atomic_savetxt
-
     header = (
         f"itvms {res.label} mesh stiffness over one revolution of the {res.cracked.angle_gear}\n"
         "angle_deg,angle_rad,k_healthy_N_per_m,k_cracked_N_per_m"
@@ -91,50 +91,34 @@ def _write_curves_csv(path, res) -> None:
 
 
 def cmd_ehl(args, cfg: Config) -> int:
-    from itvms.ehl import cli as ehl_cli
-
-    return ehl_cli.run(args, cfg)
+    return ehl.run(args, assemble(cfg))
 
 
 def _table_for(args, cfg: Config):
-    from itvms.table import StiffnessTable
-
     if getattr(args, "table", None):
         return StiffnessTable.load(args.table)
-    from itvms.stiffness import build_table
-
     return build_table(cfg)
 
 
 def cmd_simulate(args, cfg: Config) -> int:
-    from dynamics import cli as dyn_cli
-
     table = _table_for(args, cfg)
     healthy = None
     if not getattr(args, "table", None) and cfg.crack.type != "none":
         # computed from the config: simulate the healthy pair too, diagnostics side by side
-        from itvms.stiffness import build_table
-
         healthy = build_table(cfg, healthy=True)
-    return dyn_cli.run(args, cfg, table, healthy)
+    return simulate.run(args, cfg, table, healthy)
 
 
 def cmd_fmu(args, cfg: Config) -> int:
-    from fmu import cli as fmu_cli
-
-    return fmu_cli.run(args, cfg, _table_for(args, cfg))
+    return fmu.run(args, cfg, _table_for(args, cfg))
 
 
 def cmd_study(args, cfg: Config) -> int:
-    from itvms import studies
-
     return studies.run_cli(args, cfg)
 
 
 def cmd_run(args, cfg: Config) -> int:
-    from itvms.mainjob import run_main_job
-
-    return run_main_job(cfg, Path(args.out), quick=args.quick)
+    return mainjob.run_main_job(cfg, Path(args.out), quick=args.quick)
 
 
 def dispatch(args, cfg: Config) -> int:

@@ -1,7 +1,8 @@
-"""Command line: the only layer that ties the stiffness core, the dynamics and the FMU together.
+"""Command line of the face: argument parsing, config loading and dispatch.
 
-Kept thin: argument parsing, config loading and dispatch. Each command's work lives in a module of
-its own layer (``itvms.commands``, ``itvms.ehl.cli``, ``dynamics.cli``, ``fmu.cli``).
+Each command's work lives in :mod:`itvms.app.commands` and the face modules it calls
+(:mod:`itvms.app.ehl`, :mod:`itvms.app.simulate`, :mod:`itvms.app.fmu`, :mod:`itvms.app.studies`,
+:mod:`itvms.app.mainjob`).
 """
 
 from __future__ import annotations
@@ -10,6 +11,8 @@ import argparse
 import sys
 
 from itvms import __version__
+from itvms.app import commands, ehl, fmu, simulate
+from itvms.config import load_config
 from itvms.errors import ItvmsError
 
 __all__ = ["main", "build_parser"]
@@ -25,13 +28,6 @@ def _common(p: argparse.ArgumentParser) -> None:
         metavar="SECTION.KEY=VALUE",
         help="override one configuration value (repeatable), e.g. --set crack.depth_pct=50",
     )
-
-
-def _add_layer_arguments(module: str, parser: argparse.ArgumentParser) -> None:
-    """Let a layer's CLI module declare its own options (``add_arguments(parser)``)."""
-    import importlib
-
-    importlib.import_module(module).add_arguments(parser)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -60,18 +56,18 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("ehl", help="solve one line-contact EHL problem (default: baseline pitch point)")
     _common(p)
-    _add_layer_arguments("itvms.ehl.cli", p)
+    ehl.add_arguments(p)
 
     p = sub.add_parser("simulate", help="vibration response of the configured pair")
     _common(p)
     p.add_argument(
         "--table", metavar="FILE", help="stiffness table (.npz); default: computed from the config"
     )
-    _add_layer_arguments("dynamics.cli", p)
+    simulate.add_arguments(p)
 
     p = sub.add_parser("fmu", help="Functional Mock-up Unit of the vibration model: `itvms fmu build`")
     _common(p)
-    _add_layer_arguments("fmu.cli", p)
+    fmu.add_arguments(p)
 
     p = sub.add_parser("study", help="parameter studies of the paper's section 3")
     _common(p)
@@ -84,9 +80,6 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    from itvms import commands
-    from itvms.config import load_config
-
     try:
         cfg = load_config(args.config, args.overrides) if hasattr(args, "overrides") else None
         return int(commands.dispatch(args, cfg) or 0)

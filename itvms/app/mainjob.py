@@ -10,12 +10,11 @@ Writes into the output directory::
     fmu/         the FMI 2.0 and 3.0 FMUs of the cracked pair
     summary.json, summary.md
 
-Only this command-line layer ties the stiffness core, the dynamics and the FMU together.
+Part of the face (:mod:`itvms.app`): it calls library functions of the core, the dynamics and the FMU.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -24,12 +23,20 @@ from pathlib import Path
 
 import numpy as np
 
+from dynamics.logs import write_mcap, write_rrd
+from dynamics.plots import save_overview
+from fmu.build import build_fmu
+from itvms.app.simulate import log_metadata, params_for, simulate_run, summary
+from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt, atomic_write_text
 from itvms.config import Config
+from itvms.plots.stiffness import plot_healthy_cracked, plot_model_comparison
+from itvms.plots.surfaces import plot_surfaces
+from itvms.stiffness import build_table, compute_stiffness
 
 __all__ = ["run_main_job"]
 
-#: diagnostics shown in summary.md (keys of dynamics.cli.summary)
+#: diagnostics shown in summary.md (keys of itvms.app.simulate.summary)
 INDICATORS = ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4", "dte_pp", "dte_mean")
 
 MODELS = {
@@ -43,7 +50,7 @@ class _Progress:
     """Step counter on stderr (tqdm when available and on a terminal)."""
 
     def __init__(self, total: int):
-        from tqdm import tqdm
+        from tqdm import tqdm  # lazy: optional progress bar, only for the main job
 
         self.bar = tqdm(total=total, file=sys.stderr, desc="itvms run", unit="step", leave=True)
 
@@ -56,9 +63,6 @@ class _Progress:
 
 
 def _stiffness_models(cfg: Config, out: Path, figs: Path) -> dict:
-    from itvms.plots.stiffness import plot_model_comparison
-    from itvms.stiffness import compute_stiffness
-
     summary = {}
     for ctype in ("root", "surface"):
         results = {}
@@ -78,16 +82,11 @@ def _stiffness_models(cfg: Config, out: Path, figs: Path) -> dict:
 
 
 def _simulate(cfg: Config, table, table_h, out: Path, figs: Path, quick: bool) -> dict:
-    from dynamics.cli import _log_metadata, summary
-    from dynamics.integrate import simulate_config
-    from dynamics.logs import write_mcap, write_rrd
-    from dynamics.plots import save_overview
-
     kw = {"duration_s": 0.06, "warmup_revs": 1.0} if quick else {}
     res = {}
     for name, tab in (("healthy", table_h), ("cracked", table)):
-        r = simulate_config(tab, cfg, **kw)
-        md = _log_metadata(r, cfg)
+        r = simulate_run(tab, cfg, **kw)
+        md = log_metadata(r, cfg)
         write_mcap(out / f"{name}.mcap", r.t, r.signals(), md, table=tab)
         write_rrd(out / f"{name}.rrd", r.t, r.signals(), md, table=tab)
         res[name] = r
@@ -148,9 +147,6 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         st = _stiffness_models(cfg, dirs["stiffness"], dirs["figures"])
         prog.step("stiffness models")
 
-        from itvms.plots.stiffness import plot_healthy_cracked
-        from itvms.stiffness import build_table, compute_stiffness
-
         res = compute_stiffness(cfg)
         table = build_table(cfg, result=res)
         table_h = build_table(cfg, healthy=True)
@@ -160,19 +156,14 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         plot_healthy_cracked(dirs["figures"] / "stiffness_configured.png", res)
         prog.step("tables")
 
-        from itvms.plots.surfaces import plot_surfaces
-
-        plot_surfaces(dirs["figures"], seed=cfg.surface.seed)
+        plot_surfaces(dirs["figures"], seed=assemble(cfg).surface.seed)
         prog.step("surfaces")
 
         dyn = _simulate(cfg, table, table_h, dirs["sim"], dirs["figures"], quick)
         prog.step("simulations")
 
-        from fmu import cli as fmu_cli
-
-        code = fmu_cli.run(argparse.Namespace(table=None, fmi="both", out=str(dirs["fmu"])), cfg, table)
-        if code != 0:
-            return code
+        for path in build_fmu(table, params_for(table, cfg), dirs["fmu"], "both"):
+            print(path)
         prog.step("FMU")
 
         c = cfg.crack

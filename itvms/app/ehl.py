@@ -1,16 +1,16 @@
-"""``itvms ehl``: solve the line-contact EHL problem at the pitch point (or a given point).
-
-The lead wires this into itvms/cli.py::
-
-    from itvms.ehl import cli as ehl_cli
-    p = sub.add_parser("ehl", help="...");  ehl_cli.add_arguments(p);  ...  ehl_cli.run(args, cfg)
-"""
+"""``itvms ehl``: solve the line-contact EHL problem at the pitch point (or a given point)."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+
+from itvms.assembly import Assembly, as_assembly
+from itvms.config import Config
+from itvms.ehl.lubricant import Lubricant
+from itvms.ehl.operating import pitch_point_conditions
+from itvms.ehl.solver import solve_line_contact
 
 __all__ = ["add_arguments", "run"]
 
@@ -41,23 +41,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def run(args: argparse.Namespace, cfg) -> int:
+def run(args: argparse.Namespace, cfg: Config | Assembly) -> int:
     """Solve and print h_central, h_min [m], p_max [Pa], iterations, residual and wall time."""
-    from itvms.ehl.lubricant import Lubricant
-    from itvms.ehl.operating import pitch_point_conditions
-    from itvms.ehl.solver import solve_line_contact
-
-    pp = pitch_point_conditions(cfg)
+    a = as_assembly(cfg)
+    pp = pitch_point_conditions(a.pair(), a.material, a.operating)
     w = pp.w if getattr(args, "w", None) is None else args.w
     R = pp.R if getattr(args, "R", None) is None else args.R
     u = pp.u if getattr(args, "u", None) is None else args.u
-    e = cfg.ehl
+    e, lub = a.ehl, a.lubricant
     res = solve_line_contact(
         w,
         R,
         u,
         pp.E_reduced,
-        Lubricant.from_config(cfg.lubricant),
+        Lubricant(lub.eta0, lub.p0, lub.Z, lub.rho0),
         nodes=e.nodes,
         x_in=e.x_in,
         x_out=e.x_out,

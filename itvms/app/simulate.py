@@ -1,6 +1,6 @@
 """``itvms simulate``: run the vibration model on a stiffness table and print the diagnostics.
 
-The lead's ``itvms/cli.py`` owns ``--config FILE``, ``--table FILE`` and ``--set k=v`` and builds the
+:mod:`itvms.app.cli` owns ``--config FILE``, ``--table FILE`` and ``--set k=v`` and builds the
 table; this module adds the simulate-specific options and runs::
 
     itvms simulate [--config FILE] [--table FILE] [--set dynamics.model=1dof ...]
@@ -17,7 +17,16 @@ import math
 import sys
 from typing import Any
 
-__all__ = ["add_arguments", "run", "summary"]
+from dynamics.diagnostics import compare
+from dynamics.integrate import simulate
+from dynamics.logs import write_mcap, write_rrd
+from dynamics.params import DynamicsParameters, parameters_from_table
+from dynamics.plots import save_overview
+from dynamics.result import SimulationResult
+from itvms.assembly import Assembly, as_assembly
+from itvms.config import Config
+
+__all__ = ["add_arguments", "run", "summary", "params_for", "simulate_run", "log_metadata"]
 
 #: keys of the JSON summary (always present; ``None`` when undefined, e.g. FM4 of < 1 revolution)
 SUMMARY_KEYS = (
@@ -99,6 +108,19 @@ def summary(result) -> dict[str, Any]:
     return {k: out.get(k) for k in (*SUMMARY_KEYS, *[k for k in out if k not in SUMMARY_KEYS])}
 
 
+def params_for(table, cfg: Config | Assembly) -> DynamicsParameters:
+    """Dynamics parameters of ``table`` with the settings and the operating point of ``cfg``."""
+    a = as_assembly(cfg)
+    return parameters_from_table(table, a.dynamics, torque=a.operating.torque, omega1=a.operating.omega1)
+
+
+def simulate_run(table, cfg: Config | Assembly, **options: Any) -> SimulationResult:
+    """:func:`dynamics.integrate.simulate` with every setting of ``cfg``; ``options`` override
+    single solver / record settings (e.g. ``duration_s``)."""
+    a = as_assembly(cfg)
+    return simulate(table, params_for(table, a), **{**a.dynamics.simulate_options(), **options})
+
+
 def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     """Run ``itvms simulate``; returns the exit code (0).
 
@@ -106,38 +128,30 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     ----------
     args : argparse.Namespace
         With the options of :func:`add_arguments`.
-    cfg : itvms.config.Config
-        Run configuration (``[dynamics]`` and ``[operating]`` are read).
+    cfg : itvms.config.Config or itvms.assembly.Assembly
+        Run configuration (its dynamics settings and operating point are used).
     table : itvms.table.StiffnessTable
         Mesh stiffness of the (cracked) pair.
     table_healthy : StiffnessTable, optional
         Healthy pair; when given it is simulated with the same settings and the indicators are
         printed side by side (JSON: key ``"healthy"``).
     """
-    from dynamics.integrate import simulate_config
-
     kw: dict[str, Any] = {}
     if getattr(args, "duration", None) is not None:
         kw["duration_s"] = args.duration
     if getattr(args, "rate", None) is not None:
         kw["rate_hz"] = args.rate
-    result = simulate_config(table, cfg, **kw)
+    result = simulate_run(table, cfg, **kw)
     out = summary(result)
     healthy = None
     if table_healthy is not None:
-        healthy = simulate_config(table_healthy, cfg, **kw)
+        healthy = simulate_run(table_healthy, cfg, **kw)
         out["healthy"] = summary(healthy)
     if getattr(args, "mcap", None):
-        from dynamics.logs import write_mcap
-
-        write_mcap(args.mcap, result.t, result.signals(), _log_metadata(result, cfg), table=table)
+        write_mcap(args.mcap, result.t, result.signals(), log_metadata(result, cfg), table=table)
     if getattr(args, "rrd", None):
-        from dynamics.logs import write_rrd
-
-        write_rrd(args.rrd, result.t, result.signals(), _log_metadata(result, cfg), table=table)
+        write_rrd(args.rrd, result.t, result.signals(), log_metadata(result, cfg), table=table)
     if getattr(args, "plot", None):
-        from dynamics.plots import save_overview
-
         save_overview(result, args.plot, healthy=healthy)
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(out, allow_nan=False, sort_keys=False) + "\n")
@@ -146,11 +160,10 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     return 0
 
 
-def _log_metadata(result, cfg) -> dict[str, Any]:
-    from itvms.config import config_to_dict
-
+def log_metadata(result: SimulationResult, cfg: Config | Assembly) -> dict[str, Any]:
+    """Metadata of an MCAP / rerun log: the result's metadata plus the run configuration (JSON-clean)."""
     md = result.metadata()
-    md["config"] = config_to_dict(cfg)
+    md["config"] = as_assembly(cfg).record
     return json.loads(json.dumps(md, allow_nan=False, default=_json_default))
 
 
@@ -168,8 +181,6 @@ def _text(out: dict[str, Any], with_healthy: bool) -> str:
         f"DTE mean {out['dte_mean']:.6g} m, p-p {out['dte_pp']:.6g} m",
     ]
     if with_healthy:
-        from dynamics.diagnostics import compare
-
         lines.append(compare(out["healthy"], out))
     else:
         for k in ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4"):

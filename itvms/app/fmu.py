@@ -1,0 +1,64 @@
+"""``itvms fmu build [--table FILE] [--fmi 2|3|both] [--out DIR]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from fmu.build import build_fmu
+from itvms.app.simulate import params_for
+from itvms.assembly import Assembly, as_assembly
+from itvms.config import Config
+from itvms.errors import ItvmsError
+from itvms.table import StiffnessTable
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the ``fmu build`` options to ``parser``."""
+    parser.add_argument("action", choices=["build"], help="what to do (build the FMU)")
+    parser.add_argument(
+        "--table",
+        metavar="FILE",
+        default=None,
+        help="stiffness table (.npz from `itvms table`); default: the table passed by the caller",
+    )
+    parser.add_argument(
+        "--fmi", choices=["2", "3", "both"], default="both", help="FMI version(s) (default both)"
+    )
+    parser.add_argument("--out", metavar="DIR", default="out/fmu", help="output directory (default out/fmu)")
+
+
+def run(args: argparse.Namespace, cfg: Config | Assembly | None, table: Any) -> int:
+    """Build the FMU(s); print the written paths. Returns the exit code (0 = success).
+
+    ``table`` is used when ``--table`` is not given. The parameter start values are
+    :func:`itvms.app.simulate.params_for` of the table and ``cfg`` (the same values as
+    ``itvms simulate``). Errors of this package (``ItvmsError``) are reported on stderr with exit
+    code 2.
+    """
+    try:
+        if args.table:
+            table = StiffnessTable.load(args.table)
+        if table is None:
+            print("itvms fmu build: no stiffness table (pass --table FILE)", file=sys.stderr)
+            return 2
+        if cfg is None:
+            cfg = Config()
+        a = as_assembly(cfg)
+        if a.dynamics.model != "6dof":
+            print(
+                f"itvms fmu build: note: the FMU implements the 6dof model (config asks for "
+                f"{a.dynamics.model})",
+                file=sys.stderr,
+            )
+        params = params_for(table, a)
+        fmi: int | str = args.fmi if args.fmi == "both" else int(args.fmi)
+        for path in build_fmu(table, params, args.out, fmi):
+            print(path)
+    except ItvmsError as exc:
+        print(f"itvms fmu build: {exc}", file=sys.stderr)
+        return 2
+    return 0
