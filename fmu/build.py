@@ -29,6 +29,7 @@ import numpy as np
 from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.synthetic import baseline_settings
 from fmu.variables import BOOLEANS, KINDS, PARAMETER_NAMES, STATE_NAMES, UNITS, Var, variables
+from itvms._version import __version__
 from itvms.atomic import atomic_write_bytes
 from itvms.errors import ConfigError, ItvmsError, TableError
 
@@ -487,8 +488,6 @@ def _real_attrs(v: Var, ref: Mapping[str, int]) -> str:
 
 
 def _md2(vars_: list[Var], guid: str, sources: list[str], stop: float, step: float) -> str:
-    from itvms import __version__
-
     idx = {v.name: i + 1 for i, v in enumerate(vars_)}
     sv = []
     for i, v in enumerate(vars_):
@@ -528,8 +527,6 @@ def _md2(vars_: list[Var], guid: str, sources: list[str], stop: float, step: flo
 
 
 def _md3(vars_: list[Var], guid: str, stop: float, step: float) -> str:
-    from itvms import __version__
-
     vr = {v.name: i for i, v in enumerate(vars_)}
     mv = []
     for i, v in enumerate(vars_):

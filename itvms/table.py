@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from itvms._version import __version__
 from itvms.atomic import atomic_write
 from itvms.errors import TableError
 from itvms.regularise import (
@@ -509,8 +510,6 @@ class StiffnessTable:
 
 
 def _version() -> str:
-    from itvms import __version__
-
     return __version__
 
 
