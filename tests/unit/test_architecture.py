@@ -18,7 +18,7 @@ import pytest
 
 from dynamics.synthetic import baseline_settings
 from itvms.assembly import assemble
-from itvms.config import Config
+from itvms.config import Config, load_config
 
 ROOT = Path(__file__).resolve().parents[2]
 LINT = shutil.which("lint-imports") or str(Path(sys.executable).with_name("lint-imports"))
@@ -80,3 +80,8 @@ def test_synthetic_baseline_settings_mirror_the_config_defaults():
     """dynamics.synthetic.baseline_settings (fixture of the FMU's default start values) = assembly of the defaults."""
     d = dataclasses.asdict(assemble(Config()).dynamics)
     assert baseline_settings() == {k: d[k] for k in baseline_settings()}
+
+
+def test_baseline_toml_mirrors_the_config_defaults():
+    """configs/baseline.toml holds the defaults of itvms/config.py (each default is defined there once)."""
+    assert load_config(ROOT / "configs" / "baseline.toml") == Config()
