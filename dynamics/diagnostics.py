@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+from scipy.signal import resample
 
 from itvms.errors import ConfigError
 
@@ -179,8 +180,6 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
         return seg.reshape(revs, n_rec // revs).mean(axis=0), revs
     if n_per_rev is None:
         n_per_rev = 1 << max(3, math.ceil(math.log2(spr)))
-    from scipy.signal import resample
-
     y = resample(seg, revs * int(n_per_rev))
     return y.reshape(revs, int(n_per_rev)).mean(axis=0), revs
 

@@ -7,7 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from dynamics.diagnostics import indicators
 from dynamics.params import DynamicsParameters
+from dynamics.plots import plot_revolutions, plot_signals, plot_spectrum
 
 __all__ = ["SimulationResult"]
 
@@ -82,8 +84,6 @@ class SimulationResult:
         See :func:`dynamics.diagnostics.indicators`; adds ``dte_mean``, ``dte_pp`` (m),
         ``mesh_frequency_hz`` and the signal name.
         """
-        from dynamics.diagnostics import indicators
-
         name = signal or self.vibration_signal
         p = self.params
         out = indicators(self[name], self["angle"], p.z_a)
@@ -98,18 +98,12 @@ class SimulationResult:
 
     def plot(self, names=("dte", "mesh_force", "mesh_stiffness"), ax=None):
         """Plot signals against time (matplotlib imported here); returns the figure."""
-        from dynamics.plots import plot_signals
-
         return plot_signals(self, names, ax=ax)
 
     def plot_revolutions(self, signal: str | None = None, ax=None):
         """The signal against the angle of the cracked gear, one line per revolution."""
-        from dynamics.plots import plot_revolutions
-
         return plot_revolutions(self, signal or self.vibration_signal, ax=ax)
 
     def plot_spectrum(self, signal: str | None = None, ax=None, fmax: float | None = None):
         """Amplitude spectrum with mesh harmonics and sidebands marked."""
-        from dynamics.plots import plot_spectrum
-
         return plot_spectrum(self, signal or self.vibration_signal, ax=ax, fmax=fmax)

@@ -14,6 +14,9 @@ import tempfile
 from functools import cache
 from pathlib import Path
 
+from dynamics.synthetic import baseline_like_table
+from fmu.build import build_fmu, compile_shared, default_start_values, generate_sources
+
 __all__ = ["reference_table", "built_fmus", "TableStruct"]
 
 _TMP: list[Path] = []
@@ -30,15 +33,12 @@ def _tmpdir() -> Path:
 @cache
 def reference_table():
     """The baseline-like cracked-pair table of :mod:`dynamics.synthetic` (15 % dip, 32 breakpoints)."""
-    from dynamics.synthetic import baseline_like_table
-
     return baseline_like_table()
 
 
 @cache
 def built_fmus() -> dict[int, Path]:
     """``{2: fmi2.fmu, 3: fmi3.fmu}`` of :func:`reference_table`, built once per process."""
-    from fmu.build import build_fmu
 
     out = _tmpdir() / "fmus"
     paths = build_fmu(reference_table(), None, out, "both")
@@ -65,7 +65,6 @@ class TableStruct(ctypes.Structure):
 @cache
 def clib() -> ctypes.CDLL:
     """The FMI 2.0 sources of :func:`reference_table` as a shared library with all symbols visible."""
-    from fmu.build import compile_shared, default_start_values, generate_sources
 
     src = _tmpdir() / "clib"
     table = reference_table()

@@ -10,6 +10,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
+
 from itvms.errors import ItvmsError
 
 __all__ = ["atomic_write", "atomic_write_bytes", "atomic_write_text", "atomic_savetxt"]
@@ -63,8 +65,6 @@ def atomic_write_text(path, text: str, *, error: type[Exception] = ItvmsError) -
 
 def atomic_savetxt(path, columns, header: str, *, error: type[Exception] = ItvmsError) -> None:
     """Write equal-length 1-D arrays as comma-separated columns (full precision) with a ``#`` header."""
-    import numpy as np
-
     data = np.column_stack(columns)
     atomic_write(
         path,

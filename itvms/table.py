@@ -19,6 +19,7 @@ import json
 import math
 import os
 import warnings
+import zipfile
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -416,8 +417,6 @@ class StiffnessTable:
             Missing, truncated or corrupt file, missing key, other format or format version, or a
             content hash that does not match the data.
         """
-        import zipfile
-
         p = Path(path)
         if not p.is_file():
             raise TableError(f"stiffness table file not found: {p}")
