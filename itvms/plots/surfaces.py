@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.assembly import G_CONFIG_UNIT_M
 from itvms.surface import wm_surface
 
 __all__ = ["plot_surfaces"]
@@ -58,7 +59,7 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
     out.mkdir(parents=True, exist_ok=True)
     paths = []
 
-    X, Y, Z = _grid(2.8, 1e-4 * 1e-3, L, seed, n)
+    X, Y, Z = _grid(2.8, 1e-4 * G_CONFIG_UNIT_M, L, seed, n)
     fig = plt.figure(figsize=(6, 5))
     lim = (float(Z.min()), float(Z.max()))
     _panel(fig, (1, 1, 1), X, Y, Z, f"W–M surface D = 2.8, G = 1e-4 mm, Rq = {Z.std():.2f} µm", lim)
@@ -70,7 +71,7 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
         ("wm_fig14_G.png", [(2.8, G) for G in (1e-4, 2e-4, 4e-4)]),
         ("wm_fig16_D.png", [(D, 1e-4) for D in (2.6, 2.7, 2.8)]),
     ):
-        grids = [_grid(D, G * 1e-3, L, seed, n) for D, G in cases]
+        grids = [_grid(D, G * G_CONFIG_UNIT_M, L, seed, n) for D, G in cases]
         lo = min(float(g[2].min()) for g in grids)
         hi = max(float(g[2].max()) for g in grids)
         fig = plt.figure(figsize=(15, 4.6))
