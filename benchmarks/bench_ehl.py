@@ -19,7 +19,8 @@ import itertools
 import statistics
 import time
 
-from itvms.ehl import Lubricant, dowson_higginson_hmin, pan_hamrock, solve_line_contact
+from itvms.ehl import dowson_higginson_hmin, pan_hamrock, solve_line_contact
+from tests.support import baseline_lubricant
 
 BASE = dict(w=1.478e5, R=7.388e-3, u=1.547, E_reduced=231.3e9)
 NEIGHBOUR = dict(w=1.478e5 * 1.05, R=7.388e-3 * 0.97, u=1.547 * 1.02, E_reduced=231.3e9)
@@ -39,7 +40,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument("--no-table", action="store_true")
     args = ap.parse_args(argv)
-    lub = Lubricant()
+    lub = baseline_lubricant()
     solve_line_contact(**BASE, lubricant=lub)  # warm the kernel cache
     t_cold, r0 = _median_time(lambda: solve_line_contact(**BASE, lubricant=lub), args.repeat)
     t_warm, r1 = _median_time(

@@ -19,6 +19,7 @@ import json
 import math
 import os
 import warnings
+import zipfile
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -27,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from itvms._version import __version__
 from itvms.atomic import atomic_write
 from itvms.errors import TableError
 from itvms.regularise import (
@@ -422,8 +424,6 @@ class StiffnessTable:
             Missing, truncated or corrupt file, missing key, other format or format version, or a
             content hash that does not match the data.
         """
-        import zipfile
-
         p = Path(path)
         if not p.is_file():
             raise TableError(f"stiffness table file not found: {p}")
@@ -516,8 +516,6 @@ class StiffnessTable:
 
 
 def _version() -> str:
-    from itvms import __version__
-
     return __version__
 
 

@@ -47,7 +47,8 @@ class Lubricant:
     Parameters
     ----------
     eta0_Pas : float
-        Ambient (zero-pressure) dynamic viscosity eta0 [Pa s]; Table 1: 0.05.
+        Ambient (zero-pressure) dynamic viscosity eta0 [Pa s] (Table 1: 0.05; built by
+        :meth:`itvms.assembly.Lubricant.laws`).
     p0_Pa : float
         Roelands pressure reference factor p0 [Pa]; Table 1: 1.96e8.
     Z : float
@@ -57,10 +58,10 @@ class Lubricant:
         rho/rho0 enters the Reynolds equation).
     """
 
-    eta0_Pas: float = 0.05
-    p0_Pa: float = 1.96e8
-    Z: float = 0.68
-    rho0_kg_m3: float = 870.0
+    eta0_Pas: float
+    p0_Pa: float
+    Z: float
+    rho0_kg_m3: float
 
     def __post_init__(self) -> None:
         _positive("Lubricant.eta0_Pas", self.eta0_Pas, 100.0)
@@ -72,11 +73,6 @@ class Lubricant:
                 "Lubricant.eta0_Pas must exceed exp(-9.67) = 6.3e-5 Pa s for the Roelands law to increase "
                 f"with pressure; got {self.eta0_Pas!r}"
             )
-
-    @classmethod
-    def from_config(cls, lub) -> Lubricant:
-        """Build from an :class:`itvms.config.LubricantConfig` (``cfg.lubricant``)."""
-        return cls(eta0_Pas=lub.eta0_Pas, p0_Pa=lub.p0_Pa, Z=lub.Z, rho0_kg_m3=lub.rho0_kg_m3)
 
     @property
     def roelands_exponent_scale(self) -> float:

@@ -10,6 +10,18 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.errors import ConfigError
+from itvms.plots import (
+    STIFFNESS_LABEL,
+    family_colors,
+    legend_outside,
+    pyplot,
+    save_figure,
+    shade_contact,
+    wrapped_deg,
+)
+from itvms.studies import CRACK_TYPES, get_study, mesh_window_deg
+
 __all__ = ["plot_study"]
 
 
@@ -26,18 +38,6 @@ def plot_study(
     double-tooth contact spans are shaded (legend entries). Returns the path (and the open figure when
     ``return_figure``).
     """
-    from itvms.errors import ConfigError
-    from itvms.plots import (
-        STIFFNESS_LABEL,
-        family_colors,
-        legend_outside,
-        pyplot,
-        save_figure,
-        shade_contact,
-        wrapped_deg,
-    )
-    from itvms.studies import CRACK_TYPES, get_study, mesh_window_deg
-
     plt = pyplot()
     try:
         parameter = get_study(result.name).parameter

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.assembly import G_CONFIG_UNIT_M
 from itvms.surface import wm_surface
 
 __all__ = ["plot_surfaces"]
@@ -72,7 +73,7 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
     out.mkdir(parents=True, exist_ok=True)
     paths = []
 
-    X, Y, Z = _grid(2.8, 1e-4 * 1e-3, L, seed, n)
+    X, Y, Z = _grid(2.8, 1e-4 * G_CONFIG_UNIT_M, L, seed, n)
     fig = plt.figure(figsize=(7, 5.4))
     lim = (float(Z.min()), float(Z.max()))
     surf = _panel(
@@ -97,7 +98,7 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
             "(cf. Zhou et al. 2026, Fig. 16)",
         ),
     ):
-        grids = [_grid(D, G * 1e-3, L, seed, n) for D, G in cases]
+        grids = [_grid(D, G * G_CONFIG_UNIT_M, L, seed, n) for D, G in cases]
         lo = min(float(g[2].min()) for g in grids)
         hi = max(float(g[2].max()) for g in grids)
         fig = plt.figure(figsize=(16, 5.0))

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.ehl import Lubricant, solve_line_contact
+from itvms.ehl import solve_line_contact
+from tests.support import baseline_lubricant
 
 GOLDEN = Path(__file__).parent / "golden" / "ehl_baseline.json"
 BASE = dict(w=1.478e5, R=7.388e-3, u=1.547, E_reduced=231.3e9)
@@ -27,7 +28,7 @@ def _rough(x):
 
 
 def _compute() -> dict:
-    lub = Lubricant()
+    lub = baseline_lubricant()
     out = {}
     for name, kw in (("smooth", {}), ("rough", {"roughness": _rough})):
         r = solve_line_contact(**BASE, lubricant=lub, **kw)

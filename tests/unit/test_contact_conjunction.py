@@ -11,7 +11,8 @@ from itvms.config import CONTACT_MODES, load_config
 from itvms.contact.conjunction import SeriesContact, series_stiffness
 from itvms.errors import ConfigError
 from itvms.hertz import dry_hertz_stiffness
-from itvms.mesh import build_mesh_model, mesh_stiffness
+from itvms.mesh import mesh_stiffness
+from itvms.stiffness import mesh_model_for
 
 K_H = dry_hertz_stiffness(212e9, 0.289, 0.02)  # Table 1: pi E b / (4 (1 - nu^2)) = 3.63e9 N/m
 
@@ -56,8 +57,8 @@ def test_rigid_layer_recovers_the_dry_mesh_stiffness_exactly():
     cfg = load_config(
         overrides=["model.lubrication=false", "model.roughness=false", "model.points_per_mesh=8"]
     )
-    dry = build_mesh_model(cfg)
-    series = build_mesh_model(cfg, SeriesContact(_Layer(0.0), dry.contact.stiffness))
+    dry = mesh_model_for(cfg)
+    series = mesh_model_for(cfg, SeriesContact(_Layer(0.0), dry.contact.stiffness))
     np.testing.assert_array_equal(mesh_stiffness(series, 8).k, mesh_stiffness(dry, 8).k)
 
 
@@ -65,11 +66,11 @@ def test_a_compliant_layer_softens_the_mesh_and_passes_film_queries_through():
     cfg = load_config(
         overrides=["model.lubrication=false", "model.roughness=false", "model.points_per_mesh=8"]
     )
-    dry = build_mesh_model(cfg)
+    dry = mesh_model_for(cfg)
     sc = SeriesContact(_Layer(1.0 / 2e10), K_H)
     assert sc.label == "test-layer" and sc.film(np.zeros(2), np.ones(2))[0] == 0.4e-6
     assert sc.stiffness(0.0, 1.0) == pytest.approx(K_H * 2e10 / (K_H + 2e10), rel=1e-14)
-    k_s = mesh_stiffness(build_mesh_model(cfg, sc), 8).k
+    k_s = mesh_stiffness(mesh_model_for(cfg, sc), 8).k
     assert np.all(k_s < mesh_stiffness(dry, 8).k)
 
 

@@ -1,12 +1,12 @@
 """Unit tests: closed-form line-contact formulas and lubricant laws (itvms.ehl)."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from itvms.ehl import (
-    Lubricant,
     dowson_higginson_hmin,
     hertz_line_contact,
     pan_hamrock,
@@ -14,6 +14,7 @@ from itvms.ehl import (
     roelands_alpha,
 )
 from itvms.errors import ConfigError
+from tests.support import baseline_lubricant
 
 BASE = (1.478e5, 7.388e-3, 1.547, 231.3e9)
 
@@ -37,7 +38,7 @@ def test_hertz_baseline_matches_notes():
 
 
 def test_roelands_alpha_and_viscosity_slope():
-    lub = Lubricant()
+    lub = baseline_lubricant()
     a = roelands_alpha(lub)
     assert a == pytest.approx(0.68 * (math.log(0.05) + 9.67) / 1.96e8, rel=1e-14)
     assert a == pytest.approx(2.32e-8, rel=2e-3)  # Roelands (1966) with Table 1's eta0, p0, Z
@@ -49,7 +50,7 @@ def test_roelands_alpha_and_viscosity_slope():
 
 
 def test_density_dowson_higginson():
-    lub = Lubricant(rho0_kg_m3=870.0)
+    lub = baseline_lubricant()
     assert lub.density(0.0) == pytest.approx(870.0)
     p = 1e9
     assert lub.density(p) == pytest.approx(870.0 * (1 + 0.6e-9 * p / (1 + 1.7e-9 * p)), rel=1e-14)
@@ -59,7 +60,7 @@ def test_density_dowson_higginson():
 
 
 def test_film_formulas_baseline_notes():
-    lub = Lubricant()
+    lub = baseline_lubricant()
     hc, hmin = pan_hamrock(*BASE, lub)
     # Pan & Hamrock (1989), Dowson & Higginson (1966) on Table 1: PH h_c ~ 0.401 um, h_min ~ 0.365 um; DH h_min ~ 0.391 um
     assert hc == pytest.approx(0.401e-6, rel=3e-3)
@@ -70,7 +71,7 @@ def test_film_formulas_baseline_notes():
 
 
 def test_film_formula_exponents():
-    lub = Lubricant()
+    lub = baseline_lubricant()
     hc1, hm1 = pan_hamrock(*BASE, lub)
     hc2, hm2 = pan_hamrock(BASE[0], BASE[1], 2 * BASE[2], BASE[3], lub)
     assert hc2 / hc1 == pytest.approx(2**0.692, rel=1e-12)
@@ -87,14 +88,14 @@ def test_film_formula_exponents():
         (lambda: hertz_line_contact(1e5, 0.0, 2e11), "R"),
         (lambda: hertz_line_contact(1e5, 7e-3, float("nan")), "E_reduced"),
         (lambda: pan_hamrock(1e5, 7e-3, 1.0, 2e11, 2e-8), "eta0"),
-        (lambda: pan_hamrock(1e5, 7e-3, -1.0, 2e11, Lubricant()), "u"),
+        (lambda: pan_hamrock(1e5, 7e-3, -1.0, 2e11, baseline_lubricant()), "u"),
         (lambda: dowson_higginson_hmin(1e5, 7e-3, 1.0, 2e11, -2e-8, eta0=0.05), "alpha"),
         (lambda: reduced_modulus(2e11, 0.6), "nu1"),
-        (lambda: Lubricant(eta0_Pas=-1.0), "eta0_Pas"),
-        (lambda: Lubricant(Z=0.0), "Z"),
-        (lambda: Lubricant(eta0_Pas=1e-5), "eta0_Pas"),
-        (lambda: Lubricant().viscosity(-1.0), "pressure"),
-        (lambda: Lubricant().density([0.0, float("nan")]), "pressure"),
+        (lambda: replace(baseline_lubricant(), eta0_Pas=-1.0), "eta0_Pas"),
+        (lambda: replace(baseline_lubricant(), Z=0.0), "Z"),
+        (lambda: replace(baseline_lubricant(), eta0_Pas=1e-5), "eta0_Pas"),
+        (lambda: baseline_lubricant().viscosity(-1.0), "pressure"),
+        (lambda: baseline_lubricant().density([0.0, float("nan")]), "pressure"),
         (lambda: roelands_alpha(0.05), "lubricant"),
     ],
 )
@@ -103,9 +104,10 @@ def test_bad_input_raises_config_error(call, name):
         call()
 
 
-def test_lubricant_from_config():
+def test_lubricant_from_the_assembly_is_table_1():
+    from itvms.assembly import assemble
     from itvms.config import load_config
 
-    cfg = load_config()
-    lub = Lubricant.from_config(cfg.lubricant)
+    lub = assemble(load_config()).lubricant.laws()
+    # Table 1 of Zhou et al. (2026): eta0 = 0.05 Pa s, p0 = 1.96e8 Pa, Z = 0.68
     assert (lub.eta0_Pas, lub.p0_Pa, lub.Z) == (0.05, 1.96e8, 0.68)

@@ -4,9 +4,10 @@ import numpy as np
 from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
-from itvms.ehl import Lubricant, hertz_line_contact, pan_hamrock, solve_line_contact
+from itvms.ehl import hertz_line_contact, pan_hamrock, solve_line_contact
+from tests.support import baseline_lubricant
 
-LUB = Lubricant()
+LUB = baseline_lubricant()
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])

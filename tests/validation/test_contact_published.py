@@ -34,7 +34,7 @@ def test_baseline_hertz_numbers():
 
 
 def test_pan_hamrock_baseline_film():
-    a = roelands_alpha(Lubricant(0.05, 1.96e8, 0.68))
+    a = roelands_alpha(Lubricant(0.05, 1.96e8, 0.68, 870.0))
     assert a == pytest.approx(2.32e-8, rel=3e-3), "Roelands (1966) pressure-viscosity coefficient of Table 1"
     h, _, _ = pan_hamrock_film(R, U, 0.05, a)(W, EP)
     # Pan & Hamrock (1989) h_c ≈ 0.401 µm (3 digits quoted)

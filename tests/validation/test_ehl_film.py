@@ -12,9 +12,10 @@ import itertools
 import numpy as np
 import pytest
 
-from itvms.ehl import Lubricant, dowson_higginson_hmin, hertz_line_contact, pan_hamrock, solve_line_contact
+from itvms.ehl import dowson_higginson_hmin, hertz_line_contact, pan_hamrock, solve_line_contact
+from tests.support import baseline_lubricant
 
-LUB = Lubricant()
+LUB = baseline_lubricant()
 R = 7.388e-3
 GRID = list(itertools.product((5e4, 1.478e5, 3e5), (0.5, 1.547, 5.0), (115e9, 231.3e9)))
 
