@@ -16,7 +16,7 @@ import fmpy
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from fmu.testing import built_fmus, reference_table
+from tests.fmu_support import built_fmus, reference_table
 
 RATE = 51200.0
 DURATION = 1.0

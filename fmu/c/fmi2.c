@@ -1,4 +1,11 @@
-/* FMI 2.0 layer (Model Exchange and Co-Simulation) over fmi_common.c. */
+/* FMI 2.0 layer (Model Exchange and Co-Simulation) over fmi_common.c.
+ *
+ * The whole FMU is this one translation unit: the generic parts are included below with internal
+ * linkage, so only the fmi2* functions are external symbols (internal.h). */
+#include "stiffness_table.c"
+#include "model.c"
+#include "fmi_common.c"
+
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,13 +78,14 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         }
     }
     Instance *inst = inst_new(instanceName, dir, fmuType == fmi2CoSimulation, logger2,
-                              functions->componentEnvironment, functions, loggingOn);
+                              functions->componentEnvironment, functions, sizeof *functions, loggingOn);
     free(dir);
     if (!inst) inst_log(&tmp, ST_ERROR, "logStatusError", "%s", "fmi2Instantiate: out of memory");
     return inst;
 }
 
 void fmi2FreeInstance(fmi2Component c) { inst_free(INST); }
+
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
@@ -86,6 +94,9 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     (void)stopTimeDefined;
     (void)stopTime;
     CHECK_INSTANCE("fmi2SetupExperiment");
+    if (INST->mode != MODE_INSTANTIATED)
+        return st2(inst_unsupported(INST, "fmi2SetupExperiment after fmi2EnterInitializationMode"));
+    if (!isfinite(startTime)) return st2(inst_unsupported(INST, "fmi2SetupExperiment with a non-finite start time"));
     INST->s.time = startTime;
     return fmi2OK;
 }
@@ -205,6 +216,8 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byt
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate *FMUstate) {
     CHECK_INSTANCE("fmi2DeSerializeFMUstate");
+    /* FMUstate is an output argument: a fresh state is always allocated (never written through
+     * the caller's possibly uninitialised pointer) */
     return st2(inst_deserialize_state(INST, serializedState, size, (void **)FMUstate));
 }
 
@@ -220,6 +233,8 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 fmi2Status fmi2EnterEventMode(fmi2Component c) {
     CHECK_INSTANCE("fmi2EnterEventMode");
+    if (INST->cosim || (INST->mode != MODE_CONTINUOUS && INST->mode != MODE_EVENT))
+        return st2(inst_unsupported(INST, "fmi2EnterEventMode outside Continuous-Time Mode"));
     INST->mode = MODE_EVENT;
     return fmi2OK;
 }
@@ -231,7 +246,8 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo) {
     eventInfo->newDiscreteStatesNeeded = fmi2False;
     eventInfo->terminateSimulation = fmi2False;
     eventInfo->nominalsOfContinuousStatesChanged = fmi2False;
-    eventInfo->valuesOfContinuousStatesChanged = fmi2False;
+    /* the right-hand side jumps at a mode change: tell event-restarting integrators to restart */
+    eventInfo->valuesOfContinuousStatesChanged = changed ? fmi2True : fmi2False;
     eventInfo->nextEventTimeDefined = fmi2False;
     eventInfo->nextEventTime = 0.0;
     return st2(s);
@@ -239,6 +255,8 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *eventInfo) {
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
     CHECK_INSTANCE("fmi2EnterContinuousTimeMode");
+    if (INST->cosim || INST->mode != MODE_EVENT)
+        return st2(inst_unsupported(INST, "fmi2EnterContinuousTimeMode outside Event Mode"));
     INST->mode = MODE_CONTINUOUS;
     return fmi2OK;
 }

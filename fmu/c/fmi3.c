@@ -1,4 +1,11 @@
-/* FMI 3.0 layer (Model Exchange and Co-Simulation) over fmi_common.c. */
+/* FMI 3.0 layer (Model Exchange and Co-Simulation) over fmi_common.c.
+ *
+ * The whole FMU is this one translation unit: the generic parts are included below with internal
+ * linkage, so only the fmi3* functions are external symbols (internal.h). */
+#include "stiffness_table.c"
+#include "model.c"
+#include "fmi_common.c"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,9 +33,7 @@ static fmi3Status st3(Status s) { return (fmi3Status)s; }
 
 static fmi3Instance instantiate(fmi3String instanceName, fmi3String token, fmi3String resourcePath, int cosim,
                                 fmi3Boolean loggingOn, fmi3InstanceEnvironment env, fmi3LogMessageCallback log) {
-    Callbacks3 *cb = calloc(1, sizeof *cb);
-    if (!cb) return NULL;
-    cb->log = log;
+    Callbacks3 cb3 = {log}, *cb = &cb3;
     Instance tmp = {0};
     tmp.name = (char *)(instanceName ? instanceName : "itvms");
     tmp.callbacks = cb;
@@ -37,14 +42,10 @@ static fmi3Instance instantiate(fmi3String instanceName, fmi3String token, fmi3S
     if (!token || strcmp(token, MODEL_GUID) != 0) {
         inst_log(&tmp, ST_ERROR, "logStatusError", "fmi3Instantiate: instantiationToken %s does not match %s",
                  token ? token : "(null)", MODEL_GUID);
-        free(cb);
         return NULL;
     }
-    Instance *c = inst_new(instanceName, resourcePath, cosim, logger3, env, cb, loggingOn);
-    if (!c) {
-        inst_log(&tmp, ST_ERROR, "logStatusError", "%s", "fmi3Instantiate: out of memory");
-        free(cb);
-    }
+    Instance *c = inst_new(instanceName, resourcePath, cosim, logger3, env, cb, sizeof *cb, loggingOn);
+    if (!c) inst_log(&tmp, ST_ERROR, "logStatusError", "%s", "fmi3Instantiate: out of memory");
     return c;
 }
 
@@ -98,15 +99,16 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
 
 void fmi3FreeInstance(fmi3Instance instance) {
     if (!instance) return;
-    void *cb = (void *)INST->callbacks;
     inst_free(INST);
-    free(cb);
 }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
                                        fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
     (void)toleranceDefined, (void)tolerance, (void)stopTimeDefined, (void)stopTime;
     CHECK_INSTANCE("fmi3EnterInitializationMode");
+    if (INST->mode != MODE_INSTANTIATED)
+        return st3(inst_unsupported(INST, "fmi3EnterInitializationMode in this state"));
+    if (!isfinite(startTime)) return st3(inst_unsupported(INST, "fmi3EnterInitializationMode with a non-finite start time"));
     INST->s.time = startTime;
     return st3(inst_enter_init(INST));
 }
@@ -118,6 +120,8 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
 
 fmi3Status fmi3EnterEventMode(fmi3Instance instance) {
     CHECK_INSTANCE("fmi3EnterEventMode");
+    if (INST->cosim || (INST->mode != MODE_CONTINUOUS && INST->mode != MODE_EVENT))
+        return st3(inst_unsupported(INST, "fmi3EnterEventMode outside Continuous-Time Mode (CS has no Event Mode)"));
     INST->mode = MODE_EVENT;
     return fmi3OK;
 }
@@ -285,6 +289,7 @@ fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, f
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
                                    fmi3FMUState *FMUState) {
     CHECK_INSTANCE("fmi3DeserializeFMUState");
+    /* FMUState is an output argument: a fresh state is always allocated */
     return st3(inst_deserialize_state(INST, serializedState, size, (void **)FMUState));
 }
 
@@ -364,7 +369,8 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
     if (discreteStatesNeedUpdate) *discreteStatesNeedUpdate = fmi3False;
     if (terminateSimulation) *terminateSimulation = fmi3False;
     if (nominalsOfContinuousStatesChanged) *nominalsOfContinuousStatesChanged = fmi3False;
-    if (valuesOfContinuousStatesChanged) *valuesOfContinuousStatesChanged = fmi3False;
+    /* the right-hand side jumps at a mode change: tell event-restarting integrators to restart */
+    if (valuesOfContinuousStatesChanged) *valuesOfContinuousStatesChanged = changed ? fmi3True : fmi3False;
     if (nextEventTimeDefined) *nextEventTimeDefined = fmi3False;
     if (nextEventTime) *nextEventTime = 0.0;
     return st3(s);
@@ -372,6 +378,8 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
 
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance) {
     CHECK_INSTANCE("fmi3EnterContinuousTimeMode");
+    if (INST->cosim || INST->mode != MODE_EVENT)
+        return st3(inst_unsupported(INST, "fmi3EnterContinuousTimeMode outside Event Mode"));
     INST->mode = MODE_CONTINUOUS;
     return fmi3OK;
 }
@@ -434,8 +442,7 @@ fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nConti
 
 fmi3Status fmi3EnterStepMode(fmi3Instance instance) {
     CHECK_INSTANCE("fmi3EnterStepMode");
-    INST->mode = MODE_STEP;
-    return fmi3OK;
+    return st3(inst_enter_step_mode(INST));
 }
 
 fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance, const fmi3ValueReference valueReferences[],

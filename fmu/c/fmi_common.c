@@ -7,7 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "table_data.h"
+#include "table_data.c" /* generated: the embedded table */
+
+static Status fail(Instance *c, const char *fmt, const char *arg);
 
 #define MAX_EVENTS_PER_STEP 10000
 #define STATE_MAGIC 0x49545653u /* "ITVS" */
@@ -15,13 +17,14 @@
 typedef struct {
     unsigned magic;
     unsigned size;
-    Mode mode;
+    int mode;
+    int pad; /* always 0 */
     ModelState s;
 } SavedState;
 
 /* ---------------------------------------------------------------------------------- logging */
 
-void inst_log(Instance *c, Status st, const char *category, const char *fmt, ...) {
+ITVMS_INTERNAL void inst_log(Instance *c, Status st, const char *category, const char *fmt, ...) {
     if (!c || !c->log) return;
     if (st == ST_OK && !c->logging_on) return;
     char msg[1024];
@@ -37,7 +40,7 @@ static Status fail(Instance *c, const char *fmt, const char *arg) {
     return ST_ERROR;
 }
 
-Status inst_unsupported(Instance *c, const char *function) {
+ITVMS_INTERNAL Status inst_unsupported(Instance *c, const char *function) {
     return fail(c, "%s is not supported by this FMU", function);
 }
 
@@ -50,7 +53,7 @@ static int hexval(char ch) {
     return -1;
 }
 
-int uri_to_path(const char *uri, char *out, size_t outlen) {
+ITVMS_INTERNAL int uri_to_path(const char *uri, char *out, size_t outlen) {
     if (!uri || !out || outlen < 2) return -1;
     const char *p;
     if (strncmp(uri, "file://", 7) == 0) {
@@ -83,33 +86,52 @@ int uri_to_path(const char *uri, char *out, size_t outlen) {
     return 0;
 }
 
-static Status load_table(Instance *c) {
+static Status load_embedded(Instance *c) {
     char err[512];
-    if (c->table_ready) {
-        table_free(&c->table);
-        c->table_ready = 0;
-    }
-    if (BOOLP(&c->s, use_resource_table) && c->resource_dir) {
-        size_t len = strlen(c->resource_dir) + sizeof(TABLE_FILE_NAME) + 1;
-        char *path = malloc(len);
-        if (!path) return fail(c, "%s", "out of memory");
-        snprintf(path, len, "%s%s", c->resource_dir, TABLE_FILE_NAME);
-        int rc = table_load_file(&c->table, path, err, sizeof err);
-        if (rc == 0) inst_log(c, ST_OK, "logEvents", "stiffness table read from %s", path);
-        free(path);
-        if (rc != 0) {
-            inst_log(c, ST_ERROR, "logStatusError", "%s (set use_resource_table = false to use the table "
-                     "compiled into the FMU)", err);
-            return ST_ERROR;
-        }
-    } else {
+    if (table_init(&c->table, EMBEDDED_N, EMBEDDED_ANGLE, EMBEDDED_K, EMBEDDED_NB, EMBEDDED_BP, EMBEDDED_NL,
+                   EMBEDDED_LOAD, EMBEDDED_MESH_PERIOD, EMBEDDED_HASH, err, sizeof err) != 0)
+        return fail(c, "embedded %s", err);
+    c->table_src = 0;
+    return ST_OK;
+}
+
+/* Load the table the Boolean use_resource_table asks for, unless it is loaded already: the resource
+ * file if there is one (a missing file or resource folder falls back to the embedded table with a
+ * log message; a corrupt file is an error), else the table compiled into the FMU. */
+static Status ensure_table(Instance *c) {
+    char err[512];
+    int want = BOOLP(&c->s, use_resource_table) && c->resource_dir ? 1 : 0;
+    if (c->table_src == want || (c->table_src == 0 && want == 1 && c->table_fallback)) return ST_OK;
+    if (c->table_src >= 0) table_free(&c->table);
+    c->table_src = -1;
+    c->table_fallback = 0;
+    if (!want) {
         if (BOOLP(&c->s, use_resource_table))
             inst_log(c, ST_OK, "logEvents", "no resource location given: using the embedded stiffness table");
-        if (table_init(&c->table, EMBEDDED_N, EMBEDDED_ANGLE, EMBEDDED_K, EMBEDDED_NB, EMBEDDED_BP,
-                       EMBEDDED_MESH_PERIOD, EMBEDDED_HASH, err, sizeof err) != 0)
-            return fail(c, "embedded %s", err);
+        return load_embedded(c);
     }
-    c->table_ready = 1;
+    size_t len = strlen(c->resource_dir) + sizeof(TABLE_FILE_NAME) + 1;
+    char *path = malloc(len);
+    if (!path) return fail(c, "%s", "out of memory");
+    snprintf(path, len, "%s%s", c->resource_dir, TABLE_FILE_NAME);
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        inst_log(c, ST_WARNING, "logStatusWarning", "%s not found: using the stiffness table compiled into "
+                 "the FMU", path);
+        free(path);
+        c->table_fallback = 1;
+        return load_embedded(c);
+    }
+    fclose(fp);
+    int rc = table_load_file(&c->table, path, err, sizeof err);
+    if (rc == 0) inst_log(c, ST_OK, "logEvents", "stiffness table read from %s", path);
+    free(path);
+    if (rc != 0) {
+        inst_log(c, ST_ERROR, "logStatusError", "%s (set use_resource_table = false to use the table "
+                 "compiled into the FMU)", err);
+        return ST_ERROR;
+    }
+    c->table_src = 1;
     return ST_OK;
 }
 
@@ -129,13 +151,16 @@ static char *dupstr(const char *s) {
     return d;
 }
 
-Instance *inst_new(const char *name, const char *resource_dir, int cosim, LogFn log, void *env,
-                   const void *callbacks, int logging_on) {
+ITVMS_INTERNAL Instance *inst_new(const char *name, const char *resource_dir, int cosim, LogFn log, void *env,
+                                  const void *callbacks, size_t cb_size, int logging_on) {
+    if (cb_size > sizeof(((Instance *)0)->cb_store)) return NULL;
     Instance *c = calloc(1, sizeof *c);
     if (!c) return NULL;
     c->log = log;
     c->env = env;
-    c->callbacks = callbacks;
+    if (callbacks && cb_size) memcpy(c->cb_store, callbacks, cb_size);
+    c->callbacks = c->cb_store;
+    c->table_src = -1;
     c->logging_on = logging_on;
     c->cosim = cosim;
     c->name = dupstr(name ? name : "itvms");
@@ -156,41 +181,60 @@ Instance *inst_new(const char *name, const char *resource_dir, int cosim, LogFn 
     return c;
 }
 
-void inst_free(Instance *c) {
+ITVMS_INTERNAL void inst_free(Instance *c) {
     if (!c) return;
-    if (c->table_ready) table_free(&c->table);
+    if (c->table_src >= 0) table_free(&c->table);
     free(c->name);
     free(c->resource_dir);
     free(c);
 }
 
-void inst_reset(Instance *c) {
-    if (c->table_ready) table_free(&c->table);
-    c->table_ready = 0;
+ITVMS_INTERNAL void inst_reset(Instance *c) {
+    if (c->table_src >= 0) table_free(&c->table);
+    c->table_src = -1;
+    c->table_fallback = 0;
     set_defaults(&c->s);
     c->mode = MODE_INSTANTIATED;
 }
 
-Status inst_enter_init(Instance *c) {
+ITVMS_INTERNAL Status inst_enter_init(Instance *c) {
     if (c->mode != MODE_INSTANTIATED) return fail(c, "%s", "EnterInitializationMode called in a wrong state");
+    if (ensure_table(c) != ST_OK) {
+        c->mode = MODE_ERROR;
+        return ST_ERROR;
+    }
     c->mode = MODE_INIT;
     return ST_OK;
 }
 
-Status inst_exit_init(Instance *c) {
+/* Initialization Mode: the initial unknowns from the current parameters, inputs and start values */
+static Status init_values(Instance *c) {
+    if (ensure_table(c) != ST_OK) return ST_ERROR;
+    model_initialize(&c->s, &c->table);
+    model_outputs(&c->s, &c->table);
+    return ST_OK;
+}
+
+ITVMS_INTERNAL Status inst_exit_init(Instance *c) {
     char msg[512];
     if (c->mode != MODE_INIT) return fail(c, "%s", "ExitInitializationMode called in a wrong state");
     if (model_check(&c->s, msg, sizeof msg) != 0) {
         c->mode = MODE_ERROR;
         return fail(c, "invalid parameters: %s", msg);
     }
-    if (load_table(c) != ST_OK) {
+    if (init_values(c) != ST_OK) {
         c->mode = MODE_ERROR;
         return ST_ERROR;
     }
-    model_initialize(&c->s, &c->table);
-    model_outputs(&c->s, &c->table);
     c->mode = c->cosim ? MODE_STEP : MODE_EVENT;
+    return ST_OK;
+}
+
+ITVMS_INTERNAL Status inst_enter_step_mode(Instance *c) {
+    if (!c->cosim || c->mode != MODE_EVENT)
+        return fail(c, "%s", "EnterStepMode is only allowed in Event Mode of a Co-Simulation instance "
+                    "(this FMU enters Step Mode directly at ExitInitializationMode)");
+    c->mode = MODE_STEP;
     return ST_OK;
 }
 
@@ -204,9 +248,13 @@ static int check_vr(Instance *c, unsigned vr) {
     return 1;
 }
 
-Status inst_get_real(Instance *c, const unsigned *vr, size_t n, double *value) {
+ITVMS_INTERNAL Status inst_get_real(Instance *c, const unsigned *vr, size_t n, double *value) {
     if (c->mode == MODE_ERROR) return fail(c, "%s", "instance is in the error state (reset it)");
-    if (c->table_ready) model_outputs(&c->s, &c->table);
+    if (c->mode == MODE_INIT) {
+        if (init_values(c) != ST_OK) return ST_ERROR;
+    } else if (c->table_src >= 0) {
+        model_outputs(&c->s, &c->table);
+    }
     for (size_t i = 0; i < n; i++) {
         if (!check_vr(c, vr[i])) return ST_ERROR;
         value[i] = c->s.v[vr[i]];
@@ -214,7 +262,7 @@ Status inst_get_real(Instance *c, const unsigned *vr, size_t n, double *value) {
     return ST_OK;
 }
 
-Status inst_set_real(Instance *c, const unsigned *vr, size_t n, const double *value) {
+ITVMS_INTERNAL Status inst_set_real(Instance *c, const unsigned *vr, size_t n, const double *value) {
     if (c->mode == MODE_ERROR || c->mode == MODE_TERMINATED)
         return fail(c, "%s", "SetReal called after an error or after Terminate");
     int before_init_done = c->mode == MODE_INSTANTIATED || c->mode == MODE_INIT;
@@ -222,7 +270,8 @@ Status inst_set_real(Instance *c, const unsigned *vr, size_t n, const double *va
         if (!check_vr(c, vr[i])) return ST_ERROR;
         const VarInfo *vi = &VARS[vr[i]];
         double x = value[i];
-        if (vi->kind == KIND_OUTPUT || vi->kind == KIND_DERIVATIVE || vi->kind == KIND_LOCAL) {
+        if (vi->kind == KIND_OUTPUT || vi->kind == KIND_DERIVATIVE || vi->kind == KIND_LOCAL ||
+            vi->kind == KIND_INDEPENDENT) {
             inst_log(c, ST_ERROR, "logStatusError", "variable %s cannot be set", vi->name);
             return ST_ERROR;
         }
@@ -241,7 +290,7 @@ Status inst_set_real(Instance *c, const unsigned *vr, size_t n, const double *va
     return ST_OK;
 }
 
-Status inst_get_bool(Instance *c, const unsigned *vr, size_t n, int *value) {
+ITVMS_INTERNAL Status inst_get_bool(Instance *c, const unsigned *vr, size_t n, int *value) {
     for (size_t i = 0; i < n; i++) {
         if (vr[i] < NVARS || vr[i] >= NVARS + NBOOLS) {
             inst_log(c, ST_ERROR, "logStatusError", "unknown Boolean value reference %u", vr[i]);
@@ -252,7 +301,7 @@ Status inst_get_bool(Instance *c, const unsigned *vr, size_t n, int *value) {
     return ST_OK;
 }
 
-Status inst_set_bool(Instance *c, const unsigned *vr, size_t n, const int *value) {
+ITVMS_INTERNAL Status inst_set_bool(Instance *c, const unsigned *vr, size_t n, const int *value) {
     for (size_t i = 0; i < n; i++) {
         if (vr[i] < NVARS || vr[i] >= NVARS + NBOOLS) {
             inst_log(c, ST_ERROR, "logStatusError", "unknown Boolean value reference %u", vr[i]);
@@ -349,15 +398,17 @@ static Status integrate(Instance *c, double H) {
     return ST_OK;
 }
 
-Status inst_do_step(Instance *c, double t, double h) {
+ITVMS_INTERNAL Status inst_do_step(Instance *c, double t, double h) {
     if (c->mode != MODE_STEP) return fail(c, "%s", "DoStep called outside step mode");
     if (!(h >= 0.0) || !isfinite(t)) {
         inst_log(c, ST_ERROR, "logStatusError", "DoStep: communication step must be >= 0 s; got %g", h);
         return ST_ERROR;
     }
-    if (fabs(t - c->s.time) > 1e-9 * (1.0 + fabs(t)))
-        inst_log(c, ST_WARNING, "logStatusWarning", "DoStep: currentCommunicationPoint %.17g s differs from "
-                 "the FMU time %.17g s", t, c->s.time);
+    if (fabs(t - c->s.time) > 1e-12 * (1.0 + fabs(t))) {
+        inst_log(c, ST_ERROR, "logStatusError", "DoStep: currentCommunicationPoint %.17g s differs from "
+                 "the FMU time %.17g s (the FMU cannot jump in time)", t, c->s.time);
+        return ST_ERROR;
+    }
     c->s.time = t;
     double hmax = c->s.v[VR_internal_step];
     unsigned long n = (unsigned long)ceil(h / hmax - 1e-9);
@@ -374,7 +425,7 @@ Status inst_do_step(Instance *c, double t, double h) {
 
 /* ---------------------------------------------------------------------------------- Model Exchange */
 
-Status inst_set_time(Instance *c, double t) {
+ITVMS_INTERNAL Status inst_set_time(Instance *c, double t) {
     if (!isfinite(t)) return fail(c, "%s", "SetTime: time is not finite");
     c->s.time = t;
     return ST_OK;
@@ -385,11 +436,11 @@ static Status check_nx(Instance *c, size_t n, size_t expected, const char *what)
         inst_log(c, ST_ERROR, "logStatusError", "%s: expected %zu values, got %zu", what, expected, n);
         return ST_ERROR;
     }
-    if (!c->table_ready) return fail(c, "%s called before initialisation", what);
+    if (c->table_src < 0) return fail(c, "%s called before initialisation", what);
     return ST_OK;
 }
 
-Status inst_set_states(Instance *c, const double *x, size_t nx) {
+ITVMS_INTERNAL Status inst_set_states(Instance *c, const double *x, size_t nx) {
     if (check_nx(c, nx, NX, "SetContinuousStates") != ST_OK) return ST_ERROR;
     for (size_t i = 0; i < nx; i++)
         if (!isfinite(x[i])) return fail(c, "SetContinuousStates: state %s is not finite", VARS[VR_X0 + i].name);
@@ -397,32 +448,32 @@ Status inst_set_states(Instance *c, const double *x, size_t nx) {
     return ST_OK;
 }
 
-Status inst_get_states(Instance *c, double *x, size_t nx) {
+ITVMS_INTERNAL Status inst_get_states(Instance *c, double *x, size_t nx) {
     if (check_nx(c, nx, NX, "GetContinuousStates") != ST_OK) return ST_ERROR;
     memcpy(x, &c->s.v[VR_X0], nx * sizeof(double));
     return ST_OK;
 }
 
-Status inst_get_derivatives(Instance *c, double *dx, size_t nx) {
+ITVMS_INTERNAL Status inst_get_derivatives(Instance *c, double *dx, size_t nx) {
     if (check_nx(c, nx, NX, "GetDerivatives") != ST_OK) return ST_ERROR;
     model_derivatives(&c->s, &c->table, c->s.time, &c->s.v[VR_X0], dx);
     return ST_OK;
 }
 
-Status inst_get_indicators(Instance *c, double *z, size_t nz) {
+ITVMS_INTERNAL Status inst_get_indicators(Instance *c, double *z, size_t nz) {
     if (check_nx(c, nz, NZ, "GetEventIndicators") != ST_OK) return ST_ERROR;
     model_event_indicators(&c->s, &c->table, c->s.time, &c->s.v[VR_X0], z);
     return ST_OK;
 }
 
-Status inst_get_nominals(Instance *c, double *x, size_t nx) {
+ITVMS_INTERNAL Status inst_get_nominals(Instance *c, double *x, size_t nx) {
     if (nx != NX) return fail(c, "%s", "GetNominalsOfContinuousStates: wrong number of states");
     for (size_t i = 0; i < nx; i++) x[i] = VARS[VR_X0 + i].nominal;
     return ST_OK;
 }
 
-Status inst_update_discrete(Instance *c, int *changed) {
-    if (!c->table_ready) return fail(c, "%s", "event update called before initialisation");
+ITVMS_INTERNAL Status inst_update_discrete(Instance *c, int *changed) {
+    if (c->table_src < 0) return fail(c, "%s", "event update called before initialisation");
     *changed = 0;
     for (int it = 0; it < 100; it++) {
         if (!model_update_modes(&c->s, &c->table)) return ST_OK;
@@ -433,30 +484,67 @@ Status inst_update_discrete(Instance *c, int *changed) {
 
 /* ---------------------------------------------------------------------------------- FMU state */
 
-Status inst_get_state(Instance *c, void **state) {
+/* field-by-field copy into zeroed memory: no uninitialised padding is ever serialised */
+static void copy_model_state(ModelState *dst, const ModelState *src) {
+    memset(dst, 0, sizeof *dst);
+    memcpy(dst->v, src->v, sizeof dst->v);
+    dst->time = src->time;
+    memcpy(dst->b, src->b, sizeof dst->b);
+    dst->seg = src->seg;
+    dst->contact = src->contact;
+    dst->seg_rev = src->seg_rev;
+    dst->seg_lo = src->seg_lo;
+    dst->seg_hi = src->seg_hi;
+    dst->events = src->events;
+}
+
+ITVMS_INTERNAL Status inst_get_state(Instance *c, void **state) {
     SavedState *p = *state ? *state : malloc(sizeof *p);
     if (!p) return fail(c, "%s", "out of memory");
+    memset(p, 0, sizeof *p);
     p->magic = STATE_MAGIC;
     p->size = sizeof *p;
-    p->mode = c->mode;
-    p->s = c->s;
+    p->mode = (int)c->mode;
+    copy_model_state(&p->s, &c->s);
     *state = p;
     return ST_OK;
 }
 
-Status inst_set_state(Instance *c, const void *state) {
+/* everything a state must satisfy without knowing the table: 0 = valid */
+static const char *check_saved(const SavedState *p) {
+    if (p->magic != STATE_MAGIC || p->size != sizeof *p) return "not a state of this FMU";
+    if (p->pad != 0) return "corrupt header";
+    if (p->mode < MODE_INSTANTIATED || p->mode > MODE_TERMINATED) return "invalid mode";
+    for (unsigned i = 0; i < NVARS; i++)
+        if (!isfinite(p->s.v[i])) return "non-finite variable value";
+    if (!isfinite(p->s.time) || !isfinite(p->s.seg_rev) || !isfinite(p->s.events) || p->s.events < 0.0)
+        return "non-finite time or discrete state";
+    if (isnan(p->s.seg_lo) || isnan(p->s.seg_hi)) return "invalid segment bounds";
+    for (unsigned i = 0; i < NBOOLS; i++)
+        if (p->s.b[i] != 0 && p->s.b[i] != 1) return "invalid Boolean value";
+    if (p->s.contact < -1 || p->s.contact > 1 || p->s.seg < 0) return "invalid contact mode or segment";
+    return NULL;
+}
+
+ITVMS_INTERNAL Status inst_set_state(Instance *c, const void *state) {
     const SavedState *p = state;
-    if (!p || p->magic != STATE_MAGIC || p->size != sizeof *p) return fail(c, "%s", "SetFMUState: invalid state");
-    if (p->mode != MODE_INSTANTIATED && p->mode != MODE_INIT && !c->table_ready) {
-        memcpy(c->s.b, p->s.b, sizeof c->s.b);
-        if (load_table(c) != ST_OK) return ST_ERROR;
+    if (!p) return fail(c, "%s", "SetFMUState: NULL state");
+    const char *why = check_saved(p);
+    if (why) return fail(c, "SetFMUState: %s", why);
+    ModelState keep;
+    copy_model_state(&keep, &c->s);
+    copy_model_state(&c->s, &p->s);
+    if (p->mode != MODE_INSTANTIATED) {
+        if (ensure_table(c) != ST_OK || (p->mode != MODE_INIT && model_check_discrete(&c->s, &c->table) != 0)) {
+            copy_model_state(&c->s, &keep);
+            return fail(c, "%s", "SetFMUState: the state does not fit the stiffness table of this instance");
+        }
     }
-    c->s = p->s;
-    c->mode = p->mode;
+    c->mode = (Mode)p->mode;
     return ST_OK;
 }
 
-Status inst_free_state(Instance *c, void **state) {
+ITVMS_INTERNAL Status inst_free_state(Instance *c, void **state) {
     (void)c;
     if (state) {
         free(*state);
@@ -465,17 +553,24 @@ Status inst_free_state(Instance *c, void **state) {
     return ST_OK;
 }
 
-size_t inst_serialized_size(void) { return sizeof(SavedState); }
+ITVMS_INTERNAL size_t inst_serialized_size(void) { return sizeof(SavedState); }
 
-Status inst_deserialize_state(Instance *c, const void *bytes, size_t size, void **state) {
+/* *state is an output: its value on entry is never read (it may be uninitialised) */
+ITVMS_INTERNAL Status inst_deserialize_state(Instance *c, const void *bytes, size_t size, void **state) {
     SavedState tmp;
+    if (!state) return fail(c, "%s", "DeserializeFMUState: NULL output pointer");
+    *state = NULL;
     if (!bytes || size != sizeof tmp) return fail(c, "%s", "DeserializeFMUState: buffer of the wrong size");
     memcpy(&tmp, bytes, sizeof tmp);
-    if (tmp.magic != STATE_MAGIC || tmp.size != sizeof tmp)
-        return fail(c, "%s", "DeserializeFMUState: not a state of this FMU");
-    SavedState *p = *state ? *state : malloc(sizeof *p);
+    const char *why = check_saved(&tmp);
+    if (why) return fail(c, "DeserializeFMUState: %s", why);
+    SavedState *p = malloc(sizeof *p);
     if (!p) return fail(c, "%s", "out of memory");
-    *p = tmp;
+    memset(p, 0, sizeof *p);
+    p->magic = tmp.magic;
+    p->size = tmp.size;
+    p->mode = tmp.mode;
+    copy_model_state(&p->s, &tmp.s);
     *state = p;
     return ST_OK;
 }

@@ -6,6 +6,7 @@
 
 #include <stddef.h>
 
+#include "internal.h"
 #include "model.h"
 
 typedef enum { ST_OK = 0, ST_WARNING = 1, ST_DISCARD = 2, ST_ERROR = 3, ST_FATAL = 4 } Status;
@@ -24,56 +25,61 @@ struct Instance {
     int logging_on;
     LogFn log;
     void *env;           /* importer's environment pointer */
-    const void *callbacks; /* FMI 2.0 callback functions (fmi2.c) */
+    const void *callbacks; /* the layer's copy of the importer's callbacks (in cb_store) */
+    void *cb_store[8];   /* storage of that copy (FMI 2.0: fmi2CallbackFunctions) */
     Mode mode;
     ModelState s;
     Table table;
-    int table_ready;
+    int table_src;       /* -1 no table loaded, 0 embedded, 1 resource file */
+    int table_fallback;  /* 1: the resource file was missing, the embedded table is used */
 };
 
-/* Create an instance (NULL on failure, after logging through log). resource_dir: native path. */
-Instance *inst_new(const char *name, const char *resource_dir, int cosim, LogFn log, void *env,
-                   const void *callbacks, int logging_on);
-void inst_free(Instance *c);
-void inst_reset(Instance *c);
-void inst_log(Instance *c, Status st, const char *category, const char *fmt, ...)
+/* Create an instance (NULL on failure). resource_dir: native path or NULL. The callbacks
+ * (cb_size bytes, <= sizeof cb_store) are copied. */
+ITVMS_INTERNAL Instance *inst_new(const char *name, const char *resource_dir, int cosim, LogFn log, void *env,
+                                  const void *callbacks, size_t cb_size, int logging_on);
+ITVMS_INTERNAL void inst_free(Instance *c);
+ITVMS_INTERNAL void inst_reset(Instance *c);
+ITVMS_INTERNAL void inst_log(Instance *c, Status st, const char *category, const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
 
-Status inst_enter_init(Instance *c);
-Status inst_exit_init(Instance *c);
-Status inst_get_real(Instance *c, const unsigned *vr, size_t n, double *value);
-Status inst_set_real(Instance *c, const unsigned *vr, size_t n, const double *value);
-Status inst_get_bool(Instance *c, const unsigned *vr, size_t n, int *value);
-Status inst_set_bool(Instance *c, const unsigned *vr, size_t n, const int *value);
-Status inst_do_step(Instance *c, double t, double h);
+ITVMS_INTERNAL Status inst_enter_init(Instance *c);
+/* fmi3EnterStepMode: only from Event Mode of a Co-Simulation instance */
+ITVMS_INTERNAL Status inst_enter_step_mode(Instance *c);
+ITVMS_INTERNAL Status inst_exit_init(Instance *c);
+ITVMS_INTERNAL Status inst_get_real(Instance *c, const unsigned *vr, size_t n, double *value);
+ITVMS_INTERNAL Status inst_set_real(Instance *c, const unsigned *vr, size_t n, const double *value);
+ITVMS_INTERNAL Status inst_get_bool(Instance *c, const unsigned *vr, size_t n, int *value);
+ITVMS_INTERNAL Status inst_set_bool(Instance *c, const unsigned *vr, size_t n, const int *value);
+ITVMS_INTERNAL Status inst_do_step(Instance *c, double t, double h);
 
 /* Model Exchange */
-Status inst_set_time(Instance *c, double t);
-Status inst_set_states(Instance *c, const double *x, size_t nx);
-Status inst_get_states(Instance *c, double *x, size_t nx);
-Status inst_get_derivatives(Instance *c, double *dx, size_t nx);
-Status inst_get_indicators(Instance *c, double *z, size_t nz);
-Status inst_get_nominals(Instance *c, double *x, size_t nx);
+ITVMS_INTERNAL Status inst_set_time(Instance *c, double t);
+ITVMS_INTERNAL Status inst_set_states(Instance *c, const double *x, size_t nx);
+ITVMS_INTERNAL Status inst_get_states(Instance *c, double *x, size_t nx);
+ITVMS_INTERNAL Status inst_get_derivatives(Instance *c, double *dx, size_t nx);
+ITVMS_INTERNAL Status inst_get_indicators(Instance *c, double *z, size_t nz);
+ITVMS_INTERNAL Status inst_get_nominals(Instance *c, double *x, size_t nx);
 /* Event iteration: *changed = 1 if a discrete state changed. */
-Status inst_update_discrete(Instance *c, int *changed);
+ITVMS_INTERNAL Status inst_update_discrete(Instance *c, int *changed);
 
-/* FMU state (a plain copy of ModelState) */
-Status inst_get_state(Instance *c, void **state);
-Status inst_set_state(Instance *c, const void *state);
-Status inst_free_state(Instance *c, void **state);
-size_t inst_serialized_size(void);
+/* FMU state: a zero-padded copy of the mode and ModelState */
+ITVMS_INTERNAL Status inst_get_state(Instance *c, void **state);
+ITVMS_INTERNAL Status inst_set_state(Instance *c, const void *state);
+ITVMS_INTERNAL Status inst_free_state(Instance *c, void **state);
+ITVMS_INTERNAL size_t inst_serialized_size(void);
 /* Copy a serialized state (bytes from a state of inst_get_state) into *state, after checking it. */
-Status inst_deserialize_state(Instance *c, const void *bytes, size_t size, void **state);
+ITVMS_INTERNAL Status inst_deserialize_state(Instance *c, const void *bytes, size_t size, void **state);
 
 /* Convert an FMI 2.0 resource URI ("file:///...", "file:/...", "file://localhost/...",
  * percent-encoded) to a native directory path ending in '/'. Returns 0, or -1 if the URI is not a
  * local file URI or does not fit into out. */
-int uri_to_path(const char *uri, char *out, size_t outlen);
+ITVMS_INTERNAL int uri_to_path(const char *uri, char *out, size_t outlen);
 
 /* "Function not supported" helper for the FMI layers. */
-Status inst_unsupported(Instance *c, const char *function);
+ITVMS_INTERNAL Status inst_unsupported(Instance *c, const char *function);
 
 #endif

@@ -1,9 +1,10 @@
-/* The 6-DOF gear-pair vibration model of docs/model/dynamics.md (sections 3, 4.2, 5) in C.
+/* The 1-, 6- and 8-DOF gear-pair vibration models of docs/model/dynamics.md (sections 3-5) in C.
  *
- * State z = [x1, y1, x2, y2, phi1, q, vx1, vy1, vx2, vy2, phi1_dot, q_dot]; the angles are deviations
- * from the nominal rigid rotation (phi_i = theta_i - Omega_i t). The stiffness is read from the table
- * at the dynamic angle of the cracked gear theta_a; the discrete states (table segment between two
- * breakpoints, contact mode) are frozen during a step and changed at events. */
+ * States: positions then velocities, angles as deviations from the nominal rigid rotation
+ * (phi_i = theta_i - Omega_i t) and q = r_b1 theta1 - r_b2 theta2 (the DTE), in the order of
+ * fmu/variables.py. The stiffness is read from the table at the dynamic angle of the cracked gear
+ * theta_a (and, with a load axis, at the current mesh force); the discrete states (table segment
+ * between two breakpoints, contact mode) are frozen during a step and changed at events. */
 #include "model.h"
 
 #include <math.h>
@@ -11,7 +12,23 @@
 
 #define P(name) (s->v[VR_##name])
 
+#if MODEL_DOF == 1
+enum { PHI1, Q, DPHI1, DQ };
+#elif MODEL_DOF == 6
 enum { X1, Y1, X2, Y2, PHI1, Q, VX1, VY1, VX2, VY2, DPHI1, DQ };
+#elif MODEL_DOF == 8
+enum { X1, Y1, X2, Y2, PHIM, PHI1, Q, PHIL, VX1, VY1, VX2, VY2, DPHIM, DPHI1, DQ, DPHIL };
+#else
+#error "MODEL_DOF must be 1, 6 or 8"
+#endif
+
+#if MODEL_DOF == 1
+#define BEARING_Y(x) 0.0
+#define BEARING_VY(x) 0.0
+#else
+#define BEARING_Y(x) ((x)[Y1] - (x)[Y2])
+#define BEARING_VY(x) ((x)[VY1] - (x)[VY2])
+#endif
 
 typedef struct {
     double theta_a, k, delta, ddelta, force, contact;
@@ -31,49 +48,44 @@ static void angle_gear(const ModelState *s, double time, const double *x, double
     }
 }
 
+/* scaled stiffness at theta on the current segment; with a load axis at the elastic mesh force
+ * |k fd| by the fixed-point iteration of dynamics.models (seeded with the nominal force) */
+static double stiffness(const ModelState *s, const Table *t, double theta, double fd) {
+    double sc = P(stiffness_scale);
+    if (!t->nl) return sc * table_eval_segment(t, theta, s->seg_lo, s->seg_hi, 0.0);
+    double k = sc * table_eval_segment(t, theta, s->seg_lo, s->seg_hi, P(nominal_force));
+    k = sc * table_eval_segment(t, theta, s->seg_lo, s->seg_hi, fabs(k * fd));
+    return sc * table_eval_segment(t, theta, s->seg_lo, s->seg_hi, fabs(k * fd));
+}
+
 static void mesh(const ModelState *s, const Table *t, double time, const double *x, Mesh *m) {
     double rate, ea = P(ste_amplitude), B = P(backlash);
     angle_gear(s, time, x, &m->theta_a, &rate);
     double e = ea * sin(Z_ANGLE_GEAR * m->theta_a);
     double de = ea * Z_ANGLE_GEAR * rate * cos(Z_ANGLE_GEAR * m->theta_a);
-    m->delta = x[Q] + x[Y1] - x[Y2] - e;
-    m->ddelta = x[DQ] + x[VY1] - x[VY2] - de;
-    m->k = P(stiffness_scale) * table_eval_segment(t, m->theta_a, s->seg_lo, s->seg_hi);
-    double f;
-    if (B <= 0.0) { /* linear mesh: no contact events */
-        f = m->delta;
-        m->contact = 1.0;
-    } else if (s->contact > 0) {
-        f = m->delta;
+    m->delta = x[Q] + BEARING_Y(x) - e;
+    m->ddelta = x[DQ] + BEARING_VY(x) - de;
+    double fd;
+    if (B <= 0.0 || s->contact > 0) { /* linear mesh or drive flank */
+        fd = m->delta;
         m->contact = 1.0;
     } else if (s->contact < 0) {
-        f = m->delta + B;
+        fd = m->delta + B;
         m->contact = 1.0;
     } else {
-        f = 0.0;
+        fd = m->delta;
         m->contact = 0.0;
     }
-    m->force = m->k * f + s->c_mesh * m->contact * m->ddelta;
+    m->k = stiffness(s, t, m->theta_a, fd);
+    m->force = m->contact * (m->k * fd + P(mesh_damping) * m->ddelta);
 }
 
-int model_check(const ModelState *s, char *msg, size_t n) {
+ITVMS_INTERNAL int model_check(const ModelState *s, char *msg, size_t n) {
     if (!(P(internal_step) > 0.0)) {
         snprintf(msg, n, "internal_step must be > 0 s; got %g", P(internal_step));
         return -1;
     }
     return 0;
-}
-
-/* revolution mean of the evaluated table (itvms.regularise.revolution_integral / 2 pi) */
-static double table_mean(const Table *t) {
-    unsigned n = t->n;
-    const double *a = t->coef, *sl = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n, *bc = a + 4 * n;
-    double sum = 0.0;
-    for (unsigned j = 0; j < n; j++) {
-        double beta = bc[j] < 1.0 ? bc[j] : 1.0;
-        sum += a[j] * beta + sl[j] * (0.5 * beta * beta) + a2[j] * (1.0 - beta) + s2[j] * (0.5 * (1.0 - beta * beta));
-    }
-    return sum / n;
 }
 
 static void update_segment_bounds(ModelState *s, const Table *t) {
@@ -105,57 +117,77 @@ static void set_segment(ModelState *s, const Table *t, double theta) {
     update_segment_bounds(s, t);
 }
 
-void model_initialize(ModelState *s, const Table *t) {
+/* docs/model/dynamics.md section 5: static equilibrium under torque_drive at the start time, with
+ * the angle gear on its nominal rotation (theta_a = Omega_a t0) and the load torque balanced */
+static void equilibrium(ModelState *s, const Table *t, double *x) {
     double rb1 = P(base_radius_pinion), rb2 = P(base_radius_wheel);
-    double I1 = P(inertia_pinion), I2 = P(inertia_wheel);
-    double me = 1.0 / (rb1 * rb1 / I1 + rb2 * rb2 / I2);
-    s->k_mean = P(stiffness_scale) * table_mean(t);
-    s->c_mesh = 2.0 * P(mesh_damping_ratio) * sqrt(s->k_mean * me);
+    double F0 = P(torque_drive) / rb1;
+    double theta0 = (ANGLE_GEAR == 1 ? P(speed_pinion) : omega2(s)) * s->time;
+    for (int i = 0; i < NX; i++) x[i] = 0.0;
+    set_segment(s, t, theta0);
+    double k0 = P(stiffness_scale) * table_eval(t, theta0, fabs(F0));
+    double q0 = F0 / k0 + P(ste_amplitude) * sin(Z_ANGLE_GEAR * theta0);
+#if MODEL_DOF != 1
+    double kb = P(bearing_stiffness);
+    x[Y1] = -F0 / kb;
+    x[Y2] = F0 / kb;
+    q0 += x[Y2] - x[Y1];
+#endif
+    x[Q] = q0;
+    x[PHI1] = ANGLE_GEAR == 1 ? 0.0 : q0 / rb1; /* the angle gear's deviation is 0 */
+#if MODEL_DOF == 8
+    double phi2 = (rb1 * x[PHI1] - q0) / rb2;
+    x[PHIM] = x[PHI1] + P(torque_drive) / P(shaft_stiffness_motor);
+    x[PHIL] = phi2 - P(torque_load) / P(shaft_stiffness_load);
+#else
+    (void)rb2;
+#endif
+}
+
+ITVMS_INTERNAL void model_initialize(ModelState *s, const Table *t) {
     double *x = &s->v[VR_X0];
-    if (BOOLP(s, start_in_equilibrium)) {
-        /* docs/model/dynamics.md section 5: static equilibrium at theta_a = 0 */
-        double F0 = P(torque_drive) / rb1, kb = P(bearing_stiffness);
-        double k0 = P(stiffness_scale) * table_eval(t, 0.0);
-        double d0 = F0 / k0;
-        for (int i = 0; i < NX; i++) x[i] = 0.0;
-        x[Y1] = -F0 / kb;
-        x[Y2] = F0 / kb;
-        x[Q] = d0 + x[Y2] - x[Y1];
-        x[PHI1] = ANGLE_GEAR == 1 ? 0.0 : x[Q] / rb1;
-        /* the equilibrium is at theta_a = 0: shift the nominal rotation when starting at t != 0 */
-    }
+    if (BOOLP(s, start_in_equilibrium)) equilibrium(s, t, x);
     double theta, rate;
     angle_gear(s, s->time, x, &theta, &rate);
     set_segment(s, t, theta);
     s->contact = 1;
     if (P(backlash) > 0.0) {
         Mesh m;
-        s->contact = 1;
         mesh(s, t, s->time, x, &m);
         s->contact = m.delta >= 0.0 ? 1 : (m.delta + P(backlash) < 0.0 ? -1 : 0);
     }
     s->events = 0;
 }
 
-void model_derivatives(const ModelState *s, const Table *t, double time, const double *x, double *dx) {
+ITVMS_INTERNAL void model_derivatives(const ModelState *s, const Table *t, double time, const double *x, double *dx) {
     Mesh m;
     mesh(s, t, time, x, &m);
-    double m1 = P(mass_pinion), m2 = P(mass_wheel), I1 = P(inertia_pinion), I2 = P(inertia_wheel);
+    double I1 = P(inertia_pinion), I2 = P(inertia_wheel);
     double rb1 = P(base_radius_pinion), rb2 = P(base_radius_wheel);
-    double kb = P(bearing_stiffness), cb = P(bearing_damping);
     double F = m.force;
-    for (int i = 0; i < 6; i++) dx[i] = x[i + 6];
+    for (int i = 0; i < NX / 2; i++) dx[i] = x[i + NX / 2];
+#if MODEL_DOF != 1
+    double m1 = P(mass_pinion), m2 = P(mass_wheel), kb = P(bearing_stiffness), cb = P(bearing_damping);
     dx[VX1] = (-kb * x[X1] - cb * x[VX1]) / m1;
     dx[VY1] = (-kb * x[Y1] - cb * x[VY1] - F) / m1;
     dx[VX2] = (-kb * x[X2] - cb * x[VX2]) / m2;
     dx[VY2] = (-kb * x[Y2] - cb * x[VY2] + F) / m2;
-    double ddphi1 = (P(torque_drive) - rb1 * F) / I1;
-    double ddphi2 = (rb2 * F - P(torque_load)) / I2;
-    dx[DPHI1] = ddphi1;
-    dx[DQ] = rb1 * ddphi1 - rb2 * ddphi2;
+#endif
+#if MODEL_DOF == 8
+    double phi2 = (rb1 * x[PHI1] - x[Q]) / rb2, w2 = (rb1 * x[DPHI1] - x[DQ]) / rb2;
+    double Ms1 = P(shaft_stiffness_motor) * (x[PHIM] - x[PHI1]) + P(shaft_damping_motor) * (x[DPHIM] - x[DPHI1]);
+    double Ms2 = P(shaft_stiffness_load) * (phi2 - x[PHIL]) + P(shaft_damping_load) * (w2 - x[DPHIL]);
+    double a1 = (Ms1 - rb1 * F) / I1, a2 = (rb2 * F - Ms2) / I2;
+    dx[DPHIM] = (P(torque_drive) - Ms1) / P(motor_inertia);
+    dx[DPHIL] = (Ms2 - P(torque_load)) / P(load_inertia);
+#else
+    double a1 = (P(torque_drive) - rb1 * F) / I1, a2 = (rb2 * F - P(torque_load)) / I2;
+#endif
+    dx[DPHI1] = a1;
+    dx[DQ] = rb1 * a1 - rb2 * a2;
 }
 
-void model_event_indicators(const ModelState *s, const Table *t, double time, const double *x, double *z) {
+ITVMS_INTERNAL void model_event_indicators(const ModelState *s, const Table *t, double time, const double *x, double *z) {
     if (t->nb > 0) {
         double theta, rate;
         angle_gear(s, time, x, &theta, &rate);
@@ -166,17 +198,18 @@ void model_event_indicators(const ModelState *s, const Table *t, double time, co
         z[1] = 1.0;
     }
     if (P(backlash) > 0.0) {
-        Mesh m;
-        mesh(s, t, time, x, &m);
-        z[2] = m.delta;
-        z[3] = m.delta + P(backlash);
+        double theta, rate;
+        angle_gear(s, time, x, &theta, &rate);
+        double d = x[Q] + BEARING_Y(x) - P(ste_amplitude) * sin(Z_ANGLE_GEAR * theta);
+        z[2] = d;
+        z[3] = d + P(backlash);
     } else {
         z[2] = 1.0;
         z[3] = 1.0;
     }
 }
 
-int model_update_modes(ModelState *s, const Table *t) {
+ITVMS_INTERNAL int model_update_modes(ModelState *s, const Table *t) {
     double z[NZ];
     int changed = 0;
     const double *x = &s->v[VR_X0];
@@ -204,11 +237,18 @@ int model_update_modes(ModelState *s, const Table *t) {
         s->contact = contact;
         changed = 1;
     }
-    if (changed) s->events++;
+    if (changed) s->events += 1.0;
     return changed;
 }
 
-void model_outputs(ModelState *s, const Table *t) {
+ITVMS_INTERNAL int model_check_discrete(const ModelState *s, const Table *t) {
+    if (s->contact < -1 || s->contact > 1) return -1;
+    if (t->nb == 0) return s->seg == 0 ? 0 : -1;
+    if (s->seg < 0 || (unsigned)s->seg >= t->nb || !isfinite(s->seg_rev)) return -1;
+    return isfinite(s->seg_lo) && isfinite(s->seg_hi) && s->seg_lo < s->seg_hi ? 0 : -1;
+}
+
+ITVMS_INTERNAL void model_outputs(ModelState *s, const Table *t) {
     const double *x = &s->v[VR_X0];
     double *dx = &s->v[VR_DX0];
     double time = s->time, rb1 = P(base_radius_pinion), rb2 = P(base_radius_wheel);
@@ -228,10 +268,19 @@ void model_outputs(ModelState *s, const Table *t) {
     P(omega_wheel) = omega2(s) + dphi2;
     double a = fmod(m.theta_a, TABLE_TWO_PI);
     P(angle) = a < 0.0 ? a + TABLE_TWO_PI : a;
+#if MODEL_DOF != 1
     P(ax1) = dx[VX1];
     P(ay1) = dx[VY1];
     P(ax2) = dx[VX2];
     P(ay2) = dx[VY2];
+#endif
+#if MODEL_DOF == 8
+    P(omega_motor) = P(speed_pinion) + x[DPHIM];
+    P(omega_load) = omega2(s) + x[DPHIL];
+    P(shaft_torque_motor) =
+        P(shaft_stiffness_motor) * (x[PHIM] - x[PHI1]) + P(shaft_damping_motor) * (x[DPHIM] - x[DPHI1]);
+    P(shaft_torque_load) = P(shaft_stiffness_load) * (phi2 - x[PHIL]) + P(shaft_damping_load) * (dphi2 - x[DPHIL]);
+#endif
     double z[NZ];
     model_event_indicators(s, t, time, x, z);
     P(z_breakpoint_up) = isfinite(z[0]) ? z[0] : -1.0;

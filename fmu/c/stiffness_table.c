@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-unsigned long long table_fnv1a64(const unsigned char *data, size_t n) {
+ITVMS_INTERNAL unsigned long long table_fnv1a64(const unsigned char *data, size_t n) {
     unsigned long long h = 14695981039346656037ULL;
     for (size_t i = 0; i < n; i++) {
         h ^= data[i];
@@ -22,22 +22,36 @@ static double grid_position(double p, unsigned n) {
     return fabs(x - r) <= 1e-9 ? r : x;
 }
 
-int table_init(Table *t, unsigned n, const double *angle, const double *k, unsigned nb, const double *bp,
-               double mesh_period, const char *hash, char *err, size_t errlen) {
+ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const double *k, unsigned nb, const double *bp,
+               unsigned nl, const double *load, double mesh_period, const char *hash, char *err, size_t errlen) {
     memset(t, 0, sizeof(*t));
     if (n < 4 || n > TABLE_MAX_POINTS) {
         snprintf(err, errlen, "stiffness table: number of points must be in [4, %u]; got %u", TABLE_MAX_POINTS, n);
         return -1;
     }
+    if (nl > TABLE_MAX_LOADS) {
+        snprintf(err, errlen, "stiffness table: load axis must have <= %u points; got %u", TABLE_MAX_LOADS, nl);
+        return -1;
+    }
+    unsigned rows = nl > 1 ? nl : 1;
     double d = TABLE_TWO_PI / n;
-    for (unsigned i = 0; i < n; i++) {
-        if (!(fabs(angle[i] - i * d) <= 1e-9)) {
+    for (unsigned i = 0; i < n; i++) { /* itvms.table: uniform grid within 1e-9 of the spacing */
+        if (!(fabs(angle[i] - i * d) <= 1e-9 * d)) {
             snprintf(err, errlen, "stiffness table: angle grid must be uniform on [0, 2pi) (angle[%u] = %.17g, "
                      "expected %.17g)", i, angle[i], i * d);
             return -1;
         }
-        if (!isfinite(k[i]) || k[i] < 0.0) {
-            snprintf(err, errlen, "stiffness table: k[%u] must be finite and >= 0 N/m; got %g", i, k[i]);
+    }
+    for (size_t i = 0; i < (size_t)rows * n; i++) {
+        if (!(isfinite(k[i]) && k[i] > 0.0)) {
+            snprintf(err, errlen, "stiffness table: k[%zu] must be finite and > 0 N/m; got %g", i, k[i]);
+            return -1;
+        }
+    }
+    for (unsigned j = 0; j < nl; j++) {
+        if (!(isfinite(load[j]) && load[j] > 0.0) || (j > 0 && !(load[j] > load[j - 1]))) {
+            snprintf(err, errlen, "stiffness table: load axis must be finite, > 0 N and strictly increasing; "
+                     "load[%u] = %g", j, load[j]);
             return -1;
         }
     }
@@ -52,19 +66,26 @@ int table_init(Table *t, unsigned n, const double *angle, const double *k, unsig
         snprintf(err, errlen, "stiffness table: mesh period must be in (0, 2pi] rad; got %g", mesh_period);
         return -1;
     }
-    double *cf = malloc(5 * (size_t)n * sizeof(double));
-    if (!cf) {
+    double *cf = malloc((4 * (size_t)rows + 1) * n * sizeof(double));
+    double *idf = malloc((nl > 1 ? nl - 1 : 1) * sizeof(double));
+    if (!cf || !idf) {
+        free(cf);
+        free(idf);
         snprintf(err, errlen, "stiffness table: out of memory");
         return -1;
     }
+    for (unsigned j = 0; j + 1 < nl; j++) idf[j] = 1.0 / (load[j + 1] - load[j]);
     /* itvms.regularise.cell_coefficients: cell j holds a + s d left of its breakpoint and
      * a2 + s2 d right of it (d in [0, 1) across the cell); bc = breakpoint position in the cell */
-    double *a = cf, *s = cf + n, *a2 = cf + 2 * n, *s2 = cf + 3 * n, *bc = cf + 4 * n;
-    double inv_h = n / TABLE_TWO_PI;
-    for (unsigned i = 0; i < n; i++) {
-        a[i] = a2[i] = k[i];
-        s[i] = s2[i] = k[(i + 1) % n] - k[i];
-        bc[i] = INFINITY;
+    double *bc = cf + 4 * (size_t)rows * n;
+    for (unsigned i = 0; i < n; i++) bc[i] = INFINITY;
+    for (unsigned r = 0; r < rows; r++) {
+        const double *kr = k + (size_t)r * n;
+        double *a = cf + 4 * (size_t)r * n, *s = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n;
+        for (unsigned i = 0; i < n; i++) {
+            a[i] = a2[i] = kr[i];
+            s[i] = s2[i] = kr[(i + 1) % n] - kr[i];
+        }
     }
     for (unsigned j = 0; j < nb; j++) {
         double x = grid_position(bp[j], n);
@@ -75,27 +96,36 @@ int table_init(Table *t, unsigned n, const double *angle, const double *k, unsig
             snprintf(err, errlen, "stiffness table: breakpoint %u at %g rad is within one grid cell of another "
                      "(need >= 2 samples per smooth segment)", j, bp[j]);
             free(cf);
+            free(idf);
             return -1;
         }
-        s[c0] = k[c0] - k[cm1];
-        s2[c0] = k[c2] - k[c1];
-        a2[c0] = k[c1] - s2[c0];
+        for (unsigned r = 0; r < rows; r++) {
+            const double *kr = k + (size_t)r * n;
+            double *a = cf + 4 * (size_t)r * n, *s = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n;
+            s[c0] = kr[c0] - kr[cm1];
+            s2[c0] = kr[c2] - kr[c1];
+            a2[c0] = kr[c1] - s2[c0];
+        }
         bc[c0] = x - (double)c;
     }
     t->n = n;
     t->nb = nb;
+    t->nl = nl > 1 ? nl : 0;
     t->angle = angle;
     t->k = k;
     t->bp = bp;
+    t->load = load;
     t->coef = cf;
-    t->inv_h = inv_h;
+    t->inv_df = idf;
+    t->inv_h = n / TABLE_TWO_PI;
     t->mesh_period = mesh_period;
     snprintf(t->hash, sizeof(t->hash), "%s", hash ? hash : "");
     return 0;
 }
 
-void table_free(Table *t) {
+ITVMS_INTERNAL void table_free(Table *t) {
     free(t->coef);
+    free(t->inv_df);
     free(t->owned);
     memset(t, 0, sizeof(*t));
 }
@@ -109,20 +139,22 @@ static unsigned cell_index(double fl, unsigned n) {
     return i < n ? i : 0;
 }
 
-double table_eval(const Table *t, double theta) {
+/* row r of the natural evaluation at x = theta n / (2 pi) */
+static double row_eval(const Table *t, unsigned r, double x) {
     unsigned n = t->n;
-    double x = theta * t->inv_h, fl = floor(x), d = x - fl;
+    double fl = floor(x), d = x - fl;
     unsigned j = cell_index(fl, n);
-    const double *cf = t->coef;
-    double b = cf[4 * n + j];
+    const double *cf = t->coef + 4 * (size_t)r * n, *bc = t->coef + 4 * (size_t)(t->nl ? t->nl : 1) * n;
+    double b = bc[j];
     if (b < 2.0 && d >= b - (fabs(x) + n) * SNAP) return cf[2 * n + j] + cf[3 * n + j] * d;
     return cf[j] + cf[n + j] * d;
 }
 
-double table_eval_segment(const Table *t, double theta, double lo, double hi) {
-    if (!isfinite(lo) || !isfinite(hi)) return table_eval(t, theta);
+/* row r held on the segment [lo, hi): see table_eval_segment */
+static double row_eval_segment(const Table *t, unsigned r, double theta, double lo, double hi) {
+    if (!isfinite(lo) || !isfinite(hi)) return row_eval(t, r, theta * t->inv_h);
     unsigned n = t->n;
-    const double *cf = t->coef;
+    const double *cf = t->coef + 4 * (size_t)r * n;
     double x = theta * t->inv_h, fl = floor(x);
     double chi = ceil(grid_position(hi, n)) - 1.0, clo = ceil(grid_position(lo, n)) - 1.0;
     if (theta >= hi || fl >= chi) { /* cell of the upper breakpoint: its left branch, extended */
@@ -133,7 +165,46 @@ double table_eval_segment(const Table *t, double theta, double lo, double hi) {
         unsigned j = cell_index(clo, n);
         return cf[2 * n + j] + cf[3 * n + j] * (x - clo);
     }
-    return table_eval(t, theta); /* a cell without breakpoint */
+    return row_eval(t, r, x); /* a cell without breakpoint */
+}
+
+/* load row i and weight w of the force F (itvms.table scalar path: clamped outside the axis) */
+static unsigned load_row(const Table *t, double F, double *w) {
+    unsigned nl = t->nl;
+    if (F >= t->load[nl - 1]) {
+        *w = 1.0;
+        return nl - 2;
+    }
+    if (F > t->load[0]) {
+        unsigned lo = 0, hi = nl; /* bisect_right: first index with load > F */
+        while (lo < hi) {
+            unsigned mid = (lo + hi) / 2;
+            if (F < t->load[mid]) hi = mid;
+            else lo = mid + 1;
+        }
+        unsigned i = lo - 1;
+        *w = (F - t->load[i]) * t->inv_df[i];
+        return i;
+    }
+    *w = 0.0;
+    return 0;
+}
+
+ITVMS_INTERNAL double table_eval(const Table *t, double theta, double F) {
+    double x = theta * t->inv_h;
+    if (!t->nl) return row_eval(t, 0, x);
+    double w;
+    unsigned i = load_row(t, F, &w);
+    double v0 = row_eval(t, i, x);
+    return v0 + w * (row_eval(t, i + 1, x) - v0);
+}
+
+ITVMS_INTERNAL double table_eval_segment(const Table *t, double theta, double lo, double hi, double F) {
+    if (!t->nl) return row_eval_segment(t, 0, theta, lo, hi);
+    double w;
+    unsigned i = load_row(t, F, &w);
+    double v0 = row_eval_segment(t, i, theta, lo, hi);
+    return v0 + w * (row_eval_segment(t, i + 1, theta, lo, hi) - v0);
 }
 
 static uint32_t rd_u32(const unsigned char *p) {
@@ -151,7 +222,7 @@ static double rd_f64(const unsigned char *p) {
     return d;
 }
 
-int table_load_file(Table *t, const char *path, char *err, size_t errlen) {
+ITVMS_INTERNAL int table_load_file(Table *t, const char *path, char *err, size_t errlen) {
     memset(t, 0, sizeof(*t));
     FILE *fp = fopen(path, "rb");
     if (!fp) {
@@ -161,7 +232,7 @@ int table_load_file(Table *t, const char *path, char *err, size_t errlen) {
     unsigned char *buf = NULL;
     long size = -1;
     if (fseek(fp, 0, SEEK_END) == 0) size = ftell(fp);
-    if (size < TABLE_HEADER_SIZE + 8 || size > (long)(TABLE_HEADER_SIZE + 8 + 8.0 * 3 * TABLE_MAX_POINTS)) {
+    if (size < TABLE_HEADER_SIZE + 8 || size > (long)(TABLE_HEADER_SIZE + 8 + 8.0 * 4 * TABLE_MAX_POINTS)) {
         fclose(fp);
         snprintf(err, errlen, "stiffness table file %s is corrupt: size %ld bytes", path, size);
         return -1;
@@ -175,11 +246,13 @@ int table_load_file(Table *t, const char *path, char *err, size_t errlen) {
         return -1;
     }
     const char *why = NULL;
-    uint32_t version = rd_u32(buf + 8), n = rd_u32(buf + 12), nb = rd_u32(buf + 16);
+    uint32_t version = rd_u32(buf + 8), n = rd_u32(buf + 12), nb = rd_u32(buf + 16), nl = rd_u32(buf + 20);
+    size_t rows = nl > 1 ? nl : 1;
     if (memcmp(buf, TABLE_MAGIC, 8) != 0) why = "bad magic (not an itvms stiffness table)";
     else if (version != 1) why = "unsupported format version";
-    else if (n > TABLE_MAX_POINTS || nb > TABLE_MAX_POINTS ||
-             (size_t)size != TABLE_HEADER_SIZE + 8 * (2 * (size_t)n + nb) + 8) why = "size does not match header";
+    else if (n > TABLE_MAX_POINTS || nb > TABLE_MAX_POINTS || nl > TABLE_MAX_LOADS ||
+             (size_t)size != TABLE_HEADER_SIZE + 8 * ((1 + rows) * (size_t)n + nb + nl) + 8)
+        why = "size does not match header";
     else if (rd_u64(buf + size - 8) != table_fnv1a64(buf, (size_t)size - 8)) why = "checksum mismatch";
     if (why) {
         free(buf);
@@ -190,8 +263,8 @@ int table_load_file(Table *t, const char *path, char *err, size_t errlen) {
     char hash[TABLE_HASH_LEN + 1];
     memcpy(hash, buf + 32, TABLE_HASH_LEN);
     hash[TABLE_HASH_LEN] = '\0';
-    /* the file is little-endian; decode into an aligned array (angle, k, bp) */
-    size_t count = 2 * (size_t)n + nb;
+    /* the file is little-endian; decode into an aligned array (angle, k rows, bp, loads) */
+    size_t count = (1 + rows) * (size_t)n + nb + nl;
     double *data = malloc((count ? count : 1) * sizeof(double));
     if (!data) {
         free(buf);
@@ -200,7 +273,8 @@ int table_load_file(Table *t, const char *path, char *err, size_t errlen) {
     }
     for (size_t i = 0; i < count; i++) data[i] = rd_f64(buf + TABLE_HEADER_SIZE + 8 * i);
     free(buf);
-    if (table_init(t, n, data, data + n, nb, data + 2 * n, mesh_period, hash, err, errlen) != 0) {
+    const double *kk = data + n, *bp = kk + rows * n, *ld = bp + nb;
+    if (table_init(t, n, data, kk, nb, bp, nl, ld, mesh_period, hash, err, errlen) != 0) {
         free(data);
         return -1;
     }

@@ -9,10 +9,12 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmu.build import FMUBuildError, build_fmu, default_start_values, write_table_file
-from fmu.testing import built_fmus, reference_table
-from fmu.variables import OUTPUT_NAMES
+from fmu.build import FMUBuildError, build_fmu, start_values
+from fmu.tablefile import write_table_file
+from fmu.variables import output_names
 from itvms.errors import ConfigError, TableError
+from tests.fmu_support import built_fmus, reference_table
+from tests.support import dyn_params
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +39,7 @@ def test_zip_layout(fmus, version):
         "resources/stiffness_table.bin",
         "sources/model.c",
         "sources/vars.h",
+        "sources/internal.h",
         "sources/table_data.c",
         f"sources/fmi{version}.c",
     ):
@@ -52,7 +55,7 @@ def test_variables_names_units(fmus, version):
         assert by_name[name].causality == "output"
     for name in ("torque_drive", "torque_load"):
         assert by_name[name].causality == "input"
-    assert {v.name for v in md.modelVariables if v.causality == "output"} == set(OUTPUT_NAMES)
+    assert {v.name for v in md.modelVariables if v.causality == "output"} == set(output_names())
     units = {
         "dte": "m",
         "mesh_force": "N",
@@ -70,9 +73,7 @@ def test_variables_names_units(fmus, version):
 
 
 def test_start_values_are_the_dynamics_baseline(fmus):
-    from dynamics.params import parameters_from_table
-
-    p = parameters_from_table(reference_table())
+    p = dyn_params(reference_table())
     md = read_model_description(str(fmus[2]))
     start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
     assert start["mass_pinion"] == pytest.approx(p.m1, rel=1e-15)
@@ -81,7 +82,8 @@ def test_start_values_are_the_dynamics_baseline(fmus):
         p.load_torque
     )
     assert start["speed_pinion"] == pytest.approx(p.omega1)
-    assert start["mesh_damping_ratio"] == p.mesh_damping_ratio
+    assert start["mesh_damping"] == pytest.approx(p.mesh_damping, rel=1e-15)
+    assert start["nominal_force"] == pytest.approx(p.nominal_force, rel=1e-15)
 
 
 def test_table_file_layout(tmp_path):
@@ -98,21 +100,29 @@ def test_table_file_layout(tmp_path):
 
 def test_bad_arguments(tmp_path):
     t = reference_table()
-    with pytest.raises(ConfigError, match="fmi_version"):
-        build_fmu(t, None, tmp_path, 4)
-    with pytest.raises(ConfigError, match="unknown FMU parameter 'nope'"):
-        default_start_values(t, {"nope": 1.0})
-    with pytest.raises(ConfigError, match="mesh_damping_ratio must be in"):
-        default_start_values(t, {"mesh_damping_ratio": 2.0})
-    with pytest.raises(TableError, match="missing"):
-        build_fmu({"angle_rad": t.angle_rad}, None, tmp_path, 2)
+    p = dyn_params(t)
+    with pytest.raises(ConfigError, match="fmi must be"):
+        build_fmu(t, p, tmp_path, 4)
+    with pytest.raises(ConfigError, match="DynamicsParameters"):
+        build_fmu(t, None, tmp_path, 2)
+    with pytest.raises(ConfigError, match="C identifier"):
+        build_fmu(t, p, tmp_path, 2, name="bad name")
+    with pytest.raises(ConfigError, match="model must be"):
+        build_fmu(t, p, tmp_path, 2, model="2dof")
+    with pytest.raises(ConfigError, match="unknown FMU variable 'nope'"):
+        start_values(t, p, {"nope": 1.0})
+    with pytest.raises(ConfigError, match="stiffness_scale must be in"):
+        start_values(t, p, {"stiffness_scale": -2.0})
+    with pytest.raises(TableError, match="StiffnessTable"):
+        build_fmu({"angle_rad": t.angle_rad}, p, tmp_path, 2)
     assert not list(tmp_path.glob("*.fmu")), "no FMU may be written after an error"
 
 
 def test_compile_error_is_reported(tmp_path, monkeypatch):
-    import fmu.build as b
+    import fmu.compile as c
 
-    monkeypatch.setattr(b, "fmi_include_dir", lambda: tmp_path / "nowhere")
+    monkeypatch.setattr(c, "fmi_include_dir", lambda: tmp_path / "nowhere")
+    t = reference_table()
     with pytest.raises(FMUBuildError, match="gcc failed"):
-        build_fmu(reference_table(), None, tmp_path, 2)
+        build_fmu(t, dyn_params(t), tmp_path, 2)
     assert not list(tmp_path.glob("*.fmu"))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from fmu.cli import add_arguments, run
-from fmu.testing import reference_table
+from tests.fmu_support import reference_table
 from itvms.config import Config
 
 

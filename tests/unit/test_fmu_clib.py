@@ -8,8 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from fmu.build import write_table_file
-from fmu.testing import TableStruct, clib, reference_table
+from fmu.tablefile import fnv1a64, write_table_file
+from itvms.table import StiffnessTable
+from tests.fmu_support import TableStruct, clib, reference_table
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +82,7 @@ def test_table_file_round_trip_and_bit_identical_evaluation(lib, tmp_path):
             for rev in (0, 3):
                 for d in (-1e-9, -1e-13, 0.0, 1e-13, 1e-9):
                     thetas.append(b + 2 * math.pi * rev + d)
-        got = np.array([lib.table_eval(ctypes.byref(t), th) for th in thetas])
+        got = np.array([lib.table_eval(ctypes.byref(t), th, 0.0) for th in thetas])
         want = np.array([f(th) for th in thetas])
         # same floating-point operations as StiffnessTable.scalar_evaluator: bit-identical
         np.testing.assert_array_equal(
@@ -99,13 +100,13 @@ def test_segment_evaluation_extends_the_branch(lib, tmp_path):
     try:
         b0, b1 = table.breakpoints_rad[1], table.breakpoints_rad[2]
         h = 2 * math.pi / table.n_angles
-        left = lib.table_eval_segment(ctypes.byref(t), b1 - 1e-12, b0, b1)
-        beyond = lib.table_eval_segment(ctypes.byref(t), b1 + 1e-12, b0, b1)
-        natural = lib.table_eval(ctypes.byref(t), b1 + 1e-12)
+        left = lib.table_eval_segment(ctypes.byref(t), b1 - 1e-12, b0, b1, 0.0)
+        beyond = lib.table_eval_segment(ctypes.byref(t), b1 + 1e-12, b0, b1, 0.0)
+        natural = lib.table_eval(ctypes.byref(t), b1 + 1e-12, 0.0)
         assert abs(beyond - left) < 1e-6 * left, "segment evaluation must continue the left branch"
         assert abs(natural - beyond) > 1e6, "the table jumps at the breakpoint"
-        below = lib.table_eval_segment(ctypes.byref(t), b0 - 0.3 * h, b0, b1)
-        at = lib.table_eval(ctypes.byref(t), b0)
+        below = lib.table_eval_segment(ctypes.byref(t), b0 - 0.3 * h, b0, b1, 0.0)
+        at = lib.table_eval(ctypes.byref(t), b0, 0.0)
         assert abs(below - at) < 0.05 * at
     finally:
         lib.table_free(ctypes.byref(t))
@@ -132,3 +133,44 @@ def test_corrupt_table_file(lib, tmp_path, corrupt, message):
 def test_missing_table_file(lib, tmp_path):
     rc, _, err = _load(lib, tmp_path / "none.bin")
     assert rc == -1 and "not found" in err
+
+
+def load_axis_table():
+    """The reference table with a 3-point load axis: k(theta, F) = k(theta) (0.9, 1.0, 1.08)."""
+    t = reference_table()
+    k = np.outer([0.9, 1.0, 1.08], t.k)
+    return StiffnessTable(t.angle_rad, k, k, t.breakpoints_rad, load_N=[500.0, 2000.0, 5000.0], metadata=t.metadata)
+
+
+def test_load_axis_file_bit_identical_to_scalar_evaluator(lib, tmp_path):
+    table = load_axis_table()
+    rc, t, err = _load(lib, write_table_file(table, tmp_path / "t.bin"))
+    assert rc == 0, err
+    try:
+        assert t.nl == 3
+        f = table.scalar_evaluator()
+        rng = np.random.default_rng(2)
+        pts = list(zip(rng.uniform(-10.0, 20.0, 2000), rng.uniform(0.0, 7000.0, 2000), strict=True))
+        pts += [(b + d, F) for b in table.breakpoints_rad for d in (-1e-13, 0.0) for F in (500.0, 2000.0, 6000.0)]
+        got = np.array([lib.table_eval(ctypes.byref(t), th, F) for th, F in pts])
+        want = np.array([f(th, F) for th, F in pts])
+        np.testing.assert_array_equal(got, want, err_msg="C k(theta, F) differs from StiffnessTable.scalar_evaluator")
+    finally:
+        lib.table_free(ctypes.byref(t))
+
+
+def _with_k0(data: bytes, n: int) -> bytes:
+    """The table file with k[3] = 0 and a valid checksum."""
+    off = 104 + 8 * n + 8 * 3
+    body = data[:off] + bytes(8) + data[off + 8 : -8]
+    return body + fnv1a64(body).to_bytes(8, "little")
+
+
+def test_c_loader_rejects_what_python_rejects(lib, tmp_path):
+    """k must be finite and > 0 (as itvms.table.StiffnessTable requires): k = 0 is rejected."""
+    table = reference_table()
+    good = write_table_file(table, tmp_path / "good.bin").read_bytes()
+    bad = tmp_path / "k0.bin"
+    bad.write_bytes(_with_k0(good, table.n_angles))
+    rc, _, err = _load(lib, bad)
+    assert rc == -1 and "> 0 N/m" in err, err

@@ -11,7 +11,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-from fmu.testing import built_fmus
+from tests.fmu_support import built_fmus
 
 
 class Log:
@@ -50,11 +50,13 @@ def _slave(unzipdir, log=None, cls=FMU2Slave):
     return md, fmu, vr
 
 
-def _run(fmu, vr, n=200, h=1e-4, name="dte", setup=None, log=None):
+def _run(fmu, vr, n=200, h=1e-4, name="dte", setup=None, log=None, pre=False):
     fmu.instantiate(loggingOn=True, callbacks=log.callbacks if log else None)
     fmu.setupExperiment(startTime=0.0)
+    if setup and pre:  # before the table is loaded at EnterInitializationMode
+        setup(fmu)
     fmu.enterInitializationMode()
-    if setup:
+    if setup and not pre:
         setup(fmu)
     fmu.exitInitializationMode()
     out = []
@@ -168,9 +170,8 @@ def test_invalid_parameter_and_nan_input_give_error_status(unzipped):
     fmu.instantiate(loggingOn=True, callbacks=log.callbacks)
     fmu.setupExperiment(startTime=0.0)
     _expect_error(fmu, lambda: fmu.setReal([vr["mass_pinion"]], [-1.0]), log, ["mass_pinion", "-1"])
-    _expect_error(
-        fmu, lambda: fmu.setReal([vr["mesh_damping_ratio"]], [float("nan")]), log, ["mesh_damping_ratio"]
-    )
+    _expect_error(fmu, lambda: fmu.setReal([vr["mesh_damping"]], [float("nan")]), log, ["mesh_damping"])
+    _expect_error(fmu, lambda: fmu.setReal([vr["time"]], [1.0]), log, ["time cannot be set"])
     _expect_error(fmu, lambda: fmu.setReal([vr["dte_acceleration"]], [1.0]), log, ["cannot be set"])
     _expect_error(fmu, lambda: fmu.setReal([100000], [1.0]), log, ["unknown"])
     fmu.enterInitializationMode()
@@ -179,6 +180,10 @@ def test_invalid_parameter_and_nan_input_give_error_status(unzipped):
     _expect_error(fmu, lambda: fmu.setReal([vr["bearing_stiffness"]], [1e9]), log, ["before initialisation"])
     fmu.doStep(0.0, 1e-4)  # the instance is still usable after rejected calls
     assert np.isfinite(fmu.getReal([vr["dte"]])[0])
+    # a communication point that is not the FMU time is an error (no silent jump in time)
+    _expect_error(fmu, lambda: fmu.doStep(5e-4, 1e-4), log, ["differs from the FMU time"])
+    assert fmu.getReal([vr["time"]])[0] == pytest.approx(1e-4, rel=1e-12)
+    fmu.doStep(1e-4, 1e-4)
     fmu.terminate()
     fmu.freeInstance()
 
@@ -189,37 +194,46 @@ def _copy(unzipdir, tmp_path):
     return str(d)
 
 
-@pytest.mark.parametrize("damage", ["missing", "corrupt"])
-def test_missing_or_corrupt_resource_table(unzipped, tmp_path, damage):
+def test_corrupt_resource_table_is_an_error(unzipped, tmp_path):
     d = _copy(unzipped[2], tmp_path)
     table = tmp_path / "fmu" / "resources" / "stiffness_table.bin"
-    if damage == "missing":
-        table.unlink()
-    else:
-        data = bytearray(table.read_bytes())
-        data[300] ^= 0xFF
-        table.write_bytes(bytes(data))
+    data = bytearray(table.read_bytes())
+    data[300] ^= 0xFF
+    table.write_bytes(bytes(data))
     md, fmu, vr = _slave(d)
     log = Log()
     fmu.instantiate(loggingOn=True, callbacks=log.callbacks)
     fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    _expect_error(
-        fmu,
-        fmu.exitInitializationMode,
-        log,
-        ["stiffness_table.bin", "not found" if damage == "missing" else "checksum"],
-    )
+    _expect_error(fmu, fmu.enterInitializationMode, log, ["stiffness_table.bin", "checksum"])
     fmu.freeInstance()
     # the documented way out: the embedded table
     md, fmu, vr = _slave(d)
-    y = _run(fmu, vr, n=20, setup=lambda f: f.setBoolean([vr["use_resource_table"]], [False]))
+    y = _run(fmu, vr, n=20, setup=lambda f: f.setBoolean([vr["use_resource_table"]], [False]), pre=True)
     fmu.terminate()
     fmu.freeInstance()
     md, ref, _ = _slave(unzipped[2])
     np.testing.assert_array_equal(
         y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table"
     )
+    ref.terminate()
+    ref.freeInstance()
+
+
+@pytest.mark.parametrize("missing", ["file", "folder"])
+def test_missing_resource_table_falls_back_to_the_embedded_one(unzipped, tmp_path, missing):
+    d = _copy(unzipped[2], tmp_path)
+    if missing == "file":
+        (tmp_path / "fmu" / "resources" / "stiffness_table.bin").unlink()
+    else:
+        shutil.rmtree(tmp_path / "fmu" / "resources")
+    md, fmu, vr = _slave(d)
+    log = Log()
+    y = _run(fmu, vr, n=20, log=log)
+    assert "not found: using the stiffness table compiled into the FMU" in log.text(), log.text()
+    fmu.terminate()
+    fmu.freeInstance()
+    md, ref, _ = _slave(unzipped[2])
+    np.testing.assert_array_equal(y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table")
     ref.terminate()
     ref.freeInstance()
 

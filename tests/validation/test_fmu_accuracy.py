@@ -13,7 +13,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from fmu.testing import built_fmus, reference_table
+from tests.fmu_support import built_fmus, reference_table
 
 RATE = 51200.0
 

@@ -15,7 +15,7 @@ import zipfile
 import pytest
 
 from fmu.build import fmi_include_dir
-from fmu.testing import built_fmus
+from tests.fmu_support import built_fmus
 
 DRIVER = r"""
 #include <dlfcn.h>

@@ -1,7 +1,7 @@
-"""Helpers shared by the FMU tests and the benchmark (not used at run time).
+"""Helpers shared by the FMU tests and the FMU benchmark (not part of the package).
 
-:func:`built_fmus` builds the FMI 2.0 and 3.0 FMUs of the baseline-like table once per process (the
-test session); :func:`clib` compiles the same C sources with every symbol visible, for
+:func:`built_fmus` builds the FMI 2.0 and 3.0 FMUs of the baseline-like table once per process
+(per model); :func:`clib` compiles the same C sources with every internal symbol visible, for
 ``ctypes`` tests of the table reader, the evaluator and the resource-URI parser.
 """
 
@@ -14,12 +14,21 @@ import tempfile
 from functools import cache
 from pathlib import Path
 
-__all__ = ["reference_table", "built_fmus", "TableStruct"]
+from dynamics.synthetic import baseline_like_table
+from fmu.build import build_fmu, start_values
+from fmu.codegen import generate_sources
+from fmu.compile import compile_shared
+from fmu.tablefile import table_arrays
+from fmu.variables import variables
+from tests.support import dyn_params
+
+__all__ = ["reference_table", "built_fmus", "TableStruct", "clib", "tmpdir"]
 
 _TMP: list[Path] = []
 
 
-def _tmpdir() -> Path:
+def tmpdir() -> Path:
+    """A directory removed at process exit."""
     if not _TMP:
         d = Path(tempfile.mkdtemp(prefix="itvms-fmu-test-"))
         _TMP.append(d)
@@ -30,18 +39,15 @@ def _tmpdir() -> Path:
 @cache
 def reference_table():
     """The baseline-like cracked-pair table of :mod:`dynamics.synthetic` (15 % dip, 32 breakpoints)."""
-    from dynamics.synthetic import baseline_like_table
-
     return baseline_like_table()
 
 
 @cache
-def built_fmus() -> dict[int, Path]:
-    """``{2: fmi2.fmu, 3: fmi3.fmu}`` of :func:`reference_table`, built once per process."""
-    from fmu.build import build_fmu
-
-    out = _tmpdir() / "fmus"
-    paths = build_fmu(reference_table(), None, out, "both")
+def built_fmus(model: str = "6dof") -> dict[int, Path]:
+    """``{2: fmi2.fmu, 3: fmi3.fmu}`` of :func:`reference_table` for ``model``, built once per process."""
+    table = reference_table()
+    out = tmpdir() / f"fmus-{model}"
+    paths = build_fmu(table, dyn_params(table, model=model), out, "both")
     return {2: paths[0], 3: paths[1]}
 
 
@@ -51,10 +57,13 @@ class TableStruct(ctypes.Structure):
     _fields_ = [
         ("n", ctypes.c_uint),
         ("nb", ctypes.c_uint),
+        ("nl", ctypes.c_uint),
         ("angle", ctypes.POINTER(ctypes.c_double)),
         ("k", ctypes.POINTER(ctypes.c_double)),
         ("bp", ctypes.POINTER(ctypes.c_double)),
+        ("load", ctypes.POINTER(ctypes.c_double)),
         ("coef", ctypes.POINTER(ctypes.c_double)),
+        ("inv_df", ctypes.POINTER(ctypes.c_double)),
         ("inv_h", ctypes.c_double),
         ("mesh_period", ctypes.c_double),
         ("hash", ctypes.c_char * 73),
@@ -65,12 +74,15 @@ class TableStruct(ctypes.Structure):
 @cache
 def clib() -> ctypes.CDLL:
     """The FMI 2.0 sources of :func:`reference_table` as a shared library with all symbols visible."""
-    from fmu.build import compile_shared, default_start_values, generate_sources
-
-    src = _tmpdir() / "clib"
     table = reference_table()
-    sources = generate_sources(src, table, default_start_values(table), 2)
-    lib = ctypes.CDLL(str(compile_shared(src, sources, src / "libitvms_test.so", hidden=False)))
+    p = dyn_params(table)
+    src = tmpdir() / "clib"
+    vars_ = variables(p.model, start_values(table, p))
+    generate_sources(
+        src, vars_, table_arrays(table), model=p.model, guid="{test}", angle_gear=p.angle_gear, z_angle_gear=p.z_a
+    )
+    so = compile_shared(src, "fmi2.c", src / "libitvms_test.so", hidden=False, extra=("-DITVMS_INTERNAL=",))
+    lib = ctypes.CDLL(str(so))
     lib.uri_to_path.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t]
     lib.uri_to_path.restype = ctypes.c_int
     lib.table_load_file.argtypes = [
@@ -81,8 +93,8 @@ def clib() -> ctypes.CDLL:
     ]
     lib.table_load_file.restype = ctypes.c_int
     lib.table_free.argtypes = [ctypes.POINTER(TableStruct)]
-    lib.table_eval.argtypes = [ctypes.POINTER(TableStruct), ctypes.c_double]
+    lib.table_eval.argtypes = [ctypes.POINTER(TableStruct), ctypes.c_double, ctypes.c_double]
     lib.table_eval.restype = ctypes.c_double
-    lib.table_eval_segment.argtypes = [ctypes.POINTER(TableStruct)] + [ctypes.c_double] * 3
+    lib.table_eval_segment.argtypes = [ctypes.POINTER(TableStruct)] + [ctypes.c_double] * 4
     lib.table_eval_segment.restype = ctypes.c_double
     return lib

@@ -1,0 +1,101 @@
+"""The FMU's resource table file ``resources/stiffness_table.bin`` (format ``ITVMSKT1``).
+
+Little-endian: magic ``ITVMSKT1`` (8 bytes), uint32 version = 1, uint32 N (angles), uint32 B
+(breakpoints), uint32 L (load-axis points, 0 = no load axis), float64 mesh period (rad), 72-byte
+NUL-padded content hash, then float64 arrays: N angles, ``max(L, 1) x N`` stiffnesses (load rows,
+N/m), B breakpoints (rad), L loads (N); last a uint64 FNV-1a checksum of all preceding bytes. The C
+reader (``fmu/c/stiffness_table.c``) applies the same checks as :class:`itvms.table.StiffnessTable`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import struct
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from itvms.atomic import atomic_write_bytes
+from fmu.errors import FMUBuildError
+from itvms.errors import TableError
+from itvms.table import StiffnessTable
+
+__all__ = ["TableArrays", "table_arrays", "encode_table", "write_table_file", "fnv1a64", "MAGIC", "HASH_LEN"]
+
+MAGIC = b"ITVMSKT1"
+HASH_LEN = 72
+HEADER_SIZE = 32 + HASH_LEN
+
+
+@dataclass(frozen=True)
+class TableArrays:
+    """What the FMU embeds: angles (N,), k (L', N) with L' = max(L, 1), breakpoints (B,), loads (L,)."""
+
+    angle_rad: np.ndarray
+    k: np.ndarray
+    breakpoints_rad: np.ndarray
+    load_N: np.ndarray
+    mesh_period_rad: float
+    content_hash: str
+
+
+def table_arrays(table: StiffnessTable) -> TableArrays:
+    """The arrays of ``table`` that the FMU embeds (regularised ``k``; the load axis if L > 1).
+
+    Raises
+    ------
+    TableError
+        ``table`` is not a :class:`~itvms.table.StiffnessTable`.
+    """
+    if not isinstance(table, StiffnessTable):
+        raise TableError(f"the FMU needs an itvms.table.StiffnessTable; got {type(table).__name__}")
+    k = np.atleast_2d(np.asarray(table.k, dtype=float))
+    loads = np.asarray(table.load_N if table.n_loads > 1 else [], dtype=float).reshape(-1)
+    if loads.size == 0:
+        k = k[:1]
+    meta = table.metadata
+    mp = meta.get("mesh_period_rad")
+    if mp is None:
+        geo = meta.get("geometry", {})
+        z = geo.get("z1" if meta.get("angle_gear", "pinion") == "pinion" else "z2")
+        mp = 2.0 * math.pi / z if z else 2.0 * math.pi
+    return TableArrays(
+        np.asarray(table.angle_rad, dtype=float),
+        k,
+        np.asarray(table.breakpoints_rad, dtype=float).reshape(-1),
+        loads,
+        float(mp),
+        str(table.content_hash),
+    )
+
+
+def fnv1a64(data: bytes) -> int:
+    """64-bit FNV-1a hash of ``data`` (the table file checksum)."""
+    h = 14695981039346656037
+    for b in data:  # a plain loop is fast enough for table sizes (a few 10 kB)
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def encode_table(table: StiffnessTable) -> bytes:
+    """The bytes of the table file of ``table``."""
+    a = table_arrays(table)
+    n, nb, nl = a.angle_rad.size, a.breakpoints_rad.size, a.load_N.size
+    hash_bytes = a.content_hash.encode("ascii")[:HASH_LEN].ljust(HASH_LEN, b"\0")
+    body = (
+        MAGIC
+        + struct.pack("<IIII", 1, n, nb, nl)
+        + struct.pack("<d", a.mesh_period_rad)
+        + hash_bytes
+        + b"".join(np.ascontiguousarray(x, "<f8").tobytes() for x in (a.angle_rad, a.k, a.breakpoints_rad, a.load_N))
+    )
+    return body + struct.pack("<Q", fnv1a64(body))
+
+
+def write_table_file(table: StiffnessTable, path: str | os.PathLike) -> Path:
+    """Write the table file of ``table`` to ``path`` atomically; return ``path``."""
+    path = Path(path)
+    atomic_write_bytes(path, encode_table(table), error=FMUBuildError)
+    return path
