@@ -14,7 +14,7 @@ import zipfile
 
 import pytest
 
-from fmu.build import fmi_include_dir
+from fmu.compile import fmi_include_dir
 from tests.fmu_support import built_fmus
 
 DRIVER = r"""
