@@ -126,3 +126,41 @@ def test_compile_error_is_reported(tmp_path, monkeypatch):
     with pytest.raises(FMUBuildError, match="gcc failed"):
         build_fmu(t, dyn_params(t), tmp_path, 2)
     assert not list(tmp_path.glob("*.fmu"))
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_fmutool_check_finds_no_error(fmus, version):
+    """`fmutool -check` (PyPI fmu-manipulation-toolbox): generic conformity and semantic checks."""
+    import shutil
+    import subprocess
+
+    exe = shutil.which("fmutool")
+    if exe is None:
+        pytest.skip("fmu-manipulation-toolbox (fmutool) not installed")
+    r = subprocess.run([exe, "-input", str(fmus[version]), "-check"], capture_output=True, text=True, timeout=60)
+    text = r.stdout + r.stderr
+    assert r.returncode == 0, text
+    assert f"compliant with FMI-{version}.0" in text and f"No semantic error against the FMI-{version}" in text, text
+
+
+def test_name_option_sets_identifier_and_file(tmp_path):
+    t = reference_table()
+    path = build_fmu(t, dyn_params(t), tmp_path, 2, name="gear_a")[0]
+    assert path.name == "gear_a-fmi2.fmu"
+    md = read_model_description(str(path))
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier == "gear_a"
+    assert "binaries/linux64/gear_a.so" in zipfile.ZipFile(path).namelist()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_outputs_declare_dependencies_and_tolerance(fmus, version):
+    md = read_model_description(str(fmus[version]))
+    assert md.defaultExperiment.tolerance is not None
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    direct = sorted(u.variable.name for u in md.outputs if {d.name for d in u.dependencies} & inputs)
+    assert all(u.dependencies is not None for u in md.outputs)
+    assert direct == ["dte_acceleration"], direct
+    states = {v.name for v in md.modelVariables if v.derivative is None and any(
+        d.derivative is v for d in md.modelVariables)}
+    init = {u.variable.name for u in md.initialUnknowns}
+    assert states <= init, "states with initial='approx' must be initial unknowns"

@@ -34,9 +34,14 @@ def _compare(fmu, table, params, names=("dte", "mesh_force")):
             output=[*names, "mesh_stiffness"],
             relative_tolerance=1e-6,
         )
-        for name in (*names, "mesh_stiffness"):
-            y = np.interp(ref.t, np.asarray(r["time"]), np.asarray(r[name]))
-            errs[(fmi_type, name)] = float(np.sqrt(np.mean((y - ref[name]) ** 2)) / np.ptp(ref[name]))
+        t = np.asarray(r["time"])
+        k = np.interp(ref.t, t, np.asarray(r["mesh_stiffness"]))
+        # a sample on a stiffness jump may sit on either side of it: compare same-side samples
+        same = np.abs(k - ref["mesh_stiffness"]) < 1e-3 * ref["mesh_stiffness"]
+        assert np.mean(same) > 0.99, f"{fmi_type}: the FMU's stiffness differs from the scipy model's"
+        for name in names:
+            y = np.interp(ref.t, t, np.asarray(r[name]))[same]
+            errs[(fmi_type, name)] = float(np.sqrt(np.mean((y - ref[name][same]) ** 2)) / np.ptp(ref[name]))
     return errs, ref
 
 
