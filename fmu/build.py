@@ -9,6 +9,7 @@ sources (:mod:`fmu.codegen`), compilation (:mod:`fmu.compile`), the resource tab
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import logging
 import math
@@ -95,8 +96,18 @@ def start_values(
             raise ConfigError(f"FMU start value {key} must be a number; got {value!r}") from None
     for v in variables(p.model, out):
         if v.has_start and not (v.lo <= v.start <= v.hi):
-            raise ConfigError(f"FMU parameter {v.name} must be in [{v.lo:g}, {v.hi:g}] {v.unit}; got {v.start!r}")
+            raise ConfigError(
+                f"FMU parameter {v.name} must be in [{v.lo:g}, {v.hi:g}] {v.unit}; got {v.start!r}"
+            )
     return out
+
+
+def _version() -> str:
+    """Installed itvms version (the FMU's generationTool), without importing the core package."""
+    try:
+        return importlib.metadata.version("itvms")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
 
 
 def _guid(content_hash: str, name: str, model: str, vars_: list[Var]) -> str:
@@ -160,7 +171,9 @@ def build_fmu(
     if versions is None:
         raise ConfigError(f"fmi must be 2, 3 or 'both'; got {fmi!r}")
     if not isinstance(name, str) or not _ID.fullmatch(name):
-        raise ConfigError(f"FMU name must be a C identifier of <= 64 characters ([A-Za-z_][A-Za-z0-9_]*); got {name!r}")
+        raise ConfigError(
+            f"FMU name must be a C identifier of <= 64 characters ([A-Za-z_][A-Za-z0-9_]*); got {name!r}"
+        )
     if not isinstance(params, DynamicsParameters):
         raise ConfigError(f"params must be a dynamics.params.DynamicsParameters; got {type(params).__name__}")
     model = model or params.model
@@ -188,9 +201,9 @@ def build_fmu(
     return [_build_one(table, arrays, params, vars_, name, guid, v, exp, targets, out_dir) for v in versions]
 
 
-def _build_one(table, arrays, params, vars_, name, guid, version, exp, targets: list[Target], out_dir: Path) -> Path:
-    from itvms import __version__
-
+def _build_one(
+    table, arrays, params, vars_, name, guid, version, exp, targets: list[Target], out_dir: Path
+) -> Path:
     target = out_dir / f"{name}-fmi{version}.fmu"
     with tempfile.TemporaryDirectory(prefix="itvms-fmu-") as tmp:
         root = Path(tmp) / "fmu"
@@ -206,7 +219,9 @@ def _build_one(table, arrays, params, vars_, name, guid, version, exp, targets: 
         )
         entry = ENTRY[version]
         for t in targets:
-            compile_shared(src, entry, root / "binaries" / t.platform(version) / f"{name}{t.suffix}", target=t)
+            compile_shared(
+                src, entry, root / "binaries" / t.platform(version) / f"{name}{t.suffix}", target=t
+            )
         (root / "resources").mkdir()
         write_table_file(table, root / "resources" / "stiffness_table.bin")
         info = Info(
@@ -215,11 +230,13 @@ def _build_one(table, arrays, params, vars_, name, guid, version, exp, targets: 
             description=f"{params.model} spur gear pair with a time-varying mesh stiffness table "
             "(docs/model/dynamics.md, docs/model/fmu.md)",
             guid=guid,
-            version=__version__,
+            version=_version(),
             n_event_indicators=4,
             source_files=(entry,),
         )
-        (root / "modelDescription.xml").write_text(model_description(version, vars_, info, exp), encoding="utf-8")
+        (root / "modelDescription.xml").write_text(
+            model_description(version, vars_, info, exp), encoding="utf-8"
+        )
         (src / "buildDescription.xml").write_text(build_description(name, entry), encoding="utf-8")
         tmp_fmu = Path(tmp) / target.name
         tmp_fmu.write_bytes(zip_tree(root))

@@ -48,7 +48,9 @@ def run(args: argparse.Namespace, cfg: Any, table: Any) -> int:
             params = parameters_from_table(table)
         else:
             op = cfg.operating
-            params = parameters_from_table(table, cfg.dynamics, torque_Nm=op.torque_Nm, speed_rpm=op.speed_rpm)
+            params = parameters_from_table(
+                table, cfg.dynamics, torque_Nm=op.torque_Nm, speed_rpm=op.speed_rpm
+            )
         fmi: int | str = args.fmi if args.fmi == "both" else int(args.fmi)
         for path in build_fmu(table, params, args.out, fmi, name=getattr(args, "name", "itvms_gear")):
             print(path)

@@ -81,7 +81,17 @@ def compile_shared(
     t = target or host_target()
     src_dir, out = Path(src_dir), Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    cmd = [t.cc, "-O2", "-shared", "-std=c99", "-Wall", "-Wextra", *t.flags, f"-I{src_dir}", f"-I{fmi_include_dir()}"]
+    cmd = [
+        t.cc,
+        "-O2",
+        "-shared",
+        "-std=c99",
+        "-Wall",
+        "-Wextra",
+        *t.flags,
+        f"-I{src_dir}",
+        f"-I{fmi_include_dir()}",
+    ]
     if hidden:
         cmd.append("-fvisibility=hidden")
     cmd += [*extra, str(src_dir / source), "-o", str(out), "-lm"]

@@ -80,7 +80,10 @@ def _deps(v: Var, ref: dict[str, int]) -> dict[str, str]:
     if v.deps is None:
         return {}
     items = sorted((ref[d], "constant" if (d == v.name) else "dependent") for d in v.deps)
-    return {"dependencies": " ".join(str(i) for i, _ in items), "dependenciesKind": " ".join(k for _, k in items)}
+    return {
+        "dependencies": " ".join(str(i) for i, _ in items),
+        "dependenciesKind": " ".join(k for _, k in items),
+    }
 
 
 def _header(version: int, info: Info, exp: Experiment) -> ET.Element:
@@ -111,7 +114,9 @@ def _header(version: int, info: Info, exp: Experiment) -> ET.Element:
         cs.set("hasEventMode", "false")
     units = ET.SubElement(root, "UnitDefinitions")
     for name, exps in UNITS.items():
-        ET.SubElement(ET.SubElement(units, "Unit", name=name), "BaseUnit", {k: str(e) for k, e in exps.items()})
+        ET.SubElement(
+            ET.SubElement(units, "Unit", name=name), "BaseUnit", {k: str(e) for k, e in exps.items()}
+        )
     cats = ET.SubElement(root, "LogCategories")
     for name, desc in (
         ("logEvents", "information messages (table source, ...)"),

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.atomic import atomic_write_bytes
 from fmu.errors import FMUBuildError
+from itvms.atomic import atomic_write_bytes
 from itvms.errors import TableError
 from itvms.table import StiffnessTable
 
@@ -89,7 +89,9 @@ def encode_table(table: StiffnessTable) -> bytes:
         + struct.pack("<IIII", 1, n, nb, nl)
         + struct.pack("<d", a.mesh_period_rad)
         + hash_bytes
-        + b"".join(np.ascontiguousarray(x, "<f8").tobytes() for x in (a.angle_rad, a.k, a.breakpoints_rad, a.load_N))
+        + b"".join(
+            np.ascontiguousarray(x, "<f8").tobytes() for x in (a.angle_rad, a.k, a.breakpoints_rad, a.load_N)
+        )
     )
     return body + struct.pack("<Q", fnv1a64(body))
 

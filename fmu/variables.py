@@ -112,17 +112,38 @@ _PARAMETERS = [
     ("inertia_wheel", "kg.m2", "polar moment of inertia I2 of the wheel", _TINY, _INF, "168"),
     ("base_radius_pinion", "m", "base radius r_b1 of the pinion", _TINY, _INF, "168"),
     ("base_radius_wheel", "m", "base radius r_b2 of the wheel", _TINY, _INF, "168"),
-    ("speed_pinion", "rad/s", "nominal pinion speed Omega1 (reference of the relative angles)", _TINY, _INF, "168"),
+    (
+        "speed_pinion",
+        "rad/s",
+        "nominal pinion speed Omega1 (reference of the relative angles)",
+        _TINY,
+        _INF,
+        "168",
+    ),
     ("bearing_stiffness", "N/m", "radial stiffness k_b of each bearing (x and y)", _TINY, _INF, "68"),
     ("bearing_damping", "N.s/m", "radial damping c_b of each bearing (x and y)", 0.0, _INF, "68"),
     ("mesh_damping", "N.s/m", "mesh damping coefficient c_m", 0.0, _INF, "168"),
     ("backlash", "m", "total backlash B along the line of action (0 = linear mesh)", 0.0, 1e-2, "168"),
-    ("ste_amplitude", "m", "amplitude e_a of the static transmission error e_a sin(z_a theta_a)", 0.0, 1e-2, "168"),
+    (
+        "ste_amplitude",
+        "m",
+        "amplitude e_a of the static transmission error e_a sin(z_a theta_a)",
+        0.0,
+        1e-2,
+        "168",
+    ),
     ("stiffness_scale", "1", "factor applied to the stiffness table", _TINY, 1e3, "168"),
     ("nominal_force", "N", "mesh force that seeds the load-axis evaluation k(theta, F)", _TINY, _INF, "168"),
     ("motor_inertia", "kg.m2", "inertia I_m of the driving motor", _TINY, _INF, "8"),
     ("load_inertia", "kg.m2", "inertia I_L of the load", _TINY, _INF, "8"),
-    ("shaft_stiffness_motor", "N.m/rad", "torsional stiffness k_s1 of the motor-pinion shaft", _TINY, _INF, "8"),
+    (
+        "shaft_stiffness_motor",
+        "N.m/rad",
+        "torsional stiffness k_s1 of the motor-pinion shaft",
+        _TINY,
+        _INF,
+        "8",
+    ),
     ("shaft_stiffness_load", "N.m/rad", "torsional stiffness k_s2 of the wheel-load shaft", _TINY, _INF, "8"),
     ("shaft_damping_motor", "N.m.s/rad", "torsional damping c_s1 of the motor-pinion shaft", 0.0, _INF, "8"),
     ("shaft_damping_load", "N.m.s/rad", "torsional damping c_s2 of the wheel-load shaft", 0.0, _INF, "8"),
@@ -289,11 +310,29 @@ def variables(model: str = "6dof", start: Mapping[str, float] | None = None) -> 
     rows += [(_VELOCITY[n][0], _DER_UNITS[u], *_VELOCITY[n][1:]) for n, u, *_ in pos]
     for name, unit, desc, nominal, is_out in rows:
         out.append(
-            Var(name, "state", unit, desc, s(name), -1e12, 1e12, nominal, is_out, deps=(name,) if is_out else None)
+            Var(
+                name,
+                "state",
+                unit,
+                desc,
+                s(name),
+                -1e12,
+                1e12,
+                nominal,
+                is_out,
+                deps=(name,) if is_out else None,
+            )
         )
     for name, unit, _desc, nominal, _ in rows:
         out.append(
-            Var(f"der({name})", "derivative", _DER_UNITS[unit], f"derivative of {name}", nominal=nominal, of=name)
+            Var(
+                f"der({name})",
+                "derivative",
+                _DER_UNITS[unit],
+                f"derivative of {name}",
+                nominal=nominal,
+                of=name,
+            )
         )
     for name, unit, desc, deps, models in _OUTPUTS:
         if d in models:

@@ -45,12 +45,24 @@ class Harness:
         lines += [f"static const fmi2ValueReference OUTS[] = {{{', '.join(map(str, outs))}}};"]
         lines += [f"static const fmi2ValueReference INPUTS[] = {{{', '.join(map(str, ins))}}};"]
         header = work / "vrs.h"
-        header.write_text("#include \"fmi2FunctionTypes.h\"\n" + "\n".join(lines) + "\n")
+        header.write_text('#include "fmi2FunctionTypes.h"\n' + "\n".join(lines) + "\n")
         self.exe = work / "harness"
         cc = shutil.which("cc") or "gcc"
         subprocess.run(
-            [cc, "-O2", "-std=c99", "-D_POSIX_C_SOURCE=200809L", f"-I{fmi_include_dir()}", "-include",
-             str(header), str(SOURCE), "-o", str(self.exe), "-ldl", "-lm"],
+            [
+                cc,
+                "-O2",
+                "-std=c99",
+                "-D_POSIX_C_SOURCE=200809L",
+                f"-I{fmi_include_dir()}",
+                "-include",
+                str(header),
+                str(SOURCE),
+                "-o",
+                str(self.exe),
+                "-ldl",
+                "-lm",
+            ],
             check=True,
             capture_output=True,
         )
@@ -58,15 +70,22 @@ class Harness:
     def command(self, *args: object, valgrind: bool = False) -> list[str]:
         cmd = [str(self.exe), str(self.so), self.resources, *map(str, args)]
         if valgrind:
-            cmd = ["valgrind", "--error-exitcode=99", "--leak-check=full",
-                   "--errors-for-leak-kinds=definite,indirect", *cmd]
+            cmd = [
+                "valgrind",
+                "--error-exitcode=99",
+                "--leak-check=full",
+                "--errors-for-leak-kinds=definite,indirect",
+                *cmd,
+            ]
         return cmd
 
     def run(self, *args: object) -> list[list[str]]:
         """Run a harness command; return its output lines split into words."""
         r = subprocess.run(self.command(*args), capture_output=True, text=True, timeout=120)
         if r.returncode != 0:
-            raise AssertionError(f"harness {args} exit {r.returncode}:\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
+            raise AssertionError(
+                f"harness {args} exit {r.returncode}:\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}"
+            )
         return [line.split() for line in r.stdout.splitlines()]
 
 

@@ -79,7 +79,13 @@ def clib() -> ctypes.CDLL:
     src = tmpdir() / "clib"
     vars_ = variables(p.model, start_values(table, p))
     generate_sources(
-        src, vars_, table_arrays(table), model=p.model, guid="{test}", angle_gear=p.angle_gear, z_angle_gear=p.z_a
+        src,
+        vars_,
+        table_arrays(table),
+        model=p.model,
+        guid="{test}",
+        angle_gear=p.angle_gear,
+        z_angle_gear=p.z_a,
     )
     so = compile_shared(src, "fmi2.c", src / "libitvms_test.so", hidden=False, extra=("-DITVMS_INTERNAL=",))
     lib = ctypes.CDLL(str(so))

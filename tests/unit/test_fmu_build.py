@@ -137,10 +137,14 @@ def test_fmutool_check_finds_no_error(fmus, version):
     exe = shutil.which("fmutool")
     if exe is None:
         pytest.skip("fmu-manipulation-toolbox (fmutool) not installed")
-    r = subprocess.run([exe, "-input", str(fmus[version]), "-check"], capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [exe, "-input", str(fmus[version]), "-check"], capture_output=True, text=True, timeout=60
+    )
     text = r.stdout + r.stderr
     assert r.returncode == 0, text
-    assert f"compliant with FMI-{version}.0" in text and f"No semantic error against the FMI-{version}" in text, text
+    assert (
+        f"compliant with FMI-{version}.0" in text and f"No semantic error against the FMI-{version}" in text
+    ), text
 
 
 def test_name_option_sets_identifier_and_file(tmp_path):
@@ -160,7 +164,10 @@ def test_outputs_declare_dependencies_and_tolerance(fmus, version):
     direct = sorted(u.variable.name for u in md.outputs if {d.name for d in u.dependencies} & inputs)
     assert all(u.dependencies is not None for u in md.outputs)
     assert direct == ["dte_acceleration"], direct
-    states = {v.name for v in md.modelVariables if v.derivative is None and any(
-        d.derivative is v for d in md.modelVariables)}
+    states = {
+        v.name
+        for v in md.modelVariables
+        if v.derivative is None and any(d.derivative is v for d in md.modelVariables)
+    }
     init = {u.variable.name for u in md.initialUnknowns}
     assert states <= init, "states with initial='approx' must be initial unknowns"

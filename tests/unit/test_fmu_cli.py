@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 
 from fmu.cli import add_arguments, run
-from tests.fmu_support import reference_table
 from itvms.config import Config
+from tests.fmu_support import reference_table
 
 
 def test_cli_build_and_errors(tmp_path, capsys):

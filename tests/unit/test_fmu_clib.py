@@ -139,7 +139,9 @@ def load_axis_table():
     """The reference table with a 3-point load axis: k(theta, F) = k(theta) (0.9, 1.0, 1.08)."""
     t = reference_table()
     k = np.outer([0.9, 1.0, 1.08], t.k)
-    return StiffnessTable(t.angle_rad, k, k, t.breakpoints_rad, load_N=[500.0, 2000.0, 5000.0], metadata=t.metadata)
+    return StiffnessTable(
+        t.angle_rad, k, k, t.breakpoints_rad, load_N=[500.0, 2000.0, 5000.0], metadata=t.metadata
+    )
 
 
 def test_load_axis_file_bit_identical_to_scalar_evaluator(lib, tmp_path):
@@ -151,10 +153,14 @@ def test_load_axis_file_bit_identical_to_scalar_evaluator(lib, tmp_path):
         f = table.scalar_evaluator()
         rng = np.random.default_rng(2)
         pts = list(zip(rng.uniform(-10.0, 20.0, 2000), rng.uniform(0.0, 7000.0, 2000), strict=True))
-        pts += [(b + d, F) for b in table.breakpoints_rad for d in (-1e-13, 0.0) for F in (500.0, 2000.0, 6000.0)]
+        pts += [
+            (b + d, F) for b in table.breakpoints_rad for d in (-1e-13, 0.0) for F in (500.0, 2000.0, 6000.0)
+        ]
         got = np.array([lib.table_eval(ctypes.byref(t), th, F) for th, F in pts])
         want = np.array([f(th, F) for th, F in pts])
-        np.testing.assert_array_equal(got, want, err_msg="C k(theta, F) differs from StiffnessTable.scalar_evaluator")
+        np.testing.assert_array_equal(
+            got, want, err_msg="C k(theta, F) differs from StiffnessTable.scalar_evaluator"
+        )
     finally:
         lib.table_free(ctypes.byref(t))
 

@@ -233,7 +233,9 @@ def test_missing_resource_table_falls_back_to_the_embedded_one(unzipped, tmp_pat
     fmu.terminate()
     fmu.freeInstance()
     md, ref, _ = _slave(unzipped[2])
-    np.testing.assert_array_equal(y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table")
+    np.testing.assert_array_equal(
+        y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table"
+    )
     ref.terminate()
     ref.freeInstance()
 

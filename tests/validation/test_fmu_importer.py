@@ -87,7 +87,9 @@ def test_declared_dependencies_cover_the_sensitivities(harness):
         )
     direct = sorted(by_vr[o].name for o, d in declared.items() if d & inputs)
     assert direct == ["dte_acceleration"], f"outputs declared to depend on the inputs: {direct}"
-    assert found.get(by_vr_name(md, "dte_acceleration"), set()) & inputs, "dte_acceleration must react to T1, T2"
+    assert found.get(by_vr_name(md, "dte_acceleration"), set()) & inputs, (
+        "dte_acceleration must react to T1, T2"
+    )
 
 
 def by_vr_name(md, name):
@@ -96,7 +98,9 @@ def by_vr_name(md, name):
 
 def test_instances_reset_and_state_serialisation(harness):
     r = {row[0]: row[1:] for row in harness.run("cs")}
-    assert r["interleaved"] == ["0.000e+00", "0.000e+00"], "two interleaved instances differ from a separate run"
+    assert r["interleaved"] == ["0.000e+00", "0.000e+00"], (
+        "two interleaved instances differ from a separate run"
+    )
     assert r["reset"] == ["0.000e+00"], "reset + re-initialise differs from the first run"
     assert r["serialize_bytes_equal"] == ["1"], "serialised state holds uninitialised bytes"
     assert r["deserialize_fresh"] == ["1"], "DeSerializeFMUstate must allocate a new state (output argument)"

@@ -23,6 +23,10 @@ def test_valgrind_clean(args):
         pytest.skip("valgrind or a C compiler not installed")
     h = harness_for(built_fmus()[2])
     r = subprocess.run(h.command(*args, valgrind=True), capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, f"valgrind/harness {args} exit {r.returncode}:\n{r.stdout[-1000:]}\n{r.stderr[-3000:]}"
+    assert r.returncode == 0, (
+        f"valgrind/harness {args} exit {r.returncode}:\n{r.stdout[-1000:]}\n{r.stderr[-3000:]}"
+    )
     assert "ERROR SUMMARY: 0 errors" in r.stderr, r.stderr[-3000:]
-    assert "definitely lost: 0 bytes" in r.stderr or "All heap blocks were freed" in r.stderr, r.stderr[-2000:]
+    assert "definitely lost: 0 bytes" in r.stderr or "All heap blocks were freed" in r.stderr, r.stderr[
+        -2000:
+    ]

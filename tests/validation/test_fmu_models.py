@@ -56,7 +56,9 @@ def test_model_matches_scipy(model):
 def test_load_axis_table_matches_scipy():
     t = reference_table()
     k = np.outer([0.8, 1.0, 1.2], t.k)
-    table = StiffnessTable(t.angle_rad, k, k, t.breakpoints_rad, load_N=[1000.0, 5000.0, 9000.0], metadata=t.metadata)
+    table = StiffnessTable(
+        t.angle_rad, k, k, t.breakpoints_rad, load_N=[1000.0, 5000.0, 9000.0], metadata=t.metadata
+    )
     params = dyn_params(table)
     fmu = build_fmu(table, params, tmpdir() / "load-axis", 2)[0]
     errs, ref = _compare(fmu, table, params)
