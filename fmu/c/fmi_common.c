@@ -433,7 +433,7 @@ ITVMS_INTERNAL Status inst_set_time(Instance *c, double t) {
 
 static Status check_nx(Instance *c, size_t n, size_t expected, const char *what) {
     if (n != expected) {
-        inst_log(c, ST_ERROR, "logStatusError", "%s: expected %zu values, got %zu", what, expected, n);
+        inst_log(c, ST_ERROR, "logStatusError", "%s: expected %lu values, got %lu", what, (unsigned long)expected, (unsigned long)n);
         return ST_ERROR;
     }
     if (c->table_src < 0) return fail(c, "%s called before initialisation", what);

@@ -44,7 +44,7 @@ ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const d
     }
     for (size_t i = 0; i < (size_t)rows * n; i++) {
         if (!(isfinite(k[i]) && k[i] > 0.0)) {
-            snprintf(err, errlen, "stiffness table: k[%zu] must be finite and > 0 N/m; got %g", i, k[i]);
+            snprintf(err, errlen, "stiffness table: k[%lu] must be finite and > 0 N/m; got %g", (unsigned long)i, k[i]);
             return -1;
         }
     }

@@ -171,3 +171,23 @@ def test_outputs_declare_dependencies_and_tolerance(fmus, version):
     }
     init = {u.variable.name for u in md.initialUnknowns}
     assert states <= init, "states with initial='approx' must be initial unknowns"
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_windows_binaries_when_cross_compiler_present(fmus, version, tmp_path):
+    import shutil
+    import subprocess
+
+    if shutil.which("x86_64-w64-mingw32-gcc") is None:
+        pytest.skip("x86_64-w64-mingw32-gcc not installed: Windows binaries are skipped")
+    plat = "win64" if version == 2 else "x86_64-windows"
+    member = f"binaries/{plat}/itvms_gear.dll"
+    with zipfile.ZipFile(fmus[version]) as z:
+        assert member in z.namelist()
+        z.extract(member, tmp_path)
+    objdump = shutil.which("x86_64-w64-mingw32-objdump")
+    if objdump:
+        text = subprocess.run([objdump, "-p", str(tmp_path / member)], capture_output=True, text=True).stdout
+        exports = text.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+        names = [line.split()[-1] for line in exports.strip().splitlines()]
+        assert names and all(n.startswith(f"fmi{version}") for n in names), names
