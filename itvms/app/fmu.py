@@ -1,4 +1,4 @@
-"""``itvms fmu build [--table FILE] [--fmi 2|3|both] [--out DIR]``."""
+"""``itvms fmu build [--table FILE] [--fmi 2|3|both] [--out DIR] [--name ID] [--model 1dof|6dof|8dof]``."""
 
 from __future__ import annotations
 
@@ -6,7 +6,8 @@ import argparse
 import sys
 from typing import Any
 
-from fmu.build import build_fmu
+from dynamics.params import MODELS
+from fmu.build import DEFAULT_NAME, build_fmu
 from itvms.app.simulate import params_for
 from itvms.assembly import Assembly, as_assembly
 from itvms.config import Config
@@ -29,6 +30,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--fmi", choices=["2", "3", "both"], default="both", help="FMI version(s) (default both)"
     )
     parser.add_argument("--out", metavar="DIR", default="out/fmu", help="output directory (default out/fmu)")
+    parser.add_argument(
+        "--name",
+        metavar="ID",
+        default=DEFAULT_NAME,
+        help=f"modelIdentifier and file stem, a C identifier (default {DEFAULT_NAME})",
+    )
+    parser.add_argument(
+        "--model",
+        choices=list(MODELS),
+        default=None,
+        help="vibration model inside the FMU (default: dynamics.model of the config)",
+    )
 
 
 def run(args: argparse.Namespace, cfg: Config | Assembly | None, table: Any) -> int:
@@ -48,15 +61,11 @@ def run(args: argparse.Namespace, cfg: Config | Assembly | None, table: Any) -> 
         if cfg is None:
             cfg = Config()
         a = as_assembly(cfg)
-        if a.dynamics.model != "6dof":
-            print(
-                f"itvms fmu build: note: the FMU implements the 6dof model (config asks for "
-                f"{a.dynamics.model})",
-                file=sys.stderr,
-            )
         params = params_for(table, a)
+        if getattr(args, "model", None):
+            params = params.with_(model=args.model)
         fmi: int | str = args.fmi if args.fmi == "both" else int(args.fmi)
-        for path in build_fmu(table, params, args.out, fmi):
+        for path in build_fmu(table, params, args.out, fmi, name=getattr(args, "name", DEFAULT_NAME)):
             print(path)
     except ItvmsError as exc:
         print(f"itvms fmu build: {exc}", file=sys.stderr)

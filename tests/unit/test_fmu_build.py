@@ -9,10 +9,12 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmu.build import FMUBuildError, build_fmu, default_start_values, write_table_file
-from fmu.testing import built_fmus, reference_table
-from fmu.variables import OUTPUT_NAMES
+from fmu.build import FMUBuildError, build_fmu, start_values
+from fmu.tablefile import write_table_file
+from fmu.variables import output_names
 from itvms.errors import ConfigError, TableError
+from tests.fmu_support import built_fmus, reference_table
+from tests.support import dyn_params
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +39,7 @@ def test_zip_layout(fmus, version):
         "resources/stiffness_table.bin",
         "sources/model.c",
         "sources/vars.h",
+        "sources/internal.h",
         "sources/table_data.c",
         f"sources/fmi{version}.c",
     ):
@@ -52,7 +55,7 @@ def test_variables_names_units(fmus, version):
         assert by_name[name].causality == "output"
     for name in ("torque_drive", "torque_load"):
         assert by_name[name].causality == "input"
-    assert {v.name for v in md.modelVariables if v.causality == "output"} == set(OUTPUT_NAMES)
+    assert {v.name for v in md.modelVariables if v.causality == "output"} == set(output_names())
     units = {
         "dte": "m",
         "mesh_force": "N",
@@ -70,8 +73,6 @@ def test_variables_names_units(fmus, version):
 
 
 def test_start_values_are_the_dynamics_baseline(fmus):
-    from tests.support import dyn_params
-
     p = dyn_params(reference_table())
     md = read_model_description(str(fmus[2]))
     start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
@@ -81,7 +82,8 @@ def test_start_values_are_the_dynamics_baseline(fmus):
         p.load_torque
     )
     assert start["speed_pinion"] == pytest.approx(p.omega1)
-    assert start["mesh_damping_ratio"] == p.mesh_damping_ratio
+    assert start["mesh_damping"] == pytest.approx(p.mesh_damping, rel=1e-15)
+    assert start["nominal_force"] == pytest.approx(p.nominal_force, rel=1e-15)
 
 
 def test_table_file_layout(tmp_path):
@@ -98,21 +100,94 @@ def test_table_file_layout(tmp_path):
 
 def test_bad_arguments(tmp_path):
     t = reference_table()
-    with pytest.raises(ConfigError, match="fmi_version"):
-        build_fmu(t, None, tmp_path, 4)
-    with pytest.raises(ConfigError, match="unknown FMU parameter 'nope'"):
-        default_start_values(t, {"nope": 1.0})
-    with pytest.raises(ConfigError, match="mesh_damping_ratio must be in"):
-        default_start_values(t, {"mesh_damping_ratio": 2.0})
-    with pytest.raises(TableError, match="missing"):
-        build_fmu({"angle_rad": t.angle_rad}, None, tmp_path, 2)
+    p = dyn_params(t)
+    with pytest.raises(ConfigError, match="fmi must be"):
+        build_fmu(t, p, tmp_path, 4)
+    with pytest.raises(ConfigError, match="DynamicsParameters"):
+        build_fmu(t, None, tmp_path, 2)
+    with pytest.raises(ConfigError, match="C identifier"):
+        build_fmu(t, p, tmp_path, 2, name="bad name")
+    with pytest.raises(ConfigError, match="model must be"):
+        build_fmu(t, p, tmp_path, 2, model="2dof")
+    with pytest.raises(ConfigError, match="unknown FMU variable 'nope'"):
+        start_values(t, p, {"nope": 1.0})
+    with pytest.raises(ConfigError, match="stiffness_scale must be in"):
+        start_values(t, p, {"stiffness_scale": -2.0})
+    with pytest.raises(TableError, match="StiffnessTable"):
+        build_fmu({"angle_rad": t.angle_rad}, p, tmp_path, 2)
     assert not list(tmp_path.glob("*.fmu")), "no FMU may be written after an error"
 
 
 def test_compile_error_is_reported(tmp_path, monkeypatch):
-    import fmu.build as b
+    import fmu.compile as c
 
-    monkeypatch.setattr(b, "fmi_include_dir", lambda: tmp_path / "nowhere")
+    monkeypatch.setattr(c, "fmi_include_dir", lambda: tmp_path / "nowhere")
+    t = reference_table()
     with pytest.raises(FMUBuildError, match="gcc failed"):
-        build_fmu(reference_table(), None, tmp_path, 2)
+        build_fmu(t, dyn_params(t), tmp_path, 2)
     assert not list(tmp_path.glob("*.fmu"))
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_fmutool_check_finds_no_error(fmus, version):
+    """`fmutool -check` (PyPI fmu-manipulation-toolbox): generic conformity and semantic checks."""
+    import shutil
+    import subprocess
+
+    exe = shutil.which("fmutool")
+    if exe is None:
+        pytest.skip("fmu-manipulation-toolbox (fmutool) not installed")
+    r = subprocess.run(
+        [exe, "-input", str(fmus[version]), "-check"], capture_output=True, text=True, timeout=60
+    )
+    text = r.stdout + r.stderr
+    assert r.returncode == 0, text
+    assert (
+        f"compliant with FMI-{version}.0" in text and f"No semantic error against the FMI-{version}" in text
+    ), text
+
+
+def test_name_option_sets_identifier_and_file(tmp_path):
+    t = reference_table()
+    path = build_fmu(t, dyn_params(t), tmp_path, 2, name="gear_a")[0]
+    assert path.name == "gear_a-fmi2.fmu"
+    md = read_model_description(str(path))
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier == "gear_a"
+    assert "binaries/linux64/gear_a.so" in zipfile.ZipFile(path).namelist()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_outputs_declare_dependencies_and_tolerance(fmus, version):
+    md = read_model_description(str(fmus[version]))
+    assert md.defaultExperiment.tolerance is not None
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    direct = sorted(u.variable.name for u in md.outputs if {d.name for d in u.dependencies} & inputs)
+    assert all(u.dependencies is not None for u in md.outputs)
+    assert direct == ["dte_acceleration"], direct
+    states = {
+        v.name
+        for v in md.modelVariables
+        if v.derivative is None and any(d.derivative is v for d in md.modelVariables)
+    }
+    init = {u.variable.name for u in md.initialUnknowns}
+    assert states <= init, "states with initial='approx' must be initial unknowns"
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_windows_binaries_when_cross_compiler_present(fmus, version, tmp_path):
+    import shutil
+    import subprocess
+
+    if shutil.which("x86_64-w64-mingw32-gcc") is None:
+        pytest.skip("x86_64-w64-mingw32-gcc not installed: Windows binaries are skipped")
+    plat = "win64" if version == 2 else "x86_64-windows"
+    member = f"binaries/{plat}/itvms_gear.dll"
+    with zipfile.ZipFile(fmus[version]) as z:
+        assert member in z.namelist()
+        z.extract(member, tmp_path)
+    objdump = shutil.which("x86_64-w64-mingw32-objdump")
+    if objdump:
+        text = subprocess.run([objdump, "-p", str(tmp_path / member)], capture_output=True, text=True).stdout
+        exports = text.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+        names = [line.split()[-1] for line in exports.strip().splitlines()]
+        assert names and all(n.startswith(f"fmi{version}") for n in names), names

@@ -13,7 +13,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from fmu.testing import built_fmus, reference_table
+from tests.fmu_support import built_fmus, reference_table
 from tests.support import dyn_params
 
 RATE = 51200.0
@@ -23,9 +23,8 @@ RATE = 51200.0
 def reference():
     from dynamics.integrate import simulate
 
-    return simulate(
-        reference_table(), dyn_params(reference_table()), warmup_revs=0.0, duration_s=0.1, rate_hz=RATE
-    )
+    table = reference_table()
+    return simulate(table, dyn_params(table), warmup_revs=0.0, duration_s=0.1, rate_hz=RATE)
 
 
 def _rms_rel(t_ref, ref, t, y):
