@@ -1,0 +1,161 @@
+"""Validation of the vibration model (dynamics/) and its FMU against exact solutions and the scipy model."""
+
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import cumulative_simpson
+
+from dynamics.integrate import simulate
+from dynamics.params import parameters_from_table
+from dynamics.synthetic import baseline_like_table, constant_table, sine_table, square_wave_table
+from itvms.app.validation.check import Check, Group, bound_check, skipped_check
+from itvms.app.validation.references import damped_step_response, energy_terms_6dof
+from itvms.config import Config
+
+__all__ = ["dynamics_group", "fmu_group", "c_compiler"]
+
+K_CONST = 3.6e8
+
+
+def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
+    """1-DOF closed form, static transmission error at low speed, energy balance of the 6-DOF model."""
+    checks: list[Check] = []
+    # 1-DOF constant stiffness = damped oscillator under the nominal force
+    table = constant_table(K_CONST)
+    p = parameters_from_table(table, None, model="1dof")
+    me = 1.0 / (p.rb1**2 / p.I1 + p.rb2**2 / p.I2)
+    c = 2.0 * p.mesh_damping_ratio * math.sqrt(K_CONST * me)
+    r = simulate(table, p, duration_s=3e-3, rate_hz=2e6, warmup_revs=0, rtol=1e-10, atol=1e-18, y0=np.zeros(4))
+    exact = damped_step_response(r.t, p.nominal_force, K_CONST, me, c)
+    err = float(np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST))
+    checks.append(
+        bound_check(
+            "1-DOF, constant k = 3.6e8 N/m, step load from rest: max |DTE − x(t)| / static deflection (3 ms)",
+            "closed-form damped oscillator m_e x″ + c x′ + k x = F0 (Kahraman & Singh 1990, linear case)",
+            err,
+            "x(t) closed form",
+            err,
+            None,
+            1e-8,
+            "integrator rtol 1e-10 over ~18 periods: the global error stays below 1e-8 of the static deflection",
+            group="dynamics",
+        )
+    )
+    # low speed: DTE = static transmission error F0 / k(theta) between the stiffness jumps
+    table = square_wave_table(dip=0.15, speed_rpm=20.0)
+    p = parameters_from_table(table, None, model="1dof")
+    r = simulate(table, p, duration_s=0.3, rate_hz=5000, warmup_revs=0)
+    ste = p.nominal_force / table(r["angle"])
+    th = np.unwrap(r["angle"])
+    bps = table.breakpoints_rad
+    dist = np.min(np.abs(((th[:, None] - bps[None, :]) + np.pi) % (2 * np.pi) - np.pi), axis=1)
+    far = dist > 4e-3 * p.omega1
+    err = float(np.max(np.abs(r["dte"][far] - ste[far]) / ste[far]))
+    checks.append(
+        bound_check(
+            "1-DOF at 20 rpm (mesh 5 Hz ≪ mesh mode): max |DTE/STE − 1| away from the jumps",
+            "quasi-static limit: DTE → F0 / k(θ) (static transmission error)",
+            err,
+            "F0/k(θ)",
+            err,
+            None,
+            2e-4,
+            "4 ms after each jump the transient has decayed to exp(−ζ ω_n t) ≈ 2.5e-5; the inertia term "
+            "(mesh frequency / natural frequency)² ≈ 1e-6",
+            group="dynamics",
+        )
+    )
+    # energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2
+    table = sine_table(K_CONST, 0.15, 16)
+    p = parameters_from_table(table, None, model="6dof")
+    r = simulate(table, p, duration_s=4e-3, rate_hz=4e6, warmup_revs=0, rtol=1e-11, atol=1e-18, y0=np.zeros(12))
+    kg, h = np.asarray(table.k), 2 * np.pi / table.n_angles
+    slope = (np.roll(kg, -1) - kg) / h
+
+    def dk(theta):
+        return slope[np.floor(np.mod(theta, 2 * np.pi) / h).astype(int) % kg.size]
+
+    E, p_ext, p_diss, p_par = energy_terms_6dof(r, p, dk)
+    work = cumulative_simpson(p_ext - p_diss + p_par, x=r.t, initial=0.0)
+    scale = float(np.max(np.abs(E - E[0])))
+    err = float(np.max(np.abs((E - E[0]) - work)) / scale)
+    work_np = cumulative_simpson(p_ext - p_diss, x=r.t, initial=0.0)
+    err_np = float(np.max(np.abs((E - E[0]) - work_np)) / scale)
+    checks.append(
+        bound_check(
+            f"6-DOF, k(θ) = k0 (1 + 0.15 sin 16θ), 4 ms from rest: energy residual / max ΔE "
+            f"(without the parametric term: {err_np:.1e})",
+            "Oh, Grosh & Barber (2005), J. Vib. Acoust. 127: dE/dt = P_ext − P_diss + ½ (dk/dθ) θ′ δ²",
+            err,
+            0.0,
+            err,
+            None,
+            1e-5,
+            "Simpson at 4 MHz on modes ≤ 8.4 kHz (~1e-9), solver rtol 1e-11, and the slope jumps of the "
+            "piecewise-linear table at the ~160 nodes crossed (~2e-6 measured)",
+            group="dynamics",
+        )
+    )
+    return Group("dynamics", "Vibration model: exact solutions", tuple(checks))
+
+
+def c_compiler() -> str | None:
+    """Path of a C compiler (gcc or cc) on PATH, None if there is none."""
+    return shutil.which("gcc") or shutil.which("cc")
+
+
+FMU_SRC = "dynamics.integrate.simulate (scipy DOP853, rtol 1e-6, stops at every breakpoint), same table and parameters"
+
+
+def fmu_group(cfg: Config, *, quick: bool = False) -> Group:
+    """The FMU (C) against the scipy model: DTE RMS error of its peak-to-peak, CS and ME."""
+    versions = (2,) if quick else (2, 3)
+    if c_compiler() is None:
+        checks = tuple(
+            skipped_check(f"FMI {v} FMU vs scipy model", FMU_SRC, "skipped: no C compiler (gcc/cc) on PATH", group="fmu")
+            for v in versions
+        )
+        return Group("fmu", "FMU vs the scipy model", checks)
+    import fmpy  # optional at run time: only needed when an FMU is built
+
+    from fmu.build import build_fmu
+
+    rate = 51200.0
+    duration = 0.02 if quick else 0.1
+    table = baseline_like_table()
+    ref = simulate(table, warmup_revs=0.0, duration_s=duration, rate_hz=rate)
+    checks: list[Check] = []
+    with tempfile.TemporaryDirectory(prefix="itvms-validate-fmu-") as tmp:
+        paths = build_fmu(table, None, Path(tmp), versions[0] if len(versions) == 1 else "both")
+        for v, path in zip(versions, paths, strict=True):
+            for fmi_type in ("CoSimulation", "ModelExchange"):
+                res = fmpy.simulate_fmu(
+                    str(path),
+                    fmi_type=fmi_type,
+                    stop_time=float(ref.t[-1]),
+                    output_interval=1.0 / rate,
+                    output=["dte"],
+                    relative_tolerance=1e-9,
+                )
+                y = np.interp(ref.t, np.asarray(res["time"]), np.asarray(res["dte"]))
+                err = float(np.sqrt(np.mean((y - ref["dte"]) ** 2)) / np.ptp(ref["dte"]))
+                checks.append(
+                    bound_check(
+                        f"FMI {v} {fmi_type}: DTE RMS error / peak-to-peak ({duration:g} s, baseline-like table)",
+                        FMU_SRC,
+                        err,
+                        "scipy DTE",
+                        err,
+                        None,
+                        0.01,
+                        "a wrong equation, parameter or table evaluation moves the DTE by several per cent; "
+                        "RK4 (1 µs) / CVode (rtol 1e-9) errors are ≤ 1e-4",
+                        group="fmu",
+                    )
+                )
+    return Group("fmu", "FMU vs the scipy model", tuple(checks), notes=f"C compiler: `{c_compiler()}`.")

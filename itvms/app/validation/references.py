@@ -1,0 +1,322 @@
+"""Reference values from outside sources, written from the published equations (one place for each).
+
+Every function here restates a published closed form or standard in its own notation, independent of
+the model code it is compared with (``itvms.compliance``, ``itvms.contact``, ``itvms.ehl``,
+``dynamics``). ``itvms validate`` and the validation tests import them from here.
+
+References
+----------
+* ISO 6336-1:2019, *Calculation of load capacity of spur and helical gears — Part 1: Basic principles,
+  introduction and general influence factors*, clause 9 (tooth stiffness parameters, method B).
+* K. L. Johnson, *Contact Mechanics*, Cambridge University Press (1985), section 4.2, eqs. 4.43–4.45.
+* S. P. Timoshenko, J. N. Goodier, *Theory of Elasticity*; energy method for a uniform cantilever
+  (bending, shear with the Timoshenko factor 1.2 of a rectangle, axial).
+* Closed-form response of a damped linear oscillator to a step load (e.g. S. S. Rao, *Mechanical
+  Vibrations*, section 4.6).
+* S. Oh, K. Grosh, J. R. Barber, "Energy conservation and stability of nonlinear mechanical systems
+  with time-varying stiffness", J. Vib. Acoust. 127 (2005) 504–512 (energy balance with the parametric
+  work term ½ k′ δ²).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from itvms.errors import ConfigError
+
+__all__ = [
+    "ISO6336_C",
+    "ISO6336Stiffness",
+    "iso6336_basic_rack_factor",
+    "iso6336_stiffness",
+    "iso6336_validity",
+    "johnson_contact_modulus",
+    "johnson_half_width",
+    "johnson_max_pressure",
+    "uniform_cantilever_compliance",
+    "uniform_beam_nodes",
+    "damped_step_response",
+    "energy_terms_6dof",
+]
+
+# ---------------------------------------------------------------------------------------------
+# ISO 6336-1 method B
+
+#: ISO 6336-1 method B coefficients of the theoretical single stiffness (q' in mm µm/N)
+ISO6336_C: dict[str, float] = {
+    "C1": 0.04723,
+    "C2": 0.15551,
+    "C3": 0.25791,
+    "C4": -0.00635,
+    "C5": -0.11654,
+    "C6": -0.00193,
+    "C7": -0.24188,
+    "C8": 0.00529,
+    "C9": 0.00182,
+}
+
+#: the term each coefficient multiplies in q'
+ISO6336_TERMS: dict[str, str] = {
+    "C1": "1",
+    "C2": "1/z_n1",
+    "C3": "1/z_n2",
+    "C4": "x1",
+    "C5": "x1/z_n1",
+    "C6": "x2",
+    "C7": "x2/z_n2",
+    "C8": "x1²",
+    "C9": "x2²",
+}
+
+#: theoretical correction factor C_M (solid disc gears)
+ISO6336_CM = 0.8
+
+
+@dataclass(frozen=True)
+class ISO6336Stiffness:
+    """ISO 6336-1 method-B tooth stiffness of a spur/helical pair.
+
+    Attributes
+    ----------
+    q_prime : float
+        Minimum flexibility of a tooth pair q′, mm µm/N.
+    c_th : float
+        Theoretical single stiffness c′_th = 1/q′, N/(mm µm).
+    C_M, C_R, C_B, C_F : float
+        Theoretical correction, gear-blank, basic-rack and light-load (F_t/b < 100 N/mm) factors.
+    c_prime : float
+        Single stiffness c′ = c′_th C_M C_R C_B cos β C_F, N/(mm µm).
+    c_gamma_alpha : float
+        Mesh stiffness c_γα = c′ (0.75 ε_α + 0.25), N/(mm µm).
+    face_width_m : float
+        Face width b, m.
+    """
+
+    q_prime: float
+    c_th: float
+    C_M: float
+    C_R: float
+    C_B: float
+    C_F: float
+    c_prime: float
+    c_gamma_alpha: float
+    face_width_m: float
+
+    @property
+    def single_N_m(self) -> float:
+        """c′ b in N/m (N/(mm µm) × mm = N/µm = 1e6 N/m)."""
+        return self.c_prime * self.face_width_m * 1e3 * 1e6
+
+    @property
+    def mesh_N_m(self) -> float:
+        """c_γα b in N/m."""
+        return self.c_gamma_alpha * self.face_width_m * 1e3 * 1e6
+
+
+def iso6336_basic_rack_factor(hfp_over_m: float = 1.25, alpha_pn_deg: float = 20.0) -> float:
+    """Basic-rack factor C_B = [1 + 0.5 (1.2 − h_fP/m_n)] [1 − 0.02 (20° − α_Pn)] (ISO 6336-1, clause 9).
+
+    h_fP is the dedendum of the basic rack of the gear (the cutter addendum), α_Pn its pressure angle in
+    degrees. ISO 53 profile A (h_fP = 1.25 m_n, 20°) gives 0.975.
+    """
+    return (1.0 + 0.5 * (1.2 - hfp_over_m)) * (1.0 - 0.02 * (20.0 - alpha_pn_deg))
+
+
+def iso6336_validity(x1: float, x2: float) -> list[str]:
+    """Conditions of ISO 6336-1 method B for c′_th that (x1, x2) violate (empty list = within them).
+
+    The coefficient fit holds for external steel gears with x1 ≥ x2 and −0.5 ≤ x1 + x2 ≤ 2.0.
+    """
+    bad = []
+    if x1 < x2:
+        bad.append(f"x1 >= x2 required; got x1={x1!r}, x2={x2!r}")
+    if not -0.5 <= x1 + x2 <= 2.0:
+        bad.append(f"-0.5 <= x1 + x2 <= 2.0 required; got {x1 + x2!r}")
+    return bad
+
+
+def iso6336_stiffness(
+    z1: int,
+    z2: int,
+    x1: float,
+    x2: float,
+    eps_alpha: float,
+    face_width_m: float,
+    *,
+    hfp_over_m: float = 1.25,
+    alpha_pn_deg: float = 20.0,
+    beta_deg: float = 0.0,
+    C_R: float = 1.0,
+    line_load_N_mm: float | None = None,
+) -> ISO6336Stiffness:
+    """ISO 6336-1 method-B single stiffness c′ and mesh stiffness c_γα of a steel pair.
+
+    q′ = C1 + C2/z_n1 + C3/z_n2 + C4 x1 + C5 x1/z_n1 + C6 x2 + C7 x2/z_n2 + C8 x1² + C9 x2²  (mm µm/N),
+    c′_th = 1/q′, c′ = c′_th C_M C_R C_B cos β, c_γα = c′ (0.75 ε_α + 0.25), with z_n = z / cos³ β,
+    C_M = 0.8, C_R = 1 for solid blanks, C_B from :func:`iso6336_basic_rack_factor`. For a specific load
+    F_t K_A / b below 100 N/mm, c′ is multiplied by [(F_t K_A / b)/100]^0.25 (``line_load_N_mm``; None =
+    at least 100 N/mm).
+
+    Parameters
+    ----------
+    z1, z2 : int
+        Tooth numbers of pinion and wheel (external gears).
+    x1, x2 : float
+        Profile shift coefficients.
+    eps_alpha : float
+        Transverse contact ratio ε_α.
+    face_width_m : float
+        Face width b, m.
+    """
+    if z1 < 1 or z2 < 1:
+        raise ConfigError(f"z1, z2 (tooth numbers) must be positive; got {z1!r}, {z2!r}")
+    if face_width_m <= 0.0:
+        raise ConfigError(f"face_width_m must be > 0 m; got {face_width_m!r}")
+    cb = math.cos(math.radians(beta_deg))
+    zn1, zn2 = z1 / cb**3, z2 / cb**3
+    c = ISO6336_C
+    q = (
+        c["C1"]
+        + c["C2"] / zn1
+        + c["C3"] / zn2
+        + c["C4"] * x1
+        + c["C5"] * x1 / zn1
+        + c["C6"] * x2
+        + c["C7"] * x2 / zn2
+        + c["C8"] * x1**2
+        + c["C9"] * x2**2
+    )
+    c_th = 1.0 / q
+    c_b = iso6336_basic_rack_factor(hfp_over_m, alpha_pn_deg)
+    c_f = 1.0 if line_load_N_mm is None or line_load_N_mm >= 100.0 else (line_load_N_mm / 100.0) ** 0.25
+    c_prime = c_th * ISO6336_CM * C_R * c_b * cb * c_f
+    return ISO6336Stiffness(
+        q_prime=q,
+        c_th=c_th,
+        C_M=ISO6336_CM,
+        C_R=C_R,
+        C_B=c_b,
+        C_F=c_f,
+        c_prime=c_prime,
+        c_gamma_alpha=c_prime * (0.75 * eps_alpha + 0.25),
+        face_width_m=face_width_m,
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# Hertz line contact (Johnson 1985, section 4.2)
+
+
+def johnson_contact_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
+    """Contact modulus E* = [(1 − ν1²)/E1 + (1 − ν2²)/E2]⁻¹, Pa (Johnson 1985, §4.2). E′ of EHL = 2 E*."""
+    E2 = E1 if E2 is None else E2
+    nu2 = nu1 if nu2 is None else nu2
+    return 1.0 / ((1.0 - nu1**2) / E1 + (1.0 - nu2**2) / E2)
+
+
+def johnson_half_width(P: float, R: float, E_star: float) -> float:
+    """Semi-width of a 2-D Hertz contact a = (4 P R / (π E*))^½, m (Johnson 1985, eq. 4.43).
+
+    P is the load per unit length (N/m), R the relative radius of curvature (m).
+    """
+    return math.sqrt(4.0 * P * R / (math.pi * E_star))
+
+
+def johnson_max_pressure(P: float, R: float, E_star: float) -> float:
+    """Maximum pressure of a 2-D Hertz contact p0 = (P E* / (π R))^½, Pa (Johnson 1985, eq. 4.45)."""
+    return math.sqrt(P * E_star / (math.pi * R))
+
+
+# ---------------------------------------------------------------------------------------------
+# uniform cantilever (energy method)
+
+
+def uniform_beam_nodes(L: float, t: float, n: int = 40) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Gauss–Legendre nodes on [0, L] for a uniform beam of thickness t: (weights, X, Y = t/2, dX/ds = 1).
+
+    Shapes (1, n), as the quadrature arrays of :func:`itvms.compliance.beam_integrals`.
+    """
+    x, w = np.polynomial.legendre.leggauss(n)
+    X = 0.5 * L * (x + 1.0)
+    return (0.5 * L * w)[None, :], X[None, :], np.full((1, n), t / 2.0), np.ones((1, n))
+
+
+def uniform_cantilever_compliance(
+    L: float, t: float, yb: float, beta: float, E: float, nu: float, b: float
+) -> tuple[float, float, float]:
+    """Bending, shear and axial compliance (m/N) of a uniform rectangular cantilever, energy method.
+
+    Clamped at x = 0, free end at x = L, section t × b; unit force at (L, yb) at angle β to the
+    transverse direction (the tooth load angle): bending moment c (L − x) − yb s, shear c, axial s
+    (c = cos β, s = sin β). Closed forms of ∫ M²/(E I) dx, ∫ 1.2 V²/(G A) dx, ∫ N²/(E A) dx:
+
+    * bending (c² L³/3 − c s yb L² + yb² s² L) / (E I), I = b t³/12;
+    * shear 1.2 c² L / (G A), G = E / (2 (1 + ν)), A = b t;
+    * axial s² L / (E A).
+    """
+    I = b * t**3 / 12.0
+    A = b * t
+    G = E / (2.0 * (1.0 + nu))
+    c, s = math.cos(beta), math.sin(beta)
+    bend = (c * c * L**3 / 3.0 - c * s * yb * L**2 + yb**2 * s * s * L) / (E * I)
+    return bend, 1.2 * c * c * L / (G * A), s * s * L / (E * A)
+
+
+# ---------------------------------------------------------------------------------------------
+# dynamics
+
+
+def damped_step_response(t: np.ndarray, F: float, k: float, m: float, c: float) -> np.ndarray:
+    """Displacement of m x″ + c x′ + k x = F (step at t = 0, from rest at x = 0), underdamped, m.
+
+    x(t) = F/k [1 − e^(−ζ ω_n t) (cos ω_d t + ζ/√(1 − ζ²) sin ω_d t)], ω_n = √(k/m), ζ = c/(2√(k m)),
+    ω_d = ω_n √(1 − ζ²).
+    """
+    wn = math.sqrt(k / m)
+    z = c / (2.0 * math.sqrt(k * m))
+    if not 0.0 <= z < 1.0:
+        raise ConfigError(f"damping ratio must be in [0, 1) for the underdamped closed form; got {z!r}")
+    wd = wn * math.sqrt(1.0 - z * z)
+    t = np.asarray(t, dtype=float)
+    return F / k * (1.0 - np.exp(-z * wn * t) * (np.cos(wd * t) + z / math.sqrt(1.0 - z * z) * np.sin(wd * t)))
+
+
+def energy_terms_6dof(r: Any, p: Any, dk_dtheta) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Vibration energy and the powers of the 6-DOF gear model (Oh, Grosh & Barber 2005), from its equations.
+
+    E = Σ ½ m v² + Σ ½ I φ′² + ½ k_b Σ (x² + y²) + ½ k(θ) δ²;
+    dE/dt = T1 φ1′ − T2 φ2′ − c_m δ′² − c_b Σ (x′² + y′²) + ½ (dk/dθ) θ′ δ².
+
+    Parameters
+    ----------
+    r : dynamics.result.SimulationResult
+        6-DOF time histories (states x1, y1, x2, y2, phi1, q and their rates; outputs mesh_deflection,
+        mesh_stiffness, angle).
+    p : dynamics.params.DynamicsParameters
+    dk_dtheta : callable
+        dk/dθ of the stiffness table at the gear angle, N/(m rad).
+
+    Returns
+    -------
+    (E, P_ext, P_diss, P_par) : arrays, J and W.
+    """
+    S = {n: r.state(n) for n in r.state_names}
+    w1, v = S["dphi1"], S["dq"]
+    w2 = (p.rb1 * w1 - v) / p.rb2
+    delta = r["mesh_deflection"]
+    ddelta = v + S["dy1"] - S["dy2"]
+    k = r["mesh_stiffness"]
+    kin = 0.5 * (
+        p.m1 * (S["dx1"] ** 2 + S["dy1"] ** 2) + p.m2 * (S["dx2"] ** 2 + S["dy2"] ** 2) + p.I1 * w1**2 + p.I2 * w2**2
+    )
+    pot = 0.5 * p.bearing_stiffness * (S["x1"] ** 2 + S["y1"] ** 2 + S["x2"] ** 2 + S["y2"] ** 2) + 0.5 * k * delta**2
+    p_ext = p.torque * w1 - p.load_torque * w2
+    p_diss = p.mesh_damping * ddelta**2 + p.bearing_damping * (
+        S["dx1"] ** 2 + S["dy1"] ** 2 + S["dx2"] ** 2 + S["dy2"] ** 2
+    )
+    p_par = 0.5 * dk_dtheta(r["angle"]) * (p.omega1 + w1) * delta**2
+    return kin + pot, p_ext, p_diss, p_par
