@@ -1,0 +1,247 @@
+"""``validation.md``, ``validation.json`` and the figures of ``itvms validate``."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from itvms.app.validation.check import Check, Group
+from itvms.atomic import atomic_write_text
+
+__all__ = ["summary_line", "to_json", "write_markdown", "write_json", "write_figures", "counts"]
+
+
+def counts(checks: Sequence[Check]) -> dict[str, int]:
+    """Number of checks by status (pass / fail / skip) and in total."""
+    out = {"total": len(checks), "pass": 0, "fail": 0, "skip": 0}
+    for c in checks:
+        out[c.status] += 1
+    return out
+
+
+def summary_line(checks: Sequence[Check]) -> str:
+    """One line: 'PASS — 93 checks: 93 pass, 0 fail, 0 skipped' (failing quantities listed)."""
+    n = counts(checks)
+    head = "PASS" if n["fail"] == 0 else "FAIL"
+    line = f"{head} — {n['total']} checks: {n['pass']} pass, {n['fail']} fail, {n['skip']} skipped"
+    failed = [c.quantity for c in checks if c.status == "fail"]
+    if failed:
+        line += "; failing: " + "; ".join(failed)
+    return line
+
+
+def to_json(checks: Sequence[Check], meta: dict[str, Any]) -> dict[str, Any]:
+    """The ``--json`` / ``validation.json`` object: ``{"summary", "meta", "checks": [...]}``."""
+    return {"summary": counts(checks), "meta": meta, "checks": [c.to_json() for c in checks]}
+
+
+def _num(v: Any, unit: str = "") -> str:
+    if isinstance(v, str):
+        return v
+    if v is None:
+        return "—"
+    v = float(v)
+    if not math.isfinite(v):
+        return str(v)
+    u = f" {unit}" if unit and unit not in ("%", "% points") else (" %" if unit == "%" else (" pp" if unit else ""))
+    if v != 0.0 and (abs(v) < 1e-3 or abs(v) >= 1e5):
+        return f"{v:.4g}{u}"
+    return f"{v:.4g}{u}"
+
+
+def _dev(c: Check) -> str:
+    d = c.deviation
+    if d is None:
+        return "—"
+    if c.unit in ("%", "% points"):
+        return f"{d:+.3g} {'%' if c.unit == '%' else 'pp'}"
+    if "%" in c.tolerance:
+        return f"{100.0 * d:+.2f} %"
+    return f"{d:.2e}"
+
+
+def _cell(s: str) -> str:
+    return str(s).replace("|", "\\|").replace("\n", " ")
+
+
+def write_markdown(path: Path, groups: Sequence[Group], meta: dict[str, Any], figures: Sequence[Path]) -> Path:
+    """The report: summary line at the top, one table per group, the ISO coefficient table, figures."""
+    checks = [c for g in groups for c in g.checks]
+    lines = [
+        "# itvms validation report",
+        "",
+        f"**{summary_line(checks)}**",
+        "",
+        f"Mode: {'quick' if meta.get('quick') else 'full'}; run time {meta.get('runtime_s', float('nan')):.1f} s; "
+        f"itvms {meta.get('version', '?')}. Every row compares a quantity of this model with a source outside "
+        "the code (a standard, a published formula or closed form, an exact solution, or a directional finding "
+        "of the paper); `ours` is the model, `deviation` = ours/reference − 1 or the measured error.",
+        "",
+    ]
+    by_name = {p.stem: p for p in figures}
+    for g in groups:
+        n = counts(g.checks)
+        lines += [f"## {g.title}", "", f"{n['pass']} pass, {n['fail']} fail, {n['skip']} skipped.", ""]
+        lines += [
+            "| # | quantity | source | ours | reference | deviation | tolerance | why this tolerance | result |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        for i, c in enumerate(g.checks, 1):
+            res = {"pass": "pass", "fail": "**FAIL**", "skip": "skip"}[c.status]
+            lines.append(
+                "| "
+                + " | ".join(
+                    _cell(x)
+                    for x in (
+                        str(i),
+                        c.quantity,
+                        c.source,
+                        _num(c.ours, c.unit),
+                        _num(c.reference, c.unit),
+                        _dev(c),
+                        c.tolerance,
+                        c.why,
+                        res,
+                    )
+                )
+                + " |"
+            )
+        lines.append("")
+        if g.notes:
+            lines += [g.notes, ""]
+        for stem in FIGURES.get(g.key, ()):
+            if stem in by_name:
+                lines += [f"![{stem}](figures/{by_name[stem].name})", ""]
+    atomic_write_text(path, "\n".join(lines) + "\n")
+    return path
+
+
+def write_json(path: Path, checks: Sequence[Check], meta: dict[str, Any]) -> Path:
+    atomic_write_text(path, json.dumps(to_json(checks, meta), indent=1, allow_nan=False) + "\n")
+    return path
+
+
+#: figures drawn per group key
+FIGURES = {
+    "iso": ("iso6336_stiffness",),
+    "quadrature": ("quadrature_convergence",),
+    "hertz": ("hertz_dry_limit",),
+    "film": ("film_vs_pan_hamrock",),
+    "trends": ("section3_trends",),
+}
+
+
+def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
+    """PNG figures of the groups that carry figure data; returns the written paths."""
+    # matplotlib is heavy and only needed for the report files: imported here, with the Agg backend
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    data = {g.key: g for g in groups}
+    written: list[Path] = []
+
+    def save(fig, stem):
+        p = out_dir / f"{stem}.png"
+        fig.savefig(p, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        written.append(p)
+
+    if "iso" in data and data["iso"].data.get("iso_rows"):
+        rows = data["iso"].data["iso_rows"]
+        x = np.arange(len(rows))
+        fig, ax = plt.subplots(figsize=(8, 4.2))
+        wdt = 0.2
+        ax.bar(x - 1.5 * wdt, [r["iso_single"] / 1e8 for r in rows], wdt, label="ISO 6336-1 c′·b", color="#9ecae1")
+        ax.bar(x - 0.5 * wdt, [r["ours_single"] / 1e8 for r in rows], wdt, label="ours: max single-pair k", color="#3182bd")
+        ax.bar(x + 0.5 * wdt, [r["iso_mesh"] / 1e8 for r in rows], wdt, label="ISO 6336-1 c_γα·b", color="#fdae6b")
+        ax.bar(x + 1.5 * wdt, [r["ours_mean"] / 1e8 for r in rows], wdt, label="ours: mean mesh k", color="#e6550d")
+        ax.set_xticks(x, [r["case"].replace(", ", "\n") for r in rows])
+        ax.set_ylabel("stiffness (10⁸ N/m)")
+        ax.set_xlabel("gear pair (tooth numbers z1/z2, profile shifts x1/x2)")
+        ax.set_title("Dry healthy mesh stiffness vs ISO 6336-1 method B")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        save(fig, "iso6336_stiffness")
+
+    if "quadrature" in data and data["quadrature"].data.get("quadrature"):
+        q = data["quadrature"].data["quadrature"]
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        for (name, errs), mk in zip(q.items(), "osd", strict=False):
+            n = np.array(sorted(errs))
+            e = np.maximum([errs[k] for k in n], 1e-17)
+            ax.semilogy(n, e, marker=mk, label=name)
+        ax.axhline(1e-6, color="0.4", ls="--", lw=1)
+        ax.text(6.2, 1.6e-6, "target 1e-6", color="0.3", fontsize=8)
+        ax.axvline(24, color="0.7", ls=":", lw=1)
+        ax.set_xlabel("Gauss–Legendre nodes per sub-interval n")
+        ax.set_ylabel("max |λ(n)/λ(64) − 1| over the profile (–)")
+        ax.set_title("Tooth-compliance quadrature convergence (default n = 24)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        save(fig, "quadrature_convergence")
+
+    if "hertz" in data and data["hertz"].data.get("hertz"):
+        h = data["hertz"].data["hertz"]
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        ax.plot(h["x_over_a"], h["p_hertz"] / 1e9, "k--", lw=1.2, label="Hertz ellipse (Johnson 1985, eq. 4.45)")
+        ax.plot(h["x_over_a"], h["p"] / 1e9, color="#3182bd", lw=1.5, label="EHL solver")
+        ax.set_xlim(-1.5, 1.5)
+        ax.set_xlabel("x / a (Hertz half-widths)")
+        ax.set_ylabel("pressure (GPa)")
+        ax.set_title(f"EHL dry limit: w = {h['w']:.3g} N/m, u = {h['u']} m/s")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        save(fig, "hertz_dry_limit")
+
+    if "film" in data and data["film"].data.get("film"):
+        f = data["film"].data["film"]
+        loads, speeds, moduli, dev = f["loads"], f["speeds"], f["moduli"], f["dev"]
+        keys = list(dev)
+        fig, axes = plt.subplots(
+            len(moduli), len(keys), figsize=(4.3 * len(keys), 3.6 * len(moduli)), squeeze=False, layout="constrained"
+        )
+        for ie, E in enumerate(moduli):
+            for ik, k in enumerate(keys):
+                ax = axes[ie, ik]
+                ratio = 1.0 + dev[k][ie]
+                im = ax.imshow(ratio, origin="lower", cmap="RdBu_r", vmin=0.8, vmax=1.2, aspect="auto")
+                for iw in range(loads.size):
+                    for iu in range(speeds.size):
+                        ax.text(iu, iw, f"{ratio[iw, iu]:.2f}", ha="center", va="center", fontsize=7)
+                ax.set_xticks(range(speeds.size), [f"{u:.2g}" for u in speeds])
+                ax.set_yticks(range(loads.size), [f"{w / 1e3:.0f}" for w in loads])
+                if ie == len(moduli) - 1:
+                    ax.set_xlabel("entrainment speed u (m/s)")
+                if ik == 0:
+                    ax.set_ylabel("load per length w (kN/m)")
+                quantity, fit_name = k.split(" / ")
+                ax.set_title(f"{quantity}: ours / {fit_name}\nE′ = {E / 1e9:.0f} GPa", fontsize=9)
+        fig.colorbar(im, ax=axes, shrink=0.8, label="ratio ours / fit (–)")
+        fig.suptitle("Smooth EHL film vs Pan–Hamrock (1989) and Dowson–Higginson (1966)")
+        save(fig, "film_vs_pan_hamrock")
+
+    if "trends" in data:
+        cs = [c for c in data["trends"].checks if c.unit in ("%", "% points") and isinstance(c.ours, float)]
+        if cs:
+            fig, ax = plt.subplots(figsize=(8, 0.26 * len(cs) + 1.2))
+            y = np.arange(len(cs))[::-1]
+            colors = ["#31a354" if c.passed else "#de2d26" for c in cs]
+            ax.barh(y, [c.ours for c in cs], color=colors)
+            ax.axvline(0.0, color="k", lw=0.8)
+            ax.set_yticks(y, [_short(c.quantity) for c in cs], fontsize=7)
+            ax.set_xlabel("measured change (% of the stiffness, or % points)")
+            ax.set_title("Section-3 findings: measured effect (green: the paper's sign)")
+            save(fig, "section3_trends")
+    return written
+
+
+def _short(q: str) -> str:
+    """The quantity without its trailing parenthetical details, at most 95 characters."""
+    head = re.sub(r"\s*\([^()]*\)\s*$", "", q).strip().rstrip(":")
+    return head if len(head) <= 95 else head[:92] + "…"
