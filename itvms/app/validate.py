@@ -43,7 +43,9 @@ GROUPS: tuple[tuple[str, Callable[..., Group]], ...] = (
 )
 
 
-def run_groups(cfg: Config | None = None, *, quick: bool = False, only: tuple[str, ...] | None = None) -> list[Group]:
+def run_groups(
+    cfg: Config | None = None, *, quick: bool = False, only: tuple[str, ...] | None = None
+) -> list[Group]:
     """Run the check groups (all, or the keys in ``only``) on ``cfg`` (default: the baseline)."""
     cfg = load_config() if cfg is None else cfg
     return [fn(cfg, quick=quick) for key, fn in GROUPS if only is None or key in only]
@@ -93,7 +95,9 @@ def _meta(quick: bool, runtime_s: float) -> dict:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``itvms validate`` (``--config``/``--set`` come from the main CLI)."""
-    parser.add_argument("--out", default="out/validation", metavar="DIR", help="report directory (default out/validation)")
+    parser.add_argument(
+        "--out", default="out/validation", metavar="DIR", help="report directory (default out/validation)"
+    )
     parser.add_argument("--json", action="store_true", help="print the checks as one JSON object on stdout")
     parser.add_argument("--quick", action="store_true", help="reduced set (coarser grids, FMI 2 only), ~15 s")
 

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 import warnings
 
 import numpy as np
 import pytest
 
+from itvms.app.validation.references import uniform_beam_nodes, uniform_cantilever_compliance
 from itvms.compliance import FoundationRangeWarning, ToothCompliance, beam_integrals, sainsot_coefficients
 from itvms.config import load_config
 from itvms.geometry import build_pair
@@ -15,29 +15,18 @@ from itvms.geometry import build_pair
 E, NU, B = 212e9, 0.289, 0.02
 
 
-def _uniform_beam(L, t, n=40):
-    x, w = np.polynomial.legendre.leggauss(n)
-    X = 0.5 * L * (x + 1)
-    return (0.5 * L * w)[None, :], X[None, :], np.full((1, n), t / 2), np.ones((1, n))
-
-
 @pytest.mark.parametrize("beta", [0.0, 0.2, -0.1])
 def test_uniform_cantilever_limit(beta):
     """Uniform rectangular cantilever (length L, thickness t) loaded at its free end."""
     L, t, yb = 8e-3, 6e-3, 2.5e-3
-    w, X, Y, dX = _uniform_beam(L, t)
+    w, X, Y, dX = uniform_beam_nodes(L, t)
     bend, shear, axial = beam_integrals(
         w, X, Y, dX, np.array([L]), np.array([yb]), np.array([beta]), E, NU, B
     )
-    I = B * t**3 / 12
-    A = B * t
-    G = E / (2 * (1 + NU))
-    c, s = math.cos(beta), math.sin(beta)
-    # int_0^L (c (L - x) - yb s)^2 dx / (E I), closed form
-    exact_b = (c * c * L**3 / 3 - c * s * yb * L**2 + yb**2 * s * s * L) / (E * I)
+    exact_b, exact_s, exact_a = uniform_cantilever_compliance(L, t, yb, beta, E, NU, B)
     assert bend[0] == pytest.approx(exact_b, rel=1e-13)
-    assert shear[0] == pytest.approx(1.2 * c * c * L / (G * A), rel=1e-13)
-    assert axial[0] == pytest.approx(s * s * L / (E * A), rel=1e-13, abs=1e-30)
+    assert shear[0] == pytest.approx(exact_s, rel=1e-13)
+    assert axial[0] == pytest.approx(exact_a, rel=1e-13, abs=1e-30)
 
 
 def test_quadrature_refinement_reaches_1e_6():

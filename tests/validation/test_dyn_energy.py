@@ -15,33 +15,9 @@ from scipy.integrate import cumulative_simpson
 from dynamics.integrate import simulate
 from dynamics.params import parameters_from_table
 from dynamics.synthetic import sine_table, square_wave_table
+from itvms.app.validation.references import energy_terms_6dof
 
 K0, REL, Z = 3.6e8, 0.15, 16
-
-
-def _energy_terms(r, p, dk_dtheta):
-    S = {n: r.state(n) for n in r.state_names}
-    w1, v = S["dphi1"], S["dq"]
-    w2 = (p.rb1 * w1 - v) / p.rb2
-    delta = r["mesh_deflection"]
-    ddelta = v + S["dy1"] - S["dy2"]
-    k = r["mesh_stiffness"]
-    kin = 0.5 * (
-        p.m1 * (S["dx1"] ** 2 + S["dy1"] ** 2)
-        + p.m2 * (S["dx2"] ** 2 + S["dy2"] ** 2)
-        + p.I1 * w1**2
-        + p.I2 * w2**2
-    )
-    pot = (
-        0.5 * p.bearing_stiffness * (S["x1"] ** 2 + S["y1"] ** 2 + S["x2"] ** 2 + S["y2"] ** 2)
-        + 0.5 * k * delta**2
-    )
-    p_ext = p.torque * w1 - p.load_torque * w2
-    p_diss = p.mesh_damping * ddelta**2 + p.bearing_damping * (
-        S["dx1"] ** 2 + S["dy1"] ** 2 + S["dx2"] ** 2 + S["dy2"] ** 2
-    )
-    p_par = 0.5 * dk_dtheta(r["angle"]) * (p.omega1 + w1) * delta**2
-    return kin + pot, p_ext, p_diss, p_par
 
 
 def test_energy_balance_with_parametric_term():
@@ -57,7 +33,7 @@ def test_energy_balance_with_parametric_term():
     def dk(th):
         return slope[np.floor(np.mod(th, 2 * np.pi) / h).astype(int) % kg.size]
 
-    E, p_ext, p_diss, p_par = _energy_terms(r, p, dk)
+    E, p_ext, p_diss, p_par = energy_terms_6dof(r, p, dk)
     work = cumulative_simpson(p_ext - p_diss + p_par, x=r.t, initial=0.0)
     scale = np.max(np.abs(E - E[0]))
     err = np.max(np.abs((E - E[0]) - work)) / scale
@@ -76,7 +52,7 @@ def test_energy_jumps_at_breakpoints():
     table = square_wave_table(dip=0.15)
     p = parameters_from_table(table, model="6dof")
     r = simulate(table, p, duration_s=0.01, rate_hz=2e6, warmup_revs=0.5, rtol=1e-11, atol=1e-18)
-    E, p_ext, p_diss, _ = _energy_terms(r, p, lambda th: 0.0 * th)
+    E, p_ext, p_diss, _ = energy_terms_6dof(r, p, lambda th: 0.0 * th)
     th = np.unwrap(r["angle"])
     bps = table.breakpoints_rad
     # sample intervals containing a breakpoint

@@ -16,6 +16,7 @@ from scipy.linalg import eigh, expm
 from dynamics.integrate import simulate
 from dynamics.params import parameters_from_table
 from dynamics.synthetic import constant_table, square_wave_table
+from itvms.app.validation.references import damped_step_response
 
 K_CONST = 3.6e8
 
@@ -25,14 +26,6 @@ def ctable():
     return constant_table(K_CONST)
 
 
-def _damped_step(t, F, k, m, c):
-    """Closed-form response of m x'' + c x' + k x = F from rest at x = 0 (underdamped)."""
-    wn = math.sqrt(k / m)
-    z = c / (2 * math.sqrt(k * m))
-    wd = wn * math.sqrt(1 - z * z)
-    return F / k * (1 - np.exp(-z * wn * t) * (np.cos(wd * t) + z / math.sqrt(1 - z * z) * np.sin(wd * t)))
-
-
 def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable):
     p = parameters_from_table(ctable, model="1dof")
     me = 1.0 / (p.rb1**2 / p.I1 + p.rb2**2 / p.I2)
@@ -40,7 +33,7 @@ def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable):
     r = simulate(
         ctable, p, duration_s=3e-3, rate_hz=2e6, warmup_revs=0, rtol=1e-10, atol=1e-18, y0=np.zeros(4)
     )
-    exact = _damped_step(r.t, p.nominal_force, K_CONST, me, c)
+    exact = damped_step_response(r.t, p.nominal_force, K_CONST, me, c)
     err = np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST)
     # rtol 1e-10 over ~18 periods: the global error stays below 1e-8 of the static deflection
     assert err < 1e-8, (
@@ -55,7 +48,7 @@ def test_6dof_torsion_with_rigid_bearings_is_the_same_oscillator(ctable):
     c = p.mesh_damping
     y0 = np.zeros(12)
     r = simulate(ctable, p, duration_s=1.5e-3, rate_hz=1e6, warmup_revs=0, rtol=1e-9, atol=1e-18, y0=y0)
-    exact = _damped_step(r.t, p.nominal_force, K_CONST, me, c)
+    exact = damped_step_response(r.t, p.nominal_force, K_CONST, me, c)
     err = np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST)
     # phase error ~ 9 periods * 2 pi * 2e-5 ~ 1e-3 plus the bearing compliance 2 k_m/k_b ~ 2e-4
     assert err < 3e-3, f"6-DOF torsion (rigid bearings) vs closed-form damped oscillator: {err:.2e}"

@@ -53,7 +53,7 @@ class Check:
 
     @property
     def status(self) -> str:
-        """"pass", "fail" or "skip"."""
+        """ "pass", "fail" or "skip"."""
         return "skip" if self.skipped else ("pass" if self.passed else "fail")
 
     def to_json(self) -> dict[str, Any]:
@@ -94,12 +94,22 @@ class Group:
 
 
 def relative_check(
-    quantity: str, source: str, ours: float, reference: float, rel_tol: float, why: str, *, unit: str = "", group: str = ""
+    quantity: str,
+    source: str,
+    ours: float,
+    reference: float,
+    rel_tol: float,
+    why: str,
+    *,
+    unit: str = "",
+    group: str = "",
 ) -> Check:
     """|ours/reference − 1| ≤ rel_tol."""
     dev = float(ours) / float(reference) - 1.0
     tol = f"±{rel_tol * 100:.3g} %" if rel_tol >= 1e-4 else f"±{rel_tol:.1e} (relative)"
-    return Check(quantity, source, float(ours), float(reference), dev, tol, why, bool(abs(dev) <= rel_tol), unit, group)
+    return Check(
+        quantity, source, float(ours), float(reference), dev, tol, why, bool(abs(dev) <= rel_tol), unit, group
+    )
 
 
 def bound_check(
@@ -132,11 +142,24 @@ def bound_check(
     return Check(quantity, source, ours, reference, float(value), tol, why, bool(ok), unit, group)
 
 
-def sign_check(quantity: str, source: str, measured: float, expected: int, why: str, *, unit: str = "%", group: str = "") -> Check:
+def sign_check(
+    quantity: str, source: str, measured: float, expected: int, why: str, *, unit: str = "%", group: str = ""
+) -> Check:
     """A directional finding: ``measured`` must have the sign ``expected`` (+1 increase, −1 decrease)."""
     word = "increase (> 0)" if expected > 0 else "decrease (< 0)"
     ok = measured * expected > 0.0
-    return Check(quantity, source, float(measured), word, float(measured), f"sign {'+' if expected > 0 else '−'}", why, bool(ok), unit, group)
+    return Check(
+        quantity,
+        source,
+        float(measured),
+        word,
+        float(measured),
+        f"sign {'+' if expected > 0 else '−'}",
+        why,
+        bool(ok),
+        unit,
+        group,
+    )
 
 
 def skipped_check(quantity: str, source: str, reason: str, *, group: str = "") -> Check:

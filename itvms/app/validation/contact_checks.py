@@ -52,10 +52,46 @@ def hertz_group(cfg: Config, *, quick: bool = False) -> Group:
     case = f"pitch point, w {pp.w:.4g} N/m, R {pp.R * 1e3:.4g} mm"
     b_ehl, p_ehl = hertz_line_contact(pp.w, pp.R, pp.E_reduced)
     checks = [
-        relative_check(f"contact.hertz_half_width ({case})", HERTZ_A, hertz_half_width(pp.w, pp.R, pp.E_reduced), a_ref, 1e-12, EXACT, unit="m", group="hertz"),
-        relative_check(f"contact.hertz_max_pressure ({case})", HERTZ_P, hertz_max_pressure(pp.w, pp.R, pp.E_reduced), p_ref, 1e-12, EXACT, unit="Pa", group="hertz"),
-        relative_check(f"ehl.hertz_line_contact half-width ({case})", HERTZ_A, b_ehl, a_ref, 1e-12, EXACT, unit="m", group="hertz"),
-        relative_check(f"ehl.hertz_line_contact peak pressure ({case})", HERTZ_P, p_ehl, p_ref, 1e-12, EXACT, unit="Pa", group="hertz"),
+        relative_check(
+            f"contact.hertz_half_width ({case})",
+            HERTZ_A,
+            hertz_half_width(pp.w, pp.R, pp.E_reduced),
+            a_ref,
+            1e-12,
+            EXACT,
+            unit="m",
+            group="hertz",
+        ),
+        relative_check(
+            f"contact.hertz_max_pressure ({case})",
+            HERTZ_P,
+            hertz_max_pressure(pp.w, pp.R, pp.E_reduced),
+            p_ref,
+            1e-12,
+            EXACT,
+            unit="Pa",
+            group="hertz",
+        ),
+        relative_check(
+            f"ehl.hertz_line_contact half-width ({case})",
+            HERTZ_A,
+            b_ehl,
+            a_ref,
+            1e-12,
+            EXACT,
+            unit="m",
+            group="hertz",
+        ),
+        relative_check(
+            f"ehl.hertz_line_contact peak pressure ({case})",
+            HERTZ_P,
+            p_ehl,
+            p_ref,
+            1e-12,
+            EXACT,
+            unit="Pa",
+            group="hertz",
+        ),
     ]
     # dry limit of the EHL solver: heavy load, very slow rolling -> film ~ nm << b^2/R
     w, u = 3e5, 0.01
@@ -73,7 +109,17 @@ def hertz_group(cfg: Config, *, quick: bool = False) -> Group:
     )
     checks += [
         relative_check(f"p_max ({dl})", HERTZ_P, r.p_max, p0, 0.03, why_shape, unit="Pa", group="hertz"),
-        bound_check(f"pressure vs Hertz ellipse, rms/rms ({dl})", HERTZ_P, rms, "ellipse", rms, None, 0.03, why_shape, group="hertz"),
+        bound_check(
+            f"pressure vs Hertz ellipse, rms/rms ({dl})",
+            HERTZ_P,
+            rms,
+            "ellipse",
+            rms,
+            None,
+            0.03,
+            why_shape,
+            group="hertz",
+        ),
         bound_check(
             f"end of the pressurised zone x/a ({dl})",
             HERTZ_A,
@@ -117,7 +163,9 @@ def film_group(cfg: Config, *, quick: bool = False) -> Group:
     shape = (len(moduli), loads.size, speeds.size)
     ours = {k: np.zeros(shape) for k in FILM_BANDS}
     fit = {k: np.zeros(shape) for k in FILM_BANDS}
-    for (ie, E), (iw, w), (iu, u) in itertools.product(enumerate(moduli), enumerate(loads), enumerate(speeds)):
+    for (ie, E), (iw, w), (iu, u) in itertools.product(
+        enumerate(moduli), enumerate(loads), enumerate(speeds)
+    ):
         r = solve_line_contact(w, R, u, E, lub)
         hc, hmin = pan_hamrock(w, R, u, E, lub)
         dh = dowson_higginson_hmin(w, R, u, E, lub)
@@ -128,8 +176,20 @@ def film_group(cfg: Config, *, quick: bool = False) -> Group:
     checks: list[Check] = []
     for key, (lo, hi) in FILM_BANDS.items():
         d = dev[key]
-        src = DH if "Dowson" in key else PH + (": h_c/R = 2.922 W^−0.166 U^0.692 G^0.470" if "h_c" in key else ": h_min/R = 1.714 W^−0.128 U^0.694 G^0.568")
-        for side, idx in (("lowest", np.unravel_index(np.argmin(d), d.shape)), ("highest", np.unravel_index(np.argmax(d), d.shape))):
+        src = (
+            DH
+            if "Dowson" in key
+            else PH
+            + (
+                ": h_c/R = 2.922 W^−0.166 U^0.692 G^0.470"
+                if "h_c" in key
+                else ": h_min/R = 1.714 W^−0.128 U^0.694 G^0.568"
+            )
+        )
+        for side, idx in (
+            ("lowest", np.unravel_index(np.argmin(d), d.shape)),
+            ("highest", np.unravel_index(np.argmax(d), d.shape)),
+        ):
             ie, iw, iu = idx
             where = f"w {loads[iw]:.3g} N/m, u {speeds[iu]:.3g} m/s, E′ {moduli[ie] / 1e9:.0f} GPa"
             checks.append(
@@ -172,10 +232,36 @@ def film_group(cfg: Config, *, quick: bool = False) -> Group:
         "band above; it catches a change of the film model at the operating point of every other figure"
     )
     checks.append(
-        bound_check(f"h_c at the pitch point ({rb.h_central * 1e6:.3f} µm) / Pan–Hamrock − 1", PH, rb.h_central, hc, rb.h_central / hc - 1.0, 0.05, 0.15, why_b, unit="m", group="film", fmt="{:+.0f}", percent=True)
+        bound_check(
+            f"h_c at the pitch point ({rb.h_central * 1e6:.3f} µm) / Pan–Hamrock − 1",
+            PH,
+            rb.h_central,
+            hc,
+            rb.h_central / hc - 1.0,
+            0.05,
+            0.15,
+            why_b,
+            unit="m",
+            group="film",
+            fmt="{:+.0f}",
+            percent=True,
+        )
     )
     checks.append(
-        bound_check(f"h_min at the pitch point ({rb.h_min * 1e6:.3f} µm) / Pan–Hamrock − 1", PH, rb.h_min, hmin, rb.h_min / hmin - 1.0, 0.0, 0.08, why_b, unit="m", group="film", fmt="{:+.0f}", percent=True)
+        bound_check(
+            f"h_min at the pitch point ({rb.h_min * 1e6:.3f} µm) / Pan–Hamrock − 1",
+            PH,
+            rb.h_min,
+            hmin,
+            rb.h_min / hmin - 1.0,
+            0.0,
+            0.08,
+            why_b,
+            unit="m",
+            group="film",
+            fmt="{:+.0f}",
+            percent=True,
+        )
     )
     # the low corner: starvation of the -4 b inlet
     w, u, E = float(loads[0]), float(speeds[-1]), pp.E_reduced

@@ -30,7 +30,9 @@ def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
     p = parameters_from_table(table, None, model="1dof")
     me = 1.0 / (p.rb1**2 / p.I1 + p.rb2**2 / p.I2)
     c = 2.0 * p.mesh_damping_ratio * math.sqrt(K_CONST * me)
-    r = simulate(table, p, duration_s=3e-3, rate_hz=2e6, warmup_revs=0, rtol=1e-10, atol=1e-18, y0=np.zeros(4))
+    r = simulate(
+        table, p, duration_s=3e-3, rate_hz=2e6, warmup_revs=0, rtol=1e-10, atol=1e-18, y0=np.zeros(4)
+    )
     exact = damped_step_response(r.t, p.nominal_force, K_CONST, me, c)
     err = float(np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST))
     checks.append(
@@ -73,7 +75,9 @@ def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
     # energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2
     table = sine_table(K_CONST, 0.15, 16)
     p = parameters_from_table(table, None, model="6dof")
-    r = simulate(table, p, duration_s=4e-3, rate_hz=4e6, warmup_revs=0, rtol=1e-11, atol=1e-18, y0=np.zeros(12))
+    r = simulate(
+        table, p, duration_s=4e-3, rate_hz=4e6, warmup_revs=0, rtol=1e-11, atol=1e-18, y0=np.zeros(12)
+    )
     kg, h = np.asarray(table.k), 2 * np.pi / table.n_angles
     slope = (np.roll(kg, -1) - kg) / h
 
@@ -117,7 +121,9 @@ def fmu_group(cfg: Config, *, quick: bool = False) -> Group:
     versions = (2,) if quick else (2, 3)
     if c_compiler() is None:
         checks = tuple(
-            skipped_check(f"FMI {v} FMU vs scipy model", FMU_SRC, "skipped: no C compiler (gcc/cc) on PATH", group="fmu")
+            skipped_check(
+                f"FMI {v} FMU vs scipy model", FMU_SRC, "skipped: no C compiler (gcc/cc) on PATH", group="fmu"
+            )
             for v in versions
         )
         return Group("fmu", "FMU vs the scipy model", checks)

@@ -211,7 +211,9 @@ def iso6336_stiffness(
 # Hertz line contact (Johnson 1985, section 4.2)
 
 
-def johnson_contact_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
+def johnson_contact_modulus(
+    E1: float, nu1: float, E2: float | None = None, nu2: float | None = None
+) -> float:
     """Contact modulus E* = [(1 − ν1²)/E1 + (1 − ν2²)/E2]⁻¹, Pa (Johnson 1985, §4.2). E′ of EHL = 2 E*."""
     E2 = E1 if E2 is None else E2
     nu2 = nu1 if nu2 is None else nu2
@@ -235,7 +237,9 @@ def johnson_max_pressure(P: float, R: float, E_star: float) -> float:
 # uniform cantilever (energy method)
 
 
-def uniform_beam_nodes(L: float, t: float, n: int = 40) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def uniform_beam_nodes(
+    L: float, t: float, n: int = 40
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Gauss–Legendre nodes on [0, L] for a uniform beam of thickness t: (weights, X, Y = t/2, dX/ds = 1).
 
     Shapes (1, n), as the quadrature arrays of :func:`itvms.compliance.beam_integrals`.
@@ -282,7 +286,9 @@ def damped_step_response(t: np.ndarray, F: float, k: float, m: float, c: float) 
         raise ConfigError(f"damping ratio must be in [0, 1) for the underdamped closed form; got {z!r}")
     wd = wn * math.sqrt(1.0 - z * z)
     t = np.asarray(t, dtype=float)
-    return F / k * (1.0 - np.exp(-z * wn * t) * (np.cos(wd * t) + z / math.sqrt(1.0 - z * z) * np.sin(wd * t)))
+    return (
+        F / k * (1.0 - np.exp(-z * wn * t) * (np.cos(wd * t) + z / math.sqrt(1.0 - z * z) * np.sin(wd * t)))
+    )
 
 
 def energy_terms_6dof(r: Any, p: Any, dk_dtheta) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -311,9 +317,15 @@ def energy_terms_6dof(r: Any, p: Any, dk_dtheta) -> tuple[np.ndarray, np.ndarray
     ddelta = v + S["dy1"] - S["dy2"]
     k = r["mesh_stiffness"]
     kin = 0.5 * (
-        p.m1 * (S["dx1"] ** 2 + S["dy1"] ** 2) + p.m2 * (S["dx2"] ** 2 + S["dy2"] ** 2) + p.I1 * w1**2 + p.I2 * w2**2
+        p.m1 * (S["dx1"] ** 2 + S["dy1"] ** 2)
+        + p.m2 * (S["dx2"] ** 2 + S["dy2"] ** 2)
+        + p.I1 * w1**2
+        + p.I2 * w2**2
     )
-    pot = 0.5 * p.bearing_stiffness * (S["x1"] ** 2 + S["y1"] ** 2 + S["x2"] ** 2 + S["y2"] ** 2) + 0.5 * k * delta**2
+    pot = (
+        0.5 * p.bearing_stiffness * (S["x1"] ** 2 + S["y1"] ** 2 + S["x2"] ** 2 + S["y2"] ** 2)
+        + 0.5 * k * delta**2
+    )
     p_ext = p.torque * w1 - p.load_torque * w2
     p_diss = p.mesh_damping * ddelta**2 + p.bearing_damping * (
         S["dx1"] ** 2 + S["dy1"] ** 2 + S["dx2"] ** 2 + S["dy2"] ** 2

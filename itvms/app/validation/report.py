@@ -49,7 +49,11 @@ def _num(v: Any, unit: str = "") -> str:
     v = float(v)
     if not math.isfinite(v):
         return str(v)
-    u = f" {unit}" if unit and unit not in ("%", "% points") else (" %" if unit == "%" else (" pp" if unit else ""))
+    u = (
+        f" {unit}"
+        if unit and unit not in ("%", "% points")
+        else (" %" if unit == "%" else (" pp" if unit else ""))
+    )
     if v != 0.0 and (abs(v) < 1e-3 or abs(v) >= 1e5):
         return f"{v:.4g}{u}"
     return f"{v:.4g}{u}"
@@ -70,7 +74,9 @@ def _cell(s: str) -> str:
     return str(s).replace("|", "\\|").replace("\n", " ")
 
 
-def write_markdown(path: Path, groups: Sequence[Group], meta: dict[str, Any], figures: Sequence[Path]) -> Path:
+def write_markdown(
+    path: Path, groups: Sequence[Group], meta: dict[str, Any], figures: Sequence[Path]
+) -> Path:
     """The report: summary line at the top, one table per group, the ISO coefficient table, figures."""
     checks = [c for g in groups for c in g.checks]
     lines = [
@@ -160,10 +166,34 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
         x = np.arange(len(rows))
         fig, ax = plt.subplots(figsize=(8, 4.2))
         wdt = 0.2
-        ax.bar(x - 1.5 * wdt, [r["iso_single"] / 1e8 for r in rows], wdt, label="ISO 6336-1 c′·b", color="#9ecae1")
-        ax.bar(x - 0.5 * wdt, [r["ours_single"] / 1e8 for r in rows], wdt, label="ours: max single-pair k", color="#3182bd")
-        ax.bar(x + 0.5 * wdt, [r["iso_mesh"] / 1e8 for r in rows], wdt, label="ISO 6336-1 c_γα·b", color="#fdae6b")
-        ax.bar(x + 1.5 * wdt, [r["ours_mean"] / 1e8 for r in rows], wdt, label="ours: mean mesh k", color="#e6550d")
+        ax.bar(
+            x - 1.5 * wdt,
+            [r["iso_single"] / 1e8 for r in rows],
+            wdt,
+            label="ISO 6336-1 c′·b",
+            color="#9ecae1",
+        )
+        ax.bar(
+            x - 0.5 * wdt,
+            [r["ours_single"] / 1e8 for r in rows],
+            wdt,
+            label="ours: max single-pair k",
+            color="#3182bd",
+        )
+        ax.bar(
+            x + 0.5 * wdt,
+            [r["iso_mesh"] / 1e8 for r in rows],
+            wdt,
+            label="ISO 6336-1 c_γα·b",
+            color="#fdae6b",
+        )
+        ax.bar(
+            x + 1.5 * wdt,
+            [r["ours_mean"] / 1e8 for r in rows],
+            wdt,
+            label="ours: mean mesh k",
+            color="#e6550d",
+        )
         ax.set_xticks(x, [r["case"].replace(", ", "\n") for r in rows])
         ax.set_ylabel("stiffness (10⁸ N/m)")
         ax.set_xlabel("gear pair (tooth numbers z1/z2, profile shifts x1/x2)")
@@ -190,7 +220,9 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
     if "hertz" in data and data["hertz"].data.get("hertz"):
         h = data["hertz"].data["hertz"]
         fig, ax = plt.subplots(figsize=(7, 4.2))
-        ax.plot(h["x_over_a"], h["p_hertz"] / 1e9, "k--", lw=1.2, label="Hertz ellipse (Johnson 1985, eq. 4.45)")
+        ax.plot(
+            h["x_over_a"], h["p_hertz"] / 1e9, "k--", lw=1.2, label="Hertz ellipse (Johnson 1985, eq. 4.45)"
+        )
         ax.plot(h["x_over_a"], h["p"] / 1e9, color="#3182bd", lw=1.5, label="EHL solver")
         ax.set_xlim(-1.5, 1.5)
         ax.set_xlabel("x / a (Hertz half-widths)")
@@ -204,7 +236,11 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
         loads, speeds, moduli, dev = f["loads"], f["speeds"], f["moduli"], f["dev"]
         keys = list(dev)
         fig, axes = plt.subplots(
-            len(moduli), len(keys), figsize=(4.3 * len(keys), 3.6 * len(moduli)), squeeze=False, layout="constrained"
+            len(moduli),
+            len(keys),
+            figsize=(4.3 * len(keys), 3.6 * len(moduli)),
+            squeeze=False,
+            layout="constrained",
         )
         for ie, E in enumerate(moduli):
             for ik, k in enumerate(keys):

@@ -158,11 +158,15 @@ def iso_group(cfg: Config, *, quick: bool = False) -> Group:
         "Ours: dry model (Hertz contact), healthy pair; c′ ↔ the largest mesh stiffness in the single-pair "
         "region, c_γα ↔ the mean over a revolution. Hub bores scale with the pitch radius (baseline ratio)."
     )
-    return Group("iso", "Dry mesh stiffness vs ISO 6336-1 (method B)", tuple(checks), {"iso_rows": rows}, notes)
+    return Group(
+        "iso", "Dry mesh stiffness vs ISO 6336-1 (method B)", tuple(checks), {"iso_rows": rows}, notes
+    )
 
 
 QUAD_SRC = "Gauss–Legendre quadrature convergence (self-convergence to n = 64 nodes per sub-interval)"
-CANT_SRC = "uniform cantilever, energy method (Timoshenko & Goodier): ∫M²/EI, ∫1.2V²/GA, ∫N²/EA in closed form"
+CANT_SRC = (
+    "uniform cantilever, energy method (Timoshenko & Goodier): ∫M²/EI, ∫1.2V²/GA, ∫N²/EA in closed form"
+)
 
 
 def quadrature_group(cfg: Config, *, quick: bool = False) -> Group:
@@ -179,9 +183,15 @@ def quadrature_group(cfg: Config, *, quick: bool = False) -> Group:
         warnings.simplefilter("ignore", FoundationRangeWarning)
         cases = {"healthy": None}
         for kind in ("root", "surface"):
-            cases[f"{kind} crack"] = build_crack(g, cfg.crack.__class__(**{**cfg.crack.__dict__, "type": kind, "location_pct": None}))
+            cases[f"{kind} crack"] = build_crack(
+                g, cfg.crack.__class__(**{**cfg.crack.__dict__, "type": kind, "location_pct": None})
+            )
         for name, crack in cases.items():
-            r0 = crack.r_E if crack is not None and hasattr(crack, "r_E") and name.startswith("surface") else g.r_form * 1.0001
+            r0 = (
+                crack.r_E
+                if crack is not None and hasattr(crack, "r_E") and name.startswith("surface")
+                else g.r_form * 1.0001
+            )
             r = np.linspace(r0, g.r_a, 9)
             ref = ToothCompliance(g, E, nu, b, crack=crack, n_gauss=64, warn_range=False).compliance(r)
             errs = {}

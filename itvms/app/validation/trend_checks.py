@@ -88,7 +88,13 @@ def _module(cfg: Config, v) -> Config:
     g = cfg.gear
     s = v / g.module_mm
     # geometric similarity of the blanks: the hub bores scale with the module
-    return cfg.with_(gear={"module_mm": v, "bore_radius_mm": g.bore_radius_mm * s, "bore_radius2_mm": g.bore_radius2_mm * s})
+    return cfg.with_(
+        gear={
+            "module_mm": v,
+            "bore_radius_mm": g.bore_radius_mm * s,
+            "bore_radius2_mm": g.bore_radius2_mm * s,
+        }
+    )
 
 
 def _findings(quick: bool) -> list[Finding]:
@@ -97,7 +103,18 @@ def _findings(quick: bool) -> list[Finding]:
     for ct in types:
         for reg in REGIONS:
             F.append(
-                Finding("§3.2", "a deeper crack lowers the I-TVMS", "dry", ct, "depth", "%", (30.0, 40.0, 50.0), _crack("depth_pct"), reg, -1)
+                Finding(
+                    "§3.2",
+                    "a deeper crack lowers the I-TVMS",
+                    "dry",
+                    ct,
+                    "depth",
+                    "%",
+                    (30.0, 40.0, 50.0),
+                    _crack("depth_pct"),
+                    reg,
+                    -1,
+                )
             )
     for reg in REGIONS:
         F.append(
@@ -131,7 +148,18 @@ def _findings(quick: bool) -> list[Finding]:
     for ct in types:
         for reg in REGIONS:
             F.append(
-                Finding("§3.4", "a larger crack angle raises the I-TVMS", "dry", ct, "angle", "°", (30.0, 45.0, 60.0, 90.0), _crack("angle_deg"), reg, +1)
+                Finding(
+                    "§3.4",
+                    "a larger crack angle raises the I-TVMS",
+                    "dry",
+                    ct,
+                    "angle",
+                    "°",
+                    (30.0, 45.0, 60.0, 90.0),
+                    _crack("angle_deg"),
+                    reg,
+                    +1,
+                )
             )
     int_types = ("root",) if quick else types
     for ct in int_types:
@@ -202,8 +230,12 @@ def _base(cfg: Config, model: str, quick: bool) -> Config:
     if quick:
         # EHL grid 64 nodes: a contact map costs ~0.5 s instead of 1-2 s and k_c moves by < 0.1 %
         # (same sign for every case), below the smallest step measured here
-        return cfg.with_(model={"lubrication": True, "roughness": True, "points_per_mesh": 16}, ehl={"nodes": 64})
-    return cfg.with_(model={"lubrication": True, "roughness": True, "points_per_mesh": 32}, ehl={"nodes": 128})
+        return cfg.with_(
+            model={"lubrication": True, "roughness": True, "points_per_mesh": 16}, ehl={"nodes": 64}
+        )
+    return cfg.with_(
+        model={"lubrication": True, "roughness": True, "points_per_mesh": 32}, ehl={"nodes": 128}
+    )
 
 
 def _compute(cfgs: Sequence[Config], workers: int) -> dict[Config, dict]:
@@ -260,11 +292,25 @@ def trends_group(cfg: Config, *, quick: bool = False, workers: int = 2) -> Group
                 "trends",
             )
         )
-        curves.append({"label": f"{f.section} {f.param} ({f.crack_type}, {f.region})", "x": f.values, "k": vals})
+        curves.append(
+            {"label": f"{f.section} {f.param} ({f.crack_type}, {f.region})", "x": f.values, "k": vals}
+        )
     # region comparisons of the contact findings: G and torque act more in the double region
     for sec, stmt, ov, vals_, sign in (
-        ("§3.5", "G acts more in the double-tooth than in the single-tooth region", _surface("G"), (1e-4, 4e-4), -1),
-        ("§3.6", "torque acts more in the double-tooth than in the single-tooth region", _torque, (50.0, 100.0), +1),
+        (
+            "§3.5",
+            "G acts more in the double-tooth than in the single-tooth region",
+            _surface("G"),
+            (1e-4, 4e-4),
+            -1,
+        ),
+        (
+            "§3.6",
+            "torque acts more in the double-tooth than in the single-tooth region",
+            _torque,
+            (50.0, 100.0),
+            +1,
+        ),
     ):
         base = integ
         lo, hi = stats.get(ov(base, vals_[0])), stats.get(ov(base, vals_[-1]))
@@ -368,7 +414,10 @@ def trends_group(cfg: Config, *, quick: bool = False, workers: int = 2) -> Group
         "Measured value = relative change of the cracked tooth's region-mean I-TVMS from the first to the last "
         "value of the sweep (%); pass = the paper's sign at every step. Dry model (Hertz contact, 32 points per "
         "mesh) for the crack parameters; integrated model (lubricated + rough) for G, D, torque and module "
-        + ("(EHL 64 nodes, 16 points per mesh; --quick: root crack only, sweep end points)." if quick else "(EHL 128 nodes, 32 points per mesh).")
+        + (
+            "(EHL 64 nodes, 16 points per mesh; --quick: root crack only, sweep end points)."
+            if quick
+            else "(EHL 128 nodes, 32 points per mesh)."
+        )
         + " Baseline: 40 % depth, 45°, root location 25 %, surface 20 %, 100 N m.",
     )
-
