@@ -22,6 +22,7 @@ CHAPTERS = [
     "dynamics.md",
     "fmu.md",
     "logs.md",
+    "validation.md",
 ]
 HEADER = """# itvms — model reference
 
