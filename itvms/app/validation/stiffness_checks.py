@@ -156,7 +156,10 @@ def iso_group(cfg: Config, *, quick: bool = False) -> Group:
         "| case | q′ (mm µm/N) | c′_th (N/(mm µm)) | C_F | c′ (N/(mm µm)) | c_γα (N/(mm µm)) |\n"
         "|---|---|---|---|---|---|\n" + per_case + "\n\n"
         "Ours: dry model (Hertz contact), healthy pair; c′ ↔ the largest mesh stiffness in the single-pair "
-        "region, c_γα ↔ the mean over a revolution. Hub bores scale with the pitch radius (baseline ratio)."
+        "region, c_γα ↔ the mean over a revolution. Hub bores scale with the pitch radius (baseline ratio): "
+        "the fillet-foundation term (Sainsot et al. 2004) depends on the bore, and with the baseline's fixed "
+        "10/12 mm bores the larger pairs fall well below ISO (measured: z 20/40 −34 %, z 25/25 −19 % on c_γα), "
+        "a blank effect ISO's C_R = 1 (solid blank) does not represent."
     )
     return Group(
         "iso", "Dry mesh stiffness vs ISO 6336-1 (method B)", tuple(checks), {"iso_rows": rows}, notes
