@@ -209,7 +209,16 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
             e = np.maximum([errs[k] for k in n], 1e-17)
             ax.semilogy(n, e, marker=mk, label=name)
         ax.axhline(1e-6, color="0.4", ls="--", lw=1)
-        ax.text(36, 1.6e-6, "target 1e-6", color="0.3", fontsize=8)
+        ax.annotate(
+            "target 1e-6",
+            xy=(1.0, 1e-6),
+            xycoords=("axes fraction", "data"),
+            xytext=(-4, 3),
+            textcoords="offset points",
+            ha="right",
+            color="0.3",
+            fontsize=8,
+        )
         ax.axvline(24, color="0.7", ls=":", lw=1)
         ax.set_xlabel("Gauss–Legendre nodes per sub-interval n")
         ax.set_ylabel("max |λ(n)/λ(64) − 1| over the profile (–)")
