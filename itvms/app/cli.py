@@ -11,7 +11,7 @@ import argparse
 import sys
 
 from itvms import __version__
-from itvms.app import commands, ehl, fmu, simulate
+from itvms.app import commands, ehl, fmu, simulate, validate
 from itvms.config import load_config
 from itvms.errors import ItvmsError
 
@@ -74,6 +74,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", help="study name or 'all'")
     p.add_argument("--out", default="out/studies", metavar="DIR")
     p.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: cores)")
+
+    p = sub.add_parser(
+        "validate",
+        help="every check against its published source (ISO 6336-1, Hertz, Pan-Hamrock, exact solutions, ...)",
+    )
+    _common(p)
+    validate.add_arguments(p)
     return parser
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.app import ehl, fmu, mainjob, simulate, studies
+from itvms.app import ehl, fmu, mainjob, simulate, studies, validate
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt
 from itvms.config import Config
@@ -129,5 +129,6 @@ def dispatch(args, cfg: Config) -> int:
         "fmu": cmd_fmu,
         "study": cmd_study,
         "run": cmd_run,
+        "validate": validate.run,
     }
     return table[args.command](args, cfg)
