@@ -485,7 +485,8 @@ def simulate(
     _, samples = integ.run(t_w, z, t_end, t_samples)
     wall = time.perf_counter() - wall0
     states = samples.pop("_states")
-    samples["angle"] = np.mod(samples["angle"], TWO_PI)
+    ang = np.mod(samples["angle"], TWO_PI)
+    samples["angle"] = np.where(ang >= TWO_PI, 0.0, ang)  # mod of a tiny negative angle rounds to 2 pi
     info.update(
         method=method,
         rtol=rtol,

@@ -1,22 +1,33 @@
 """Equations of motion of the 1-, 6- and 8-DOF gear-pair models (``docs/model/dynamics.md`` 3-5).
 
-A model turns :class:`~dynamics.params.DynamicsParameters` and a stiffness table into scalar
-right-hand sides for one *segment* of the motion: between two table breakpoints (the stiffness is
-evaluated on the segment's own side of them) and in one contact regime (drive flank, separation, back
-flank). :mod:`dynamics.integrate` stops at the segment ends and restarts with the next segment.
+Each model is written down once, as data (:class:`ModelSpec`): its physical coordinates ``u`` with
+units and inertias, the support springs and dampers (bearings, shafts), the mesh vector ``g``
+(``delta = g . u - e``, the mesh force ``F_m`` acts as ``-g F_m``), the external torques ``f``, the
+integration states ``z = T u`` and the recorded signals as linear forms of ``u``, ``u'``, ``u''``.
+One generator (:class:`GearModel`) turns a description into
+
+* the mass, stiffness and damping matrices (``M``, ``K_s + k g g^T``, ``C_s + c_m g g^T``),
+* the right-hand side of ``M u'' + C_s u' + K_s u = f - g F_m`` in the states ``z``, generated as
+  straight-line Python source with the coefficients inlined (one function per *segment*: between
+  two table breakpoints, in one contact regime), and
+* the per-sample output signals.
+
+A segment runs between two table breakpoints (the stiffness is evaluated on the segment's own side
+of them) in one contact regime (drive flank, separation, back flank); :mod:`dynamics.integrate`
+stops at the segment ends and restarts with the next segment.
 
 States are relative coordinates (``phi1 = theta1 - Omega1 t``, ``q = rb1 theta1 - rb2 theta2``), so
-the integrator never sees the large rotation angles. The right-hand sides are pure-Python float
-arithmetic on ``y.tolist()`` with the table's scalar evaluator: one numpy array per call (the return).
+the integrator never sees the large rotation angles.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import eigh
 
 from dynamics.params import DynamicsParameters
 from itvms.errors import ConfigError
@@ -28,6 +39,9 @@ __all__ = [
     "BACK",
     "REGIMES",
     "Segment",
+    "Signal",
+    "ModelSpec",
+    "model_spec",
     "GearModel",
     "OneDofModel",
     "SixDofModel",
@@ -54,22 +68,217 @@ class Segment:
     regime: int = LINEAR
 
 
-def _common_output_units() -> dict[str, str]:
-    return {
-        "angle": "rad",
-        "speed1": "rad/s",
-        "speed2": "rad/s",
-        "dte": "m",
-        "dte_velocity": "m/s",
-        "dte_acceleration": "m/s^2",
-        "mesh_deflection": "m",
-        "mesh_force": "N",
-        "mesh_stiffness": "N/m",
-        "contact": "1",
-    }
+# ---------------------------------------------------------------------------------------- description
 
 
-#: output signals of the 1-DOF model, in the order of its output rows
+@dataclass(frozen=True)
+class Signal:
+    """A recorded signal ``const + a . u + b . u' + c . u''`` (coefficients by coordinate name).
+
+    Mesh signals (``angle``, ``mesh_deflection``, ``mesh_force``, ``mesh_stiffness``, ``contact``)
+    have ``kind="mesh"`` and are computed by the mesh law.
+    """
+
+    name: str
+    unit: str
+    u: Mapping[str, float] = field(default_factory=dict)
+    ud: Mapping[str, float] = field(default_factory=dict)
+    udd: Mapping[str, float] = field(default_factory=dict)
+    const: float = 0.0
+    kind: str = "linear"
+
+
+@dataclass(frozen=True, eq=False)
+class ModelSpec:
+    """A gear-pair model as data (physical coordinates ``u``, SI).
+
+    Attributes
+    ----------
+    name : str
+    dof_names, dof_units : tuple of str
+        Physical coordinates ``u`` (section 4.4) and their units.
+    mass : ndarray (n, n)
+        Mass matrix ``M`` (kg, kg m^2).
+    stiffness, damping : ndarray (n, n)
+        Constant support parts ``K_s``, ``C_s`` (bearings, shafts), without the mesh.
+    mesh : ndarray (n,)
+        Mesh vector ``g``: ``delta = g . u - e(theta_a)``, generalised mesh force ``-g F_m``.
+    force : ndarray (n,)
+        External forces and torques ``f`` (N, N m).
+    rigid_mode : ndarray (n,)
+        Rigid-body rotation per unit LOA displacement (``1/r`` on the inertias, 0 on translations);
+        momentum ``P = rigid_mode . M u'``.
+    state_names, state_units : tuple of str
+        Integration positions ``z = T u``.
+    transform : ndarray (n, n)
+        ``T``.
+    signals : tuple of Signal
+        Recorded signals, in output order.
+    """
+
+    name: str
+    dof_names: tuple[str, ...]
+    dof_units: tuple[str, ...]
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    mesh: np.ndarray
+    force: np.ndarray
+    rigid_mode: np.ndarray
+    state_names: tuple[str, ...]
+    state_units: tuple[str, ...]
+    transform: np.ndarray
+    signals: tuple[Signal, ...]
+
+
+def _assemble(
+    name: str,
+    dofs: tuple[tuple[str, str, float], ...],
+    supports: tuple[tuple[str, str | None, float, float], ...],
+    mesh: Mapping[str, float],
+    loads: Mapping[str, float],
+    rigid: Mapping[str, float],
+    states: tuple[tuple[str, str, Mapping[str, float]], ...],
+    signals: tuple[Signal, ...],
+) -> ModelSpec:
+    """Matrices from element lists.
+
+    ``dofs``: ``(name, unit, inertia)``; ``supports``: ``(i, j, k, c)`` spring-damper between
+    coordinates ``i`` and ``j`` (``j=None``: to ground); ``mesh``, ``loads``, ``rigid``: coefficients
+    by coordinate; ``states``: ``(name, unit, row of T)``.
+    """
+    names = tuple(d[0] for d in dofs)
+    idx = {s: i for i, s in enumerate(names)}
+    n = len(names)
+    M = np.diag([float(d[2]) for d in dofs])
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    for i, j, k, c in supports:
+        a = idx[i]
+        if j is None:
+            K[a, a] += k
+            C[a, a] += c
+            continue
+        b = idx[j]
+        for X, v in ((K, k), (C, c)):
+            X[a, a] += v
+            X[b, b] += v
+            X[a, b] -= v
+            X[b, a] -= v
+
+    def vec(d: Mapping[str, float]) -> np.ndarray:
+        out = np.zeros(n)
+        for s, v in d.items():
+            out[idx[s]] = v
+        return out
+
+    T = np.array([vec(row) for _, _, row in states])
+    return ModelSpec(
+        name=name,
+        dof_names=names,
+        dof_units=tuple(d[1] for d in dofs),
+        mass=M,
+        stiffness=K,
+        damping=C,
+        mesh=vec(mesh),
+        force=vec(loads),
+        rigid_mode=vec(rigid),
+        state_names=tuple(s for s, _, _ in states),
+        state_units=tuple(u for _, u, _ in states),
+        transform=T,
+        signals=signals,
+    )
+
+
+def _mesh_signal(name: str, unit: str) -> Signal:
+    return Signal(name, unit, kind="mesh")
+
+
+def model_spec(p: DynamicsParameters) -> ModelSpec:
+    """The description of the model named by ``p.model`` (``docs/model/dynamics.md`` section 4).
+
+    The three models share the torsional pair (inertias ``I1``, ``I2``, torques ``T1``, ``-T2``,
+    mesh ``r_b1 phi1 - r_b2 phi2``); ``6dof`` adds the gear centres on isotropic bearings (the mesh
+    acts along ``y``), ``8dof`` adds the motor and load inertias on torsional shafts.
+    """
+    model = p.model
+    if model not in ("1dof", "6dof", "8dof"):
+        raise ConfigError(f"dynamics.model must be one of '1dof', '6dof', '8dof'; got {model!r}")
+    bearings = model != "1dof"
+    shafts = model == "8dof"
+    q = {"phi1": p.rb1, "phi2": -p.rb2}  # q = rb1 phi1 - rb2 phi2 (transmission error)
+
+    dofs: list[tuple[str, str, float]] = []
+    supports: list[tuple[str, str | None, float, float]] = []
+    mesh = dict(q)
+    loads: dict[str, float] = {}
+    rigid = {"phi1": 1.0 / p.rb1, "phi2": 1.0 / p.rb2}
+    for i, m_i, I_i in ((1, p.m1, p.I1), (2, p.m2, p.I2)):
+        if bearings:
+            dofs += [(f"x{i}", "m", m_i), (f"y{i}", "m", m_i)]
+            supports += [(f"{c}{i}", None, p.bearing_stiffness, p.bearing_damping) for c in "xy"]
+        if shafts and i == 1:
+            dofs.append(("phim", "rad", p.motor_inertia))
+            supports.append(("phim", "phi1", p.shaft_stiffness1, p.shaft_damping1))
+            rigid["phim"] = 1.0 / p.rb1
+        dofs.append((f"phi{i}", "rad", I_i))
+        if shafts and i == 2:
+            dofs.append(("phiL", "rad", p.load_inertia))
+            supports.append(("phi2", "phiL", p.shaft_stiffness2, p.shaft_damping2))
+            rigid["phiL"] = 1.0 / p.rb2
+    if bearings:
+        mesh.update(y1=1.0, y2=-1.0)
+    loads["phim" if shafts else "phi1"] = p.torque
+    loads["phiL" if shafts else "phi2"] = -p.load_torque
+
+    units = {d[0]: d[1] for d in dofs}
+
+    def one(s: str) -> tuple[str, str, Mapping[str, float]]:
+        return (s, units[s], {s: 1.0})
+
+    states = (
+        ((*(one(s) for s in ("x1", "y1", "x2", "y2")),) if bearings else ())
+        + ((one("phim"),) if shafts else ())
+        + (one("phi1"), ("q", "m", q))
+        + ((one("phiL"),) if shafts else ())
+    )
+    signals = (
+        _mesh_signal("angle", "rad"),
+        Signal("speed1", "rad/s", ud={"phi1": 1.0}, const=p.omega1),
+        Signal("speed2", "rad/s", ud={"phi2": 1.0}, const=p.omega2),
+        Signal("dte", "m", u=q),
+        Signal("dte_velocity", "m/s", ud=q),
+        Signal("dte_acceleration", "m/s^2", udd=q),
+        _mesh_signal("mesh_deflection", "m"),
+        _mesh_signal("mesh_force", "N"),
+        _mesh_signal("mesh_stiffness", "N/m"),
+    )
+    if bearings:
+        xy = ("x1", "y1", "x2", "y2")
+        signals += tuple(Signal(s, "m", u={s: 1.0}) for s in xy)
+        signals += tuple(Signal("a" + s, "m/s^2", udd={s: 1.0}) for s in xy)
+    if shafts:
+        signals += (
+            Signal("speed_motor", "rad/s", ud={"phim": 1.0}, const=p.omega1),
+            Signal("speed_load", "rad/s", ud={"phiL": 1.0}, const=p.omega2),
+            Signal(
+                "shaft_torque1",
+                "N.m",
+                u={"phim": p.shaft_stiffness1, "phi1": -p.shaft_stiffness1},
+                ud={"phim": p.shaft_damping1, "phi1": -p.shaft_damping1},
+            ),
+            Signal(
+                "shaft_torque2",
+                "N.m",
+                u={"phi2": p.shaft_stiffness2, "phiL": -p.shaft_stiffness2},
+                ud={"phi2": p.shaft_damping2, "phiL": -p.shaft_damping2},
+            ),
+        )
+    signals += (_mesh_signal("contact", "1"),)
+    return _assemble(model, tuple(dofs), tuple(supports), mesh, loads, rigid, states, signals)
+
+
+#: output signals of the 1-DOF model, in order (``contact`` last)
 ONE_DOF_SIGNALS = (
     "angle",
     "speed1",
@@ -82,40 +291,56 @@ ONE_DOF_SIGNALS = (
     "mesh_stiffness",
 )
 #: the 6-DOF model adds the bearing displacements and accelerations
-SIX_DOF_SIGNALS = ONE_DOF_SIGNALS + (
-    "x1",
-    "y1",
-    "x2",
-    "y2",
-    "ax1",
-    "ay1",
-    "ax2",
-    "ay2",
-)
+SIX_DOF_SIGNALS = ONE_DOF_SIGNALS + ("x1", "y1", "x2", "y2", "ax1", "ay1", "ax2", "ay2")
 #: the 8-DOF model adds the motor and load speeds and the shaft torques
 EIGHT_DOF_SIGNALS = SIX_DOF_SIGNALS + ("speed_motor", "speed_load", "shaft_torque1", "shaft_torque2")
 
 
+# ---------------------------------------------------------------------------------------- generator
+
+
+def _lin(coefs: np.ndarray, names: list[str], const: float = 0.0) -> str:
+    """Source of ``const + sum coefs_i names_i`` with exact float literals (zeros dropped)."""
+    terms = [repr(float(const))] if const != 0.0 else []
+    for a, s in zip(coefs.tolist(), names, strict=True):
+        if a == 0.0:
+            continue
+        if a == 1.0:
+            terms.append(f"+ {s}")
+        elif a == -1.0:
+            terms.append(f"- {s}")
+        else:
+            terms.append(f"+ {a!r} * {s}" if a > 0 else f"- {-a!r} * {s}")
+    if not terms:
+        return "0.0"
+    src = " ".join(terms)
+    return src[2:] if src.startswith("+ ") else src
+
+
+def _clean(X: np.ndarray) -> np.ndarray:
+    """Round-off residues of cancelling products (``rb1 - rb2 (rb1/rb2)``) set to exact zeros, per row."""
+    X = np.array(X, dtype=float)
+    rows = X.reshape(-1, X.shape[-1])
+    tol = 1e-13 * np.max(np.abs(rows), axis=1, keepdims=True)
+    rows[np.abs(rows) <= tol] = 0.0
+    return rows.reshape(X.shape)
+
+
 class GearModel:
-    """Base class of the gear-pair models (not used directly; see :func:`make_model`).
+    """A gear-pair model generated from its :class:`ModelSpec` (see :func:`make_model`).
 
     Attributes
     ----------
     name : str
+    spec : ModelSpec
     n_dof : int
         Number of position states (the state has ``2 n_dof`` entries: positions then velocities).
-    state_names : tuple of str
-    state_units : tuple of str
+    state_names, state_units : tuple of str
+    i_phi1, i_q : int
+        Indices of ``phi1`` and ``q`` among the positions.
     """
 
     name = ""
-    position_names: tuple[str, ...] = ()
-    position_units: tuple[str, ...] = ()
-    #: index of phi1 and q among the positions
-    i_phi1 = 0
-    i_q = 1
-    #: physical coordinates of the matrices (section 4.4)
-    physical_names: tuple[str, ...] = ()
 
     def __init__(self, params: DynamicsParameters, table) -> None:
         if params.model != self.name:
@@ -124,42 +349,93 @@ class GearModel:
         self.table = table
         self.k_of = table.scalar_evaluator()
         self.has_load_axis = getattr(table, "load_N", None) is not None and table.n_loads > 1
-        self.n_dof = len(self.position_names)
+        s = self.spec = model_spec(params)
+        self.position_names = s.state_names
+        self.position_units = s.state_units
+        self.physical_names = s.dof_names
+        self.n_dof = len(s.state_names)
         self.n = 2 * self.n_dof
-        self.state_names = self.position_names + tuple(f"d{s}" for s in self.position_names)
-        vel_units = tuple(u + "/s" for u in self.position_units)
-        self.state_units = self.position_units + vel_units
+        self.i_phi1 = s.state_names.index("phi1")
+        self.i_q = s.state_names.index("q")
+        self.state_names = s.state_names + tuple(f"d{x}" for x in s.state_names)
+        self.state_units = s.state_units + tuple(u + "/s" for u in s.state_units)
+        # --- the equations in the states z: z'' = b - A z - B z' - h F_m,  qbar = c . z
+        T = s.transform
+        Ti = np.linalg.inv(T)
+        Mi = np.diag(1.0 / np.diag(s.mass))
+        self._Ti = Ti
+        self._Mi = Mi
+        self._A = _clean(T @ Mi @ s.stiffness @ Ti)
+        self._B = _clean(T @ Mi @ s.damping @ Ti)
+        self._b = T @ Mi @ s.force
+        self._h = T @ Mi @ s.mesh
+        self._c = _clean(s.mesh @ Ti)
+        a = s.dof_names.index("phi1" if params.angle_gear == "pinion" else "phi2")
+        self._ang = _clean(Ti[a])  # phi_a = ang . z
+        self._rhs_cache: dict[tuple, Callable] = {}
 
     # ------------------------------------------------------------------ mesh kinematics
     def angle(self, t: float, y) -> float:
         """Unwrapped angle of the angle gear ``theta_a = Omega_a t + phi_a``, rad."""
-        p = self.p
-        phi1 = y[self.i_phi1]
-        if p.angle_gear == "pinion":
-            return p.omega1 * t + phi1
-        return p.omega2 * t + (p.rb1 * phi1 - y[self.i_q]) / p.rb2
+        return self.p.omega_a * t + float(self._ang @ np.asarray(y[: self.n_dof]))
 
-    def _angle_code(self) -> tuple[bool, float, float, float]:
-        """``(pinion is the angle gear, Omega_a, rb1, 1 / rb2)`` for the angle in the right-hand sides."""
+    def delta(self, t: float, y) -> float:
+        """Mesh deflection ``delta = q + y1 - y2 - e(theta_a)``, m."""
+        th = self.angle(t, y)
+        e = self.p.ste_amplitude * math.sin(self.p.z_a * th) if self.p.ste_amplitude else 0.0
+        return float(self._c @ np.asarray(y[: self.n_dof])) - e
+
+    def delta_rate(self, t: float, y) -> float:
+        """``d delta / dt``, m/s."""
+        nd = self.n_dof
+        y = np.asarray(y)
+        dd = float(self._c @ y[nd:])
+        ea = self.p.ste_amplitude
+        if ea:
+            za = self.p.z_a
+            dd -= ea * za * (self.p.omega_a + float(self._ang @ y[nd:])) * math.cos(za * self.angle(t, y))
+        return dd
+
+    def angle_rate(self, y) -> float:
+        """``d theta_a / dt``, rad/s."""
+        return self.p.omega_a + float(self._ang @ np.asarray(y[self.n_dof :]))
+
+    def regime_of(self, delta: float) -> int:
+        """Contact regime at a mesh deflection (``LINEAR`` without backlash)."""
+        B = self.p.backlash
+        if B == 0.0:
+            return LINEAR
+        if delta > 0.0:
+            return DRIVE
+        if delta < -B:
+            return BACK
+        return GAP
+
+    def _mesh_constants(self, seg: Segment) -> dict:
         p = self.p
-        return p.angle_gear == "pinion", p.omega_a, p.rb1, 1.0 / p.rb2
+        hi = seg.hi - (abs(seg.hi) + 2.0 * math.pi) * 1e-11 if math.isfinite(seg.hi) else math.inf
+        return dict(
+            lo=seg.lo,
+            hi=hi,
+            ea=p.ste_amplitude,
+            za=float(p.z_a),
+            cm=p.mesh_damping,
+            on=seg.regime != GAP,
+            shift=p.backlash if seg.regime == BACK else 0.0,
+            F0=p.nominal_force,
+        )
 
     def mesh_closure(self, seg: Segment) -> Callable[[float, float, float, float], tuple]:
         """Scalar mesh law for one segment: ``mesh(theta, theta_dot, qbar, qbar_dot) -> (F, k, delta)``.
 
-        ``qbar = q + y1 - y2`` (the deflection before the excitation), ``theta`` the unwrapped angle
-        of the angle gear. Implements section 3 of the model document.
+        ``qbar = c . z`` (the deflection before the excitation), ``theta`` the unwrapped angle of
+        the angle gear. Implements section 3 of the model document.
         """
-        p = self.p
+        kc = self._mesh_constants(seg)
+        lo, hi, ea, za, c, on, shift, F0 = (
+            kc[k] for k in ("lo", "hi", "ea", "za", "cm", "on", "shift", "F0")
+        )
         kf = self.k_of
-        lo = seg.lo
-        hi = seg.hi - (abs(seg.hi) + 2.0 * math.pi) * 1e-11 if math.isfinite(seg.hi) else math.inf
-        ea = p.ste_amplitude
-        za = float(p.z_a)
-        c = p.mesh_damping
-        on = seg.regime != GAP
-        shift = p.backlash if seg.regime == BACK else 0.0
-        F0 = p.nominal_force
         sin, cos = math.sin, math.cos
         load_axis = self.has_load_axis
 
@@ -185,82 +461,164 @@ class GearModel:
 
         return mesh
 
-    def delta(self, t: float, y) -> float:
-        """Mesh deflection ``delta = q + y1 - y2 - e(theta_a)``, m."""
-        th = self.angle(t, y)
-        e = self.p.ste_amplitude * math.sin(self.p.z_a * th) if self.p.ste_amplitude else 0.0
-        return float(self._qbar(y) - e)
+    # ------------------------------------------------------------------ generated right-hand side
+    def rhs_source(self, seg: Segment) -> str:
+        """Python source of the right-hand side ``rhs(t, y)`` for one segment (straight-line code)."""
+        nd = self.n_dof
+        zs = [f"z{i}" for i in range(nd)]
+        vs = [f"v{i}" for i in range(nd)]
+        kc = self._mesh_constants(seg)
+        L = ["def rhs(t, y):", f"    {', '.join(zs + vs)}, = y.tolist()"]
+        if kc["on"]:
+            L.append(f"    th = {self.p.omega_a!r} * t + {_lin(self._ang, zs)}")
+            L.append(f"    d = {_lin(self._c, zs)}")
+            L.append(f"    dd = {_lin(self._c, vs)}")
+            if kc["ea"] != 0.0:
+                L.append(f"    wa = {_lin(self._ang, vs, self.p.omega_a)}")
+                L.append(f"    s = {kc['za']!r} * th")
+                L.append(f"    d -= {kc['ea']!r} * sin(s)")
+                L.append(f"    dd -= {kc['ea'] * kc['za']!r} * wa * cos(s)")
+            lo, hi = kc["lo"], kc["hi"]
+            if math.isfinite(lo) and math.isfinite(hi):
+                L.append(f"    tc = {lo!r} if th < {lo!r} else ({hi!r} if th > {hi!r} else th)")
+            elif math.isfinite(lo):
+                L.append(f"    tc = {lo!r} if th < {lo!r} else th")
+            elif math.isfinite(hi):
+                L.append(f"    tc = {hi!r} if th > {hi!r} else th")
+            else:
+                L.append("    tc = th")
+            fd = f"(d + {kc['shift']!r})" if kc["shift"] else "d"
+            if self.has_load_axis:
+                L.append(f"    k = kf(tc, {kc['F0']!r})")
+                L.append(f"    k = kf(tc, abs(k * {fd}))")
+                L.append(f"    k = kf(tc, abs(k * {fd}))")
+            else:
+                L.append("    k = kf(tc)")
+            L.append(f"    F = k * {fd} + {kc['cm']!r} * dd")
+            force = "F"
+        else:
+            force = None
+        rows = list(vs)
+        for i in range(nd):
+            src = _lin(-self._A[i], zs, self._b[i])
+            src2 = _lin(-self._B[i], vs)
+            expr = src if src2 == "0.0" else f"{src} {src2}" if src2.startswith("-") else f"{src} + {src2}"
+            h = float(self._h[i])
+            if force and h != 0.0:
+                expr += f" - {h!r} * F" if h > 0 else f" + {-h!r} * F"
+            rows.append(expr)
+        L.append("    return array((" + ", ".join(rows) + ",))")
+        return "\n".join(L) + "\n"
 
-    def _qbar(self, y) -> float:
-        return y[self.i_q]
+    def rhs(self, seg: Segment) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Right-hand side ``z' = rhs(t, z)`` of one segment (generated, cached per segment)."""
+        key = (seg.lo, seg.hi, seg.regime)
+        f = self._rhs_cache.get(key)
+        if f is None:
+            if len(self._rhs_cache) > 4096:
+                self._rhs_cache.clear()
+            ns = {"array": np.array, "sin": math.sin, "cos": math.cos, "kf": self.k_of, "abs": abs}
+            exec(compile(self.rhs_source(seg), f"<{self.name} rhs>", "exec"), ns)  # noqa: S102
+            f = self._rhs_cache[key] = ns["rhs"]
+        return f
 
-    def regime_of(self, delta: float) -> int:
-        """Contact regime at a mesh deflection (``LINEAR`` without backlash)."""
-        B = self.p.backlash
-        if B == 0.0:
-            return LINEAR
-        if delta > 0.0:
-            return DRIVE
-        if delta < -B:
-            return BACK
-        return GAP
-
-    # ------------------------------------------------------------------ to be provided
-    def rhs(self, seg: Segment) -> Callable[[float, np.ndarray], np.ndarray]:  # pragma: no cover
-        raise NotImplementedError
-
-    def outputs(
-        self, seg: Segment, t: np.ndarray, Y: np.ndarray
-    ) -> dict[str, np.ndarray]:  # pragma: no cover
-        raise NotImplementedError
-
+    # ------------------------------------------------------------------ outputs
     @property
-    def output_units(self) -> dict[str, str]:  # pragma: no cover
-        raise NotImplementedError
+    def output_units(self) -> dict[str, str]:
+        return {s.name: s.unit for s in self.spec.signals}
 
-    def initial_state(self) -> np.ndarray:  # pragma: no cover
-        raise NotImplementedError
+    def outputs(self, seg: Segment, t: np.ndarray, Y: np.ndarray) -> dict[str, np.ndarray]:
+        """The recorded signals at times ``t`` (s) from the states ``Y`` (n, len(t)) of one segment."""
+        nd = self.n_dof
+        t = np.asarray(t, dtype=float)
+        Y = np.asarray(Y, dtype=float).reshape(self.n, -1)
+        Z, V = Y[:nd], Y[nd:]
+        th = self.p.omega_a * t + self._ang @ Z
+        wa = self.p.omega_a + self._ang @ V
+        qb, qbd = self._c @ Z, self._c @ V
+        mesh = self.mesh_closure(seg)
+        FKD = np.array(
+            [mesh(*a) for a in zip(th.tolist(), wa.tolist(), qb.tolist(), qbd.tolist(), strict=True)],
+            dtype=float,
+        ).reshape(-1, 3)
+        F = FKD[:, 0]
+        s = self.spec
+        U, Ud = self._Ti @ Z, self._Ti @ V
+        Udd = self._Mi @ (s.force[:, None] - s.stiffness @ U - s.damping @ Ud - np.outer(s.mesh, F))
+        idx = {x: i for i, x in enumerate(s.dof_names)}
+        mesh_sig = {
+            "angle": th,
+            "mesh_deflection": FKD[:, 2],
+            "mesh_force": F,
+            "mesh_stiffness": FKD[:, 1],
+            "contact": np.full(t.size, 0.0 if seg.regime == GAP else 1.0),
+        }
+        out: dict[str, np.ndarray] = {}
+        for sig in s.signals:
+            if sig.kind == "mesh":
+                out[sig.name] = mesh_sig[sig.name]
+                continue
+            v = np.full(t.size, sig.const)
+            for X, coefs in ((U, sig.u), (Ud, sig.ud), (Udd, sig.udd)):
+                for name, a in coefs.items():
+                    v = v + a * X[idx[name]]
+            out[sig.name] = v
+        return out
+
+    # ------------------------------------------------------------------ initial state
+    def initial_state(self) -> np.ndarray:
+        """Static equilibrium at ``theta_a = 0`` (section 5): ``K_s u = f - g F0``, ``g . u = F0/k0``,
+        ``phi_a = 0``; all velocities zero."""
+        s = self.spec
+        p = self.p
+        F0 = p.nominal_force
+        k0 = self.k_of(0.0, F0) if self.has_load_axis else self.k_of(0.0)
+        a = s.dof_names.index("phi1" if p.angle_gear == "pinion" else "phi2")
+        e_a = np.zeros(len(s.dof_names))
+        e_a[a] = 1.0
+        A = np.vstack([s.stiffness, s.mesh, e_a])
+        rhs = np.concatenate([s.force - s.mesh * F0, [F0 / k0, 0.0]])
+        scale = np.max(np.abs(A), axis=1)
+        keep = scale > 0.0  # coordinates without support (free rotations) give empty rows
+        A, rhs = A[keep] / scale[keep, None], rhs[keep] / scale[keep]  # row equilibration
+        u = np.linalg.lstsq(A, rhs, rcond=None)[0]
+        u += np.linalg.lstsq(A, rhs - A @ u, rcond=None)[0]  # one step of iterative refinement
+        z = np.zeros(self.n)
+        z[: self.n_dof] = s.transform @ u
+        return z
 
     # ------------------------------------------------------------------ linear algebra
     def mesh_vector(self) -> np.ndarray:
         """``g`` with ``delta = g . u`` in the physical coordinates (section 4.4)."""
-        raise NotImplementedError  # pragma: no cover
+        return self.spec.mesh.copy()
 
-    def mass_matrix(self) -> np.ndarray:  # pragma: no cover
-        raise NotImplementedError
-
-    def _support_stiffness(self) -> np.ndarray:  # pragma: no cover
-        raise NotImplementedError
-
-    def _support_damping(self) -> np.ndarray:  # pragma: no cover
-        raise NotImplementedError
+    def mass_matrix(self) -> np.ndarray:
+        return self.spec.mass.copy()
 
     def stiffness_matrix(self, k: float | None = None) -> np.ndarray:
-        """Linear stiffness matrix ``K_support + k g g^T`` in the physical coordinates, SI.
+        """Linear stiffness matrix ``K_s + k g g^T`` in the physical coordinates, SI.
 
         ``k`` defaults to the revolution-mean mesh stiffness ``params.k_mean``.
         """
         k = self.p.k_mean if k is None else float(k)
-        g = self.mesh_vector()
-        return self._support_stiffness() + k * np.outer(g, g)
+        g = self.spec.mesh
+        return self.spec.stiffness + k * np.outer(g, g)
 
     def damping_matrix(self) -> np.ndarray:
-        """Linear damping matrix ``C_support + c_m g g^T`` in the physical coordinates, SI."""
-        g = self.mesh_vector()
-        return self._support_damping() + self.p.mesh_damping * np.outer(g, g)
+        """Linear damping matrix ``C_s + c_m g g^T`` in the physical coordinates, SI."""
+        g = self.spec.mesh
+        return self.spec.damping + self.p.mesh_damping * np.outer(g, g)
 
     def transform(self) -> np.ndarray:
         """Matrix ``T`` with ``z_positions = T u`` (physical coordinates to integration states)."""
-        raise NotImplementedError  # pragma: no cover
+        return self.spec.transform.copy()
 
     def momentum_vector(self) -> np.ndarray:
         """``p`` with ``P = p . z_positions = sum_j I_j phi_j / r_j`` (rigid-body momentum coordinate)."""
-        raise NotImplementedError  # pragma: no cover
+        return (self.spec.mass @ self.spec.rigid_mode) @ self._Ti
 
     def natural_frequencies(self, k: float | None = None) -> np.ndarray:
         """Undamped natural frequencies of the linearised model, Hz, ascending (rigid mode ~0 included)."""
-        from scipy.linalg import eigh
-
         w2 = eigh(self.stiffness_matrix(k), self.mass_matrix(), eigvals_only=True)
         return np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * math.pi)
 
@@ -269,14 +627,8 @@ class GearModel:
         p = self.p
         d0 = p.nominal_force / p.k_mean
         wn = math.sqrt(p.k_mean / p.equivalent_mass)
-        pos = []
-        for u in self.position_units:
-            pos.append(d0 if u == "m" else d0 / min(p.rb1, p.rb2))
-        pos = np.array(pos)
+        pos = np.array([d0 if u == "m" else d0 / min(p.rb1, p.rb2) for u in self.position_units])
         return np.concatenate([pos, pos * wn])
-
-
-# ---------------------------------------------------------------------------------------- 1dof
 
 
 class OneDofModel(GearModel):
@@ -286,77 +638,6 @@ class OneDofModel(GearModel):
     """
 
     name = "1dof"
-    position_names = ("phi1", "q")
-    position_units = ("rad", "m")
-    physical_names = ("phi1", "phi2")
-    i_phi1, i_q = 0, 1
-
-    def rhs(self, seg: Segment):
-        p = self.p
-        mesh = self.mesh_closure(seg)
-        pin, Oa, rb1, irb2 = self._angle_code()
-        F0, ime, rb1_I1 = p.nominal_force, 1.0 / p.equivalent_mass, p.rb1 / p.I1
-        array = np.array
-
-        def rhs(t, y):
-            p1, q, w1, v = y.tolist()
-            if pin:
-                F = mesh(Oa * t + p1, Oa + w1, q, v)[0]
-            else:
-                F = mesh(Oa * t + (rb1 * p1 - q) * irb2, Oa + (rb1 * w1 - v) * irb2, q, v)[0]
-            dF = F0 - F
-            return array((w1, v, rb1_I1 * dF, ime * dF))
-
-        return rhs
-
-    @property
-    def output_units(self) -> dict[str, str]:
-        return _common_output_units()
-
-    def outputs(self, seg: Segment, t: np.ndarray, Y: np.ndarray) -> dict[str, np.ndarray]:
-        p = self.p
-        mesh = self.mesh_closure(seg)
-        pin, Oa, rb1, irb2 = self._angle_code()
-        F0, ime = p.nominal_force, 1.0 / p.equivalent_mass
-        rows = []
-        for tk, (p1, q, w1, v) in zip(t.tolist(), Y.T.tolist(), strict=True):
-            if pin:
-                th, wa = Oa * tk + p1, Oa + w1
-            else:
-                th, wa = Oa * tk + (rb1 * p1 - q) * irb2, Oa + (rb1 * w1 - v) * irb2
-            F, k, d = mesh(th, wa, q, v)
-            w2 = (rb1 * w1 - v) * irb2
-            rows.append((th, p.omega1 + w1, p.omega2 + w2, q, v, (F0 - F) * ime, d, F, k))
-        return _rows_to_signals(rows, ONE_DOF_SIGNALS, seg)
-
-    def initial_state(self) -> np.ndarray:
-        p = self.p
-        q0 = _static_deflection(self)
-        phi1 = 0.0 if p.angle_gear == "pinion" else q0 / p.rb1
-        return np.array([phi1, q0, 0.0, 0.0])
-
-    def mesh_vector(self) -> np.ndarray:
-        return np.array([self.p.rb1, -self.p.rb2])
-
-    def mass_matrix(self) -> np.ndarray:
-        return np.diag([self.p.I1, self.p.I2])
-
-    def _support_stiffness(self) -> np.ndarray:
-        return np.zeros((2, 2))
-
-    def _support_damping(self) -> np.ndarray:
-        return np.zeros((2, 2))
-
-    def transform(self) -> np.ndarray:
-        return np.array([[1.0, 0.0], [self.p.rb1, -self.p.rb2]])
-
-    def momentum_vector(self) -> np.ndarray:
-        p = self.p
-        # P = I1 phi1/rb1 + I2 phi2/rb2, phi2 = (rb1 phi1 - q)/rb2
-        return np.array([p.I1 / p.rb1 + p.I2 * p.rb1 / p.rb2**2, -p.I2 / p.rb2**2])
-
-
-# ---------------------------------------------------------------------------------------- 6dof
 
 
 class SixDofModel(GearModel):
@@ -366,327 +647,15 @@ class SixDofModel(GearModel):
     """
 
     name = "6dof"
-    position_names = ("x1", "y1", "x2", "y2", "phi1", "q")
-    position_units = ("m", "m", "m", "m", "rad", "m")
-    physical_names = ("x1", "y1", "phi1", "x2", "y2", "phi2")
-    i_phi1, i_q = 4, 5
-
-    def _qbar(self, y) -> float:
-        return y[5] + y[1] - y[3]
-
-    def rhs(self, seg: Segment):
-        p = self.p
-        mesh = self.mesh_closure(seg)
-        pin, Oa, rb1, irb2 = self._angle_code()
-        F0, ime, rb1_I1 = p.nominal_force, 1.0 / p.equivalent_mass, p.rb1 / p.I1
-        kb, cb, im1, im2 = p.bearing_stiffness, p.bearing_damping, 1.0 / p.m1, 1.0 / p.m2
-        array = np.array
-
-        def rhs(t, y):
-            x1, y1, x2, y2, p1, q, vx1, vy1, vx2, vy2, w1, v = y.tolist()
-            if pin:
-                F = mesh(Oa * t + p1, Oa + w1, q + y1 - y2, v + vy1 - vy2)[0]
-            else:
-                F = mesh(
-                    Oa * t + (rb1 * p1 - q) * irb2, Oa + (rb1 * w1 - v) * irb2, q + y1 - y2, v + vy1 - vy2
-                )[0]
-            dF = F0 - F
-            return array(
-                (
-                    vx1,
-                    vy1,
-                    vx2,
-                    vy2,
-                    w1,
-                    v,
-                    -(kb * x1 + cb * vx1) * im1,
-                    -(kb * y1 + cb * vy1 + F) * im1,
-                    -(kb * x2 + cb * vx2) * im2,
-                    (F - kb * y2 - cb * vy2) * im2,
-                    rb1_I1 * dF,
-                    ime * dF,
-                )
-            )
-
-        return rhs
-
-    @property
-    def output_units(self) -> dict[str, str]:
-        u = _common_output_units()
-        u.update({k: "m" for k in ("x1", "y1", "x2", "y2")})
-        u.update({k: "m/s^2" for k in ("ax1", "ay1", "ax2", "ay2")})
-        return u
-
-    def outputs(self, seg: Segment, t: np.ndarray, Y: np.ndarray) -> dict[str, np.ndarray]:
-        p = self.p
-        mesh = self.mesh_closure(seg)
-        pin, Oa, rb1, irb2 = self._angle_code()
-        F0, ime = p.nominal_force, 1.0 / p.equivalent_mass
-        kb, cb, im1, im2 = p.bearing_stiffness, p.bearing_damping, 1.0 / p.m1, 1.0 / p.m2
-        rows = []
-        for tk, s in zip(t.tolist(), Y.T.tolist(), strict=True):
-            x1, y1, x2, y2, p1, q, vx1, vy1, vx2, vy2, w1, v = s
-            if pin:
-                th, wa = Oa * tk + p1, Oa + w1
-            else:
-                th, wa = Oa * tk + (rb1 * p1 - q) * irb2, Oa + (rb1 * w1 - v) * irb2
-            F, k, d = mesh(th, wa, q + y1 - y2, v + vy1 - vy2)
-            w2 = (rb1 * w1 - v) * irb2
-            rows.append(
-                (
-                    th,
-                    p.omega1 + w1,
-                    p.omega2 + w2,
-                    q,
-                    v,
-                    (F0 - F) * ime,
-                    d,
-                    F,
-                    k,
-                    x1,
-                    y1,
-                    x2,
-                    y2,
-                    -(kb * x1 + cb * vx1) * im1,
-                    -(kb * y1 + cb * vy1 + F) * im1,
-                    -(kb * x2 + cb * vx2) * im2,
-                    (F - kb * y2 - cb * vy2) * im2,
-                )
-            )
-        return _rows_to_signals(rows, SIX_DOF_SIGNALS, seg)
-
-    def initial_state(self) -> np.ndarray:
-        p = self.p
-        F0, kb = p.nominal_force, p.bearing_stiffness
-        y1, y2 = -F0 / kb, F0 / kb
-        q0 = _static_deflection(self) + y2 - y1
-        phi1 = 0.0 if p.angle_gear == "pinion" else q0 / p.rb1
-        z = np.zeros(self.n)
-        z[:6] = [0.0, y1, 0.0, y2, phi1, q0]
-        return z
-
-    def mesh_vector(self) -> np.ndarray:
-        return np.array([0.0, 1.0, self.p.rb1, 0.0, -1.0, -self.p.rb2])
-
-    def mass_matrix(self) -> np.ndarray:
-        p = self.p
-        return np.diag([p.m1, p.m1, p.I1, p.m2, p.m2, p.I2])
-
-    def _support_stiffness(self) -> np.ndarray:
-        return np.diag([1.0, 1.0, 0.0, 1.0, 1.0, 0.0]) * self.p.bearing_stiffness
-
-    def _support_damping(self) -> np.ndarray:
-        return np.diag([1.0, 1.0, 0.0, 1.0, 1.0, 0.0]) * self.p.bearing_damping
-
-    def transform(self) -> np.ndarray:
-        T = np.zeros((6, 6))
-        T[0, 0] = T[1, 1] = T[2, 3] = T[3, 4] = T[4, 2] = 1.0
-        T[5, 2], T[5, 5] = self.p.rb1, -self.p.rb2
-        return T
-
-    def momentum_vector(self) -> np.ndarray:
-        p = self.p
-        v = np.zeros(6)
-        v[4] = p.I1 / p.rb1 + p.I2 * p.rb1 / p.rb2**2
-        v[5] = -p.I2 / p.rb2**2
-        return v
 
 
-# ---------------------------------------------------------------------------------------- 8dof
-
-
-class EightDofModel(SixDofModel):
+class EightDofModel(GearModel):
     """6dof plus driving motor and load inertias on torsional shafts (section 4.3).
 
     State ``[x1, y1, x2, y2, phim, phi1, q, phiL]`` + velocities.
     """
 
     name = "8dof"
-    position_names = ("x1", "y1", "x2", "y2", "phim", "phi1", "q", "phiL")
-    position_units = ("m", "m", "m", "m", "rad", "rad", "m", "rad")
-    physical_names = ("x1", "y1", "phim", "phi1", "x2", "y2", "phi2", "phiL")
-    i_phi1, i_q = 5, 6
-
-    def _qbar(self, y) -> float:
-        return y[6] + y[1] - y[3]
-
-    def rhs(self, seg: Segment):
-        p = self.p
-        mesh = self.mesh_closure(seg)
-        pin, Oa, rb1, irb2 = self._angle_code()
-        rb2 = p.rb2
-        T1, T2 = p.torque, p.load_torque
-        kb, cb, im1, im2 = p.bearing_stiffness, p.bearing_damping, 1.0 / p.m1, 1.0 / p.m2
-        ks1, ks2, cs1, cs2 = p.shaft_stiffness1, p.shaft_stiffness2, p.shaft_damping1, p.shaft_damping2
-        iIm, iI1, iI2, iIL = 1.0 / p.motor_inertia, 1.0 / p.I1, 1.0 / p.I2, 1.0 / p.load_inertia
-        array = np.array
-
-        def rhs(t, y):
-            x1, y1, x2, y2, pm, p1, q, pL, vx1, vy1, vx2, vy2, wm, w1, v, wL = y.tolist()
-            p2 = (rb1 * p1 - q) * irb2
-            w2 = (rb1 * w1 - v) * irb2
-            if pin:
-                F = mesh(Oa * t + p1, Oa + w1, q + y1 - y2, v + vy1 - vy2)[0]
-            else:
-                F = mesh(Oa * t + p2, Oa + w2, q + y1 - y2, v + vy1 - vy2)[0]
-            Ms1 = ks1 * (pm - p1) + cs1 * (wm - w1)
-            Ms2 = ks2 * (p2 - pL) + cs2 * (w2 - wL)
-            a1 = (Ms1 - rb1 * F) * iI1
-            a2 = (rb2 * F - Ms2) * iI2
-            return array(
-                (
-                    vx1,
-                    vy1,
-                    vx2,
-                    vy2,
-                    wm,
-                    w1,
-                    v,
-                    wL,
-                    -(kb * x1 + cb * vx1) * im1,
-                    -(kb * y1 + cb * vy1 + F) * im1,
-                    -(kb * x2 + cb * vx2) * im2,
-                    (F - kb * y2 - cb * vy2) * im2,
-                    (T1 - Ms1) * iIm,
-                    a1,
-                    rb1 * a1 - rb2 * a2,
-                    (Ms2 - T2) * iIL,
-                )
-            )
-
-        return rhs
-
-    @property
-    def output_units(self) -> dict[str, str]:
-        u = super().output_units
-        u.update(speed_motor="rad/s", speed_load="rad/s", shaft_torque1="N.m", shaft_torque2="N.m")
-        return u
-
-    def outputs(self, seg: Segment, t: np.ndarray, Y: np.ndarray) -> dict[str, np.ndarray]:
-        p = self.p
-        mesh = self.mesh_closure(seg)
-        pin, Oa, rb1, irb2 = self._angle_code()
-        rb2 = p.rb2
-        kb, cb, im1, im2 = p.bearing_stiffness, p.bearing_damping, 1.0 / p.m1, 1.0 / p.m2
-        ks1, ks2, cs1, cs2 = p.shaft_stiffness1, p.shaft_stiffness2, p.shaft_damping1, p.shaft_damping2
-        iI1, iI2 = 1.0 / p.I1, 1.0 / p.I2
-        rows = []
-        for tk, s in zip(t.tolist(), Y.T.tolist(), strict=True):
-            x1, y1, x2, y2, pm, p1, q, pL, vx1, vy1, vx2, vy2, wm, w1, v, wL = s
-            p2 = (rb1 * p1 - q) * irb2
-            w2 = (rb1 * w1 - v) * irb2
-            if pin:
-                th, wa = Oa * tk + p1, Oa + w1
-            else:
-                th, wa = Oa * tk + p2, Oa + w2
-            F, k, d = mesh(th, wa, q + y1 - y2, v + vy1 - vy2)
-            Ms1 = ks1 * (pm - p1) + cs1 * (wm - w1)
-            Ms2 = ks2 * (p2 - pL) + cs2 * (w2 - wL)
-            a1 = (Ms1 - rb1 * F) * iI1
-            a2 = (rb2 * F - Ms2) * iI2
-            rows.append(
-                (
-                    th,
-                    p.omega1 + w1,
-                    p.omega2 + w2,
-                    q,
-                    v,
-                    rb1 * a1 - rb2 * a2,
-                    d,
-                    F,
-                    k,
-                    x1,
-                    y1,
-                    x2,
-                    y2,
-                    -(kb * x1 + cb * vx1) * im1,
-                    -(kb * y1 + cb * vy1 + F) * im1,
-                    -(kb * x2 + cb * vx2) * im2,
-                    (F - kb * y2 - cb * vy2) * im2,
-                    p.omega1 + wm,
-                    p.omega2 + wL,
-                    Ms1,
-                    Ms2,
-                )
-            )
-        return _rows_to_signals(rows, EIGHT_DOF_SIGNALS, seg)
-
-    def initial_state(self) -> np.ndarray:
-        p = self.p
-        z6 = SixDofModel.initial_state(self)  # x1, y1, x2, y2, phi1, q (first 6 entries)
-        x1, y1, x2, y2, phi1, q0 = z6[:6]
-        phi2 = (p.rb1 * phi1 - q0) / p.rb2
-        z = np.zeros(self.n)
-        z[:8] = [
-            x1,
-            y1,
-            x2,
-            y2,
-            phi1 + p.torque / p.shaft_stiffness1,
-            phi1,
-            q0,
-            phi2 - p.load_torque / p.shaft_stiffness2,
-        ]
-        return z
-
-    def mesh_vector(self) -> np.ndarray:
-        return np.array([0.0, 1.0, 0.0, self.p.rb1, 0.0, -1.0, -self.p.rb2, 0.0])
-
-    def mass_matrix(self) -> np.ndarray:
-        p = self.p
-        return np.diag([p.m1, p.m1, p.motor_inertia, p.I1, p.m2, p.m2, p.I2, p.load_inertia])
-
-    def _shaft(self, a: float, b: float) -> np.ndarray:
-        S = np.zeros((8, 8))
-        S[2, 2] = S[3, 3] = a
-        S[2, 3] = S[3, 2] = -a
-        S[6, 6] = S[7, 7] = b
-        S[6, 7] = S[7, 6] = -b
-        return S
-
-    def _support_stiffness(self) -> np.ndarray:
-        K = np.diag([1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0]) * self.p.bearing_stiffness
-        return K + self._shaft(self.p.shaft_stiffness1, self.p.shaft_stiffness2)
-
-    def _support_damping(self) -> np.ndarray:
-        C = np.diag([1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0]) * self.p.bearing_damping
-        return C + self._shaft(self.p.shaft_damping1, self.p.shaft_damping2)
-
-    def transform(self) -> np.ndarray:
-        # u = [x1, y1, phim, phi1, x2, y2, phi2, phiL] -> z = [x1, y1, x2, y2, phim, phi1, q, phiL]
-        T = np.zeros((8, 8))
-        for zi, ui in ((0, 0), (1, 1), (2, 4), (3, 5), (4, 2), (5, 3), (7, 7)):
-            T[zi, ui] = 1.0
-        T[6, 3], T[6, 6] = self.p.rb1, -self.p.rb2
-        return T
-
-    def momentum_vector(self) -> np.ndarray:
-        p = self.p
-        v = np.zeros(8)
-        v[4] = p.motor_inertia / p.rb1
-        v[5] = p.I1 / p.rb1 + p.I2 * p.rb1 / p.rb2**2
-        v[6] = -p.I2 / p.rb2**2
-        v[7] = p.load_inertia / p.rb2
-        return v
-
-
-# ---------------------------------------------------------------------------------------- helpers
-
-
-def _static_deflection(model: GearModel) -> float:
-    """Tooth deflection ``F0 / k(0, F0)`` at the start angle (static equilibrium), m."""
-    p = model.p
-    F0 = p.nominal_force
-    k0 = model.k_of(0.0, F0) if model.has_load_axis else model.k_of(0.0)
-    return F0 / k0
-
-
-def _rows_to_signals(rows: list[tuple], names: tuple[str, ...], seg: Segment) -> dict[str, np.ndarray]:
-    n = len(names)
-    a = np.array(rows, dtype=float).reshape(-1, n)
-    out = {name: a[:, i].copy() for i, name in enumerate(names)}
-    out["contact"] = np.full(a.shape[0], 0.0 if seg.regime == GAP else 1.0)
-    return out
 
 
 _MODELS = {"1dof": OneDofModel, "6dof": SixDofModel, "8dof": EightDofModel}

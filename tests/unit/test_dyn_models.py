@@ -147,7 +147,10 @@ def test_wheel_as_angle_gear_reads_the_wheel_angle():
     assert p.z_a == 24 and p.omega_a == pytest.approx(p.omega1 * p.rb1 / p.rb2)
     r = simulate(table, p, duration_s=0.005, rate_hz=20_000, warmup_revs=0)
     theta2 = p.omega2 * r.t + (p.rb1 * r.state("phi1") - r.state("q")) / p.rb2
-    np.testing.assert_allclose(r["angle"], np.mod(theta2, 2 * np.pi), atol=1e-12)
+    # compare as angles (a value at the 0 / 2 pi wrap may round to either side)
+    diff = np.mod(r["angle"] - theta2 + np.pi, 2 * np.pi) - np.pi
+    np.testing.assert_allclose(diff, 0.0, atol=1e-12)
+    assert np.all((r["angle"] >= 0) & (r["angle"] < 2 * np.pi))
     assert base.metadata["angle_gear"] == "pinion"
 
 
