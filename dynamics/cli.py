@@ -80,6 +80,7 @@ def summary(result) -> dict[str, Any]:
     out: dict[str, Any] = {k: _finite(d.get(k)) for k in SUMMARY_KEYS if k in d}
     out.update(
         model=result.params.model,
+        engine=info.get("engine"),
         method=info["method"],
         rtol=info["rtol"],
         signal=d["signal"],

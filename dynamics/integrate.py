@@ -1,9 +1,20 @@
-"""Piecewise time integration with ``scipy.integrate.solve_ivp`` (``docs/model/dynamics.md`` section 7).
+"""Piecewise time integration (``docs/model/dynamics.md`` section 7).
 
 The motion is cut into smooth segments: the integration stops exactly at every table breakpoint
 (terminal event on the angle of the cracked gear) and at every contact change (``delta = 0``,
 ``delta = -B``), then restarts from the event state with the next segment. Within a segment the
 right-hand side is smooth, so the adaptive error control is not fooled by a stiffness jump.
+
+Two engines integrate a segment:
+
+* ``"dop853"``: scipy's compiled DOP853 (Hairer, Norsett & Wanner 1993, *Solving Ordinary
+  Differential Equations I*, section II.10) through ``scipy.integrate.ode``. The solver steps to
+  each output time (exact solver states at the samples, no interpolation); a ``solout`` callback
+  watches the event functions at every accepted step and stops at the first sign change; the event
+  time is then found by Newton iteration on the event function, re-integrating from the start of
+  that step (the derivatives of the event functions are state components).
+* ``"solve_ivp"``: ``scipy.integrate.solve_ivp`` (any of its methods) with terminal events and
+  ``t_eval``.
 
 :func:`simulate` adds warm-up revolutions, optional shooting for the periodic steady state and the
 uniform resampling of the record from the solver's dense output.
@@ -13,20 +24,47 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import ode, solve_ivp
 
 from dynamics.models import BACK, DRIVE, GAP, REGIMES, GearModel, Segment, make_model
 from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.result import SimulationResult
 from itvms.errors import ConfigError, ConvergenceError
 
-__all__ = ["METHODS", "Integrator", "simulate", "simulate_config", "shoot_periodic", "ShootingReport"]
+__all__ = [
+    "METHODS",
+    "ENGINES",
+    "Integrator",
+    "resolve_engine",
+    "simulate",
+    "simulate_config",
+    "shoot_periodic",
+    "ShootingReport",
+]
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+#: integration engines: "auto" = "dop853" for method DOP853, else "solve_ivp"
+ENGINES = ("auto", "dop853", "solve_ivp")
 TWO_PI = 2.0 * math.pi
+_EVENT_KINDS = {"leave_drive": GAP, "enter_drive": DRIVE, "enter_back": BACK, "leave_back": GAP}
+
+
+def resolve_engine(engine: str, method: str) -> str:
+    """The engine that runs: ``"dop853"`` or ``"solve_ivp"`` (``"auto"`` follows ``method``)."""
+    if engine not in ENGINES:
+        raise ConfigError(f"dynamics.engine must be one of {', '.join(map(repr, ENGINES))}; got {engine!r}")
+    if engine == "auto":
+        return "dop853" if method == "DOP853" else "solve_ivp"
+    if engine == "dop853" and method != "DOP853":
+        raise ConfigError(
+            f"dynamics.engine 'dop853' integrates with method 'DOP853' only; got method {method!r} "
+            "(use engine 'solve_ivp' or 'auto' for the other methods)"
+        )
+    return engine
 
 
 def _check_settings(method: str, rtol: float, atol: float) -> None:
@@ -55,6 +93,8 @@ class Integrator:
     max_nfev : int
         Budget of right-hand-side evaluations; exceeding it raises :class:`ConvergenceError`
         (instead of a hang on a too stiff parameter set).
+    engine : {"auto", "dop853", "solve_ivp"}
+        ``"auto"`` (default): compiled DOP853 for ``method="DOP853"``, ``solve_ivp`` otherwise.
 
     Attributes
     ----------
@@ -69,8 +109,10 @@ class Integrator:
         rtol: float = 1e-6,
         atol: float = 1e-12,
         max_nfev: int = 50_000_000,
+        engine: str = "auto",
     ) -> None:
         _check_settings(method, rtol, atol)
+        self.engine = resolve_engine(engine, method)
         self.model = model
         self.method = method
         self.rtol = float(rtol)
@@ -171,17 +213,207 @@ class Integrator:
         ``t_samples``: sorted times in [t0, t1] at which the state and the outputs are recorded;
         ``samples`` is then a dict of output arrays plus ``"_states"`` (n, len(t_samples)), else None.
         """
+        if self.engine == "dop853":
+            return self._run_dop853(t0, y0, t1, t_samples)
+        return self._run_solve_ivp(t0, y0, t1, t_samples)
+
+    def _start(self, t0: float, y0) -> tuple[float, np.ndarray, int | None, int]:
         m = self.model
-        t = float(t0)
         y = np.array(y0, dtype=float)
         if y.shape != (m.n,) or not np.all(np.isfinite(y)):
             raise ConfigError(
                 f"initial state must be {m.n} finite numbers ({', '.join(m.state_names)}); "
                 f"got {np.asarray(y0)!r}"
             )
+        t = float(t0)
         theta = m.angle(t, y)
         g = self._first_index_after(theta) if self._bps else None
-        regime = m.regime_of(m.delta(t, y))
+        return t, y, g, m.regime_of(m.delta(t, y))
+
+    def _budget_error(self, t: float, t1: float) -> ConvergenceError:
+        return ConvergenceError(
+            f"more than max_nfev = {self.max_nfev} right-hand-side evaluations before t = {t:.6g} s "
+            f"(end {t1:.6g} s): the model is too stiff for {self.method} at rtol={self.rtol:g} "
+            "(check bearing/shaft stiffness) or max_nfev is too small"
+        )
+
+    def _event_functions(self, seg: Segment) -> list[tuple[str, float, object, object]]:
+        """``(kind, direction, g(t, y), g'(t, y))`` of the terminal events of a segment."""
+        m = self.model
+        out = []
+        if math.isfinite(seg.hi):
+            out.append(("breakpoint", 1.0, m.event_function("angle", -seg.hi), _angle_rate(m)))
+        B = m.p.backlash
+        if seg.regime in (DRIVE, GAP):
+            g = m.event_function("delta")
+            kind, direction = ("leave_drive", -1.0) if seg.regime == DRIVE else ("enter_drive", 1.0)
+            out.append((kind, direction, g, m.delta_rate))
+        if seg.regime in (GAP, BACK):
+            g = m.event_function("delta", B)
+            kind, direction = ("enter_back", -1.0) if seg.regime == GAP else ("leave_back", 1.0)
+            out.append((kind, direction, g, m.delta_rate))
+        return out
+
+    def _run_dop853(self, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
+        m = self.model
+        t, y, g, regime = self._start(t0, y0)
+        ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
+        i_s = int(np.searchsorted(ts, t, side="left"))
+        if i_s:  # pragma: no cover - defensive
+            raise ConfigError(f"sample times before the start time {t!r}")
+        ts_list = ts.tolist()
+        chunks: list[dict] = []
+        state_chunks: list[np.ndarray] = []
+        same_time_events = 0
+        rtol, atol = self.rtol, self.atol
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # scipy warns on idid < 0; we raise instead
+            while t < t1:
+                seg = self._segment(g, regime)
+                rhs = m.rhs(seg)
+                evs = self._event_functions(seg)
+                gs = [e[2] for e in evs]
+                dirs = [e[1] for e in evs]
+                hit: list[int] = []  # events whose sign changed over the last step
+                prev: list = [None, None, None]  # (t, event values, state) at the previous step end
+                stop: list = []  # (ta, ya, tb, yb) of the step with the sign change
+
+                def solout(tt, yy, gs=gs, dirs=dirs, hit=hit, prev=prev, stop=stop):
+                    vals = [g(tt, yy) for g in gs]
+                    pv = prev[1]
+                    if pv is not None:
+                        for i, d in enumerate(dirs):
+                            a, b = pv[i], vals[i]
+                            if (a < 0.0 <= b) if d > 0 else (a > 0.0 >= b):
+                                hit.append(i)
+                        if hit:
+                            stop.extend((prev[0], prev[2], tt, np.array(yy)))
+                            return -1
+                    prev[0], prev[1], prev[2] = tt, vals, np.array(yy)
+                    return 0
+
+                budget = self.max_nfev - self.nfev
+                if budget <= 0:
+                    raise self._budget_error(t, t1)
+                r = ode(rhs).set_integrator("dop853", rtol=rtol, atol=atol, nsteps=max(10, budget // 12 + 1))
+                if evs:
+                    r.set_solout(solout)
+                r.set_initial_value(y, t)
+                self.n_calls += 1
+                seg_t: list[float] = []
+                seg_y: list[np.ndarray] = []
+                while True:
+                    target = ts_list[i_s] if i_s < len(ts_list) and ts_list[i_s] <= t1 else t1
+                    if target <= r.t:  # a sample at the start of the segment
+                        yk, code = r.y, 1
+                    else:
+                        yk = r.integrate(target)
+                        self.nfev += int(r._integrator.iwork[16])
+                        code = r.get_return_code()
+                    if code < 0:
+                        if code == -2:
+                            raise self._budget_error(r.t, t1)
+                        raise ConvergenceError(
+                            f"DOP853 (scipy.integrate.ode, rtol={rtol:g}, atol={atol:g}) failed at "
+                            f"t = {r.t:.9g} s in the {REGIMES[regime]} regime: "
+                            f"{r._integrator.messages.get(code, code)}"
+                        )
+                    if hit:
+                        break
+                    if i_s < len(ts_list) and target == ts_list[i_s]:
+                        yk = np.array(yk)
+                        seg_t.append(target)
+                        seg_y.append(yk)
+                        i_s += 1
+                    if target >= t1:
+                        break
+                if seg_t:
+                    Y = np.array(seg_y).T
+                    chunks.append(m.outputs(seg, np.array(seg_t), Y))
+                    state_chunks.append(Y)
+                if not hit:
+                    t = t1
+                    y = np.array(r.y)
+                    break
+                ta, ya, tb, yb = stop
+                cand = [self._locate(rhs, evs[i][2], evs[i][3], ta, ya, tb, yb) for i in hit]
+                # earliest event (ties: the breakpoint, listed first)
+                j = min(range(len(cand)), key=lambda k: (cand[k][0], hit[k]))
+                i_ev = hit[j]
+                t_new, y = cand[j]
+                same_time_events = same_time_events + 1 if t_new <= t else 0
+                if same_time_events > 50:
+                    raise ConvergenceError(
+                        f"event chattering at t = {t_new:.9g} s (contact regime {REGIMES[regime]}): "
+                        "50 events without progress"
+                    )
+                t = t_new
+                kind = evs[i_ev][0]
+                if kind == "breakpoint":
+                    g += 1
+                    self.n_breakpoints += 1
+                else:
+                    self.n_contact_events += 1
+                    regime = _EVENT_KINDS[kind]
+                if not np.all(np.isfinite(y)):
+                    raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
+        samples = None
+        if t_samples is not None:
+            if i_s != ts.size:  # pragma: no cover - defensive
+                raise ConvergenceError(f"recorded {i_s} of {ts.size} samples")
+            samples = _concat(chunks, state_chunks, m)
+        return y, samples
+
+    def _locate(self, rhs, g, gdot, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray):
+        """Event time in ``(ta, tb]`` and the state there: safeguarded Newton on ``g``.
+
+        The state at a trial time is integrated from the start ``(ta, ya)`` of the solver step that
+        crossed the event (same tolerances), so the event state has the accuracy of the solver, not
+        of an interpolant; ``gdot`` is the exact rate of ``g`` from the state.
+        """
+        r = ode(rhs).set_integrator("dop853", rtol=self.rtol, atol=self.atol, nsteps=10_000)
+
+        def state(tk):
+            if tk == tb:
+                return yb
+            if tk == ta:
+                return ya
+            r.set_initial_value(ya, ta)
+            yk = np.array(r.integrate(tk))
+            self.nfev += int(r._integrator.iwork[16])
+            return yk
+
+        ga, gb = g(ta, ya), g(tb, yb)
+        lo, hi, glo = ta, tb, ga
+        tk = ta + (tb - ta) * ga / (ga - gb) if ga != gb else tb
+        yk, gk, step = yb, gb, math.inf
+        for _ in range(30):
+            tk = min(max(tk, lo), hi)
+            yk = state(tk)
+            gk = g(tk, yk)
+            if gk == 0.0:
+                step = 0.0
+                break
+            if (gk > 0.0) == (glo > 0.0):
+                lo, glo = tk, gk
+            else:
+                hi = tk
+            gd = gdot(tk, yk)
+            step = gk / gd if gd != 0.0 else math.inf
+            t_next = tk - step
+            if abs(step) <= 1e-14 * max(1.0, abs(tk)):
+                break
+            if not (lo < t_next < hi):
+                t_next = 0.5 * (lo + hi)
+            tk = t_next
+        if not abs(step) <= 1e-13 * max(1.0, abs(tk)):  # pragma: no cover - not converged
+            tk = hi
+            yk = state(tk)
+        return tk, yk
+
+    def _run_solve_ivp(self, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
+        m = self.model
+        t, y, g, regime = self._start(t0, y0)
         ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
         i_s = 0
         chunks: list[dict] = []
@@ -274,6 +506,13 @@ class Integrator:
                 raise ConvergenceError(f"recorded {i_s} of {ts.size} samples")
             samples = _concat(chunks, state_chunks, m)
         return y, samples
+
+
+def _angle_rate(m: GearModel):
+    def rate(t, y):
+        return m.angle_rate(y)
+
+    return rate
 
 
 def _concat(chunks: list[dict], state_chunks: list[np.ndarray], m: GearModel) -> dict:
@@ -406,6 +645,7 @@ def simulate(
     shooting: bool = False,
     y0: np.ndarray | None = None,
     max_nfev: int = 50_000_000,
+    engine: str = "auto",
 ) -> SimulationResult:
     """Simulate the gear pair and record uniform time histories.
 
@@ -433,6 +673,11 @@ def simulate(
         Initial state at ``t = 0`` (default: static equilibrium at angle 0).
     max_nfev : int
         Budget of RHS evaluations (:class:`ConvergenceError` beyond).
+    engine : {"auto", "dop853", "solve_ivp"}
+        ``"dop853"``: scipy's compiled DOP853 (``scipy.integrate.ode``), about 4x faster;
+        ``"solve_ivp"``: ``scipy.integrate.solve_ivp`` with ``method``; ``"auto"`` (default):
+        ``"dop853"`` when ``method="DOP853"``, else ``"solve_ivp"``. The engine that ran is
+        ``result.info["engine"]``.
 
     Returns
     -------
@@ -449,6 +694,7 @@ def simulate(
     if params is None:
         params = parameters_from_table(table)
     _check_settings(method, rtol, atol)
+    engine = resolve_engine(engine, method)
     for name, v, lo, hi in (
         ("duration_s", duration_s, 0.0, 1e4),
         ("rate_hz", rate_hz, 1.0, 1e8),
@@ -461,7 +707,7 @@ def simulate(
             raise ConfigError(f"dynamics.{name} must be in {bracket}{lo!r}, {hi!r}]; got {v!r}")
     wall0 = time.perf_counter()
     model = make_model(params, table)
-    integ = Integrator(model, method, rtol, atol, max_nfev=max_nfev)
+    integ = Integrator(model, method, rtol, atol, max_nfev=max_nfev, engine=engine)
     z = model.initial_state() if y0 is None else np.array(y0, dtype=float)
     t_w = warmup_revs * params.revolution_period
     if t_w > 0.0:
@@ -488,6 +734,7 @@ def simulate(
     ang = np.mod(samples["angle"], TWO_PI)
     samples["angle"] = np.where(ang >= TWO_PI, 0.0, ang)  # mod of a tiny negative angle rounds to 2 pi
     info.update(
+        engine=engine,
         method=method,
         rtol=rtol,
         atol=atol,

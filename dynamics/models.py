@@ -510,6 +510,23 @@ class GearModel:
         L.append("    return array((" + ", ".join(rows) + ",))")
         return "\n".join(L) + "\n"
 
+    def event_function(self, what: str, offset: float = 0.0) -> Callable[[float, np.ndarray], float]:
+        """Generated scalar ``g(t, y)``: ``theta_a + offset`` (``what="angle"``) or
+        ``delta + offset`` (``what="delta"``); cheap enough to evaluate at every solver step."""
+        ys = [f"y[{i}]" for i in range(self.n_dof)]
+        th = f"{self.p.omega_a!r} * t + {_lin(self._ang, ys)}"
+        if what == "angle":
+            body = f"{th} + {float(offset)!r}"
+        elif what == "delta":
+            body = f"{_lin(self._c, ys)} + {float(offset)!r}"
+            if self.p.ste_amplitude:
+                body += f" - {self.p.ste_amplitude!r} * sin({float(self.p.z_a)!r} * ({th}))"
+        else:
+            raise ValueError(f"what must be 'angle' or 'delta'; got {what!r}")
+        ns = {"sin": math.sin}
+        exec(compile(f"def g(t, y):\n    return {body}\n", f"<{self.name} {what}>", "exec"), ns)  # noqa: S102
+        return ns["g"]
+
     def rhs(self, seg: Segment) -> Callable[[float, np.ndarray], np.ndarray]:
         """Right-hand side ``z' = rhs(t, z)`` of one segment (generated, cached per segment)."""
         key = (seg.lo, seg.hi, seg.regime)

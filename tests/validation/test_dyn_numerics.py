@@ -98,4 +98,14 @@ def test_solver_failure_raises_with_scipy_message(table, monkeypatch):
 
     monkeypatch.setattr(di, "solve_ivp", failing)
     with pytest.raises(ConvergenceError, match="Required step size is less than spacing"):
-        simulate(table, p, duration_s=1e-3, warmup_revs=0)
+        simulate(table, p, duration_s=1e-3, warmup_revs=0, engine="solve_ivp")
+
+
+@pytest.mark.parametrize("engine", ["dop853", "solve_ivp"])
+def test_rhs_budget_stops_a_too_stiff_model(table, engine):
+    """Bearings 1e8 x stiffer than the mesh: the explicit step collapses; the RHS budget stops it."""
+    from itvms.errors import ConvergenceError
+
+    p = parameters_from_table(table, model="6dof", bearing_stiffness=1e16)
+    with pytest.raises(ConvergenceError, match="max_nfev = 20000"):
+        simulate(table, p, duration_s=0.01, warmup_revs=0, max_nfev=20_000, engine=engine)
