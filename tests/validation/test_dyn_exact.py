@@ -2,7 +2,8 @@
 quasi-static transmission error, free flight in the backlash.
 
 Each reference is independent of the code under test (closed form, scipy.linalg.expm / eigh of
-matrices written here from the equations of docs/model/dynamics.md).
+matrices written here from the equations of docs/model/dynamics.md). Every test runs on both
+integration engines (compiled DOP853 through scipy.integrate.ode, and scipy.integrate.solve_ivp).
 """
 
 from __future__ import annotations
@@ -25,6 +26,17 @@ def ctable():
     return constant_table(K_CONST)
 
 
+@pytest.fixture(params=["dop853", "solve_ivp"])
+def engine(request):
+    return request.param
+
+
+def _simulate(engine, *args, **kwargs):
+    r = simulate(*args, engine=engine, **kwargs)
+    assert r.info["engine"] == engine
+    return r
+
+
 def _damped_step(t, F, k, m, c):
     """Closed-form response of m x'' + c x' + k x = F from rest at x = 0 (underdamped)."""
     wn = math.sqrt(k / m)
@@ -33,12 +45,12 @@ def _damped_step(t, F, k, m, c):
     return F / k * (1 - np.exp(-z * wn * t) * (np.cos(wd * t) + z / math.sqrt(1 - z * z) * np.sin(wd * t)))
 
 
-def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable):
+def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable, engine):
     p = parameters_from_table(ctable, model="1dof")
     me = 1.0 / (p.rb1**2 / p.I1 + p.rb2**2 / p.I2)
     c = 2 * 0.07 * math.sqrt(K_CONST * me)
-    r = simulate(
-        ctable, p, duration_s=3e-3, rate_hz=2e6, warmup_revs=0, rtol=1e-10, atol=1e-18, y0=np.zeros(4)
+    r = _simulate(
+        engine, ctable, p, duration_s=3e-3, rate_hz=2e6, warmup_revs=0, rtol=1e-10, atol=1e-18, y0=np.zeros(4)
     )
     exact = _damped_step(r.t, p.nominal_force, K_CONST, me, c)
     err = np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST)
@@ -48,13 +60,15 @@ def test_1dof_constant_stiffness_is_the_damped_oscillator(ctable):
     )
 
 
-def test_6dof_torsion_with_rigid_bearings_is_the_same_oscillator(ctable):
+def test_6dof_torsion_with_rigid_bearings_is_the_same_oscillator(ctable, engine):
     # bearings 1e4 x stiffer than the mesh: the torsional mode shifts by ~ k_m/k_b ~ 4e-5 relative
     p = parameters_from_table(ctable, model="6dof", bearing_stiffness=3.6e12, bearing_damping=0.0)
     me = p.equivalent_mass
     c = p.mesh_damping
     y0 = np.zeros(12)
-    r = simulate(ctable, p, duration_s=1.5e-3, rate_hz=1e6, warmup_revs=0, rtol=1e-9, atol=1e-18, y0=y0)
+    r = _simulate(
+        engine, ctable, p, duration_s=1.5e-3, rate_hz=1e6, warmup_revs=0, rtol=1e-9, atol=1e-18, y0=y0
+    )
     exact = _damped_step(r.t, p.nominal_force, K_CONST, me, c)
     err = np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST)
     # phase error ~ 9 periods * 2 pi * 2e-5 ~ 1e-3 plus the bearing compliance 2 k_m/k_b ~ 2e-4
@@ -73,7 +87,7 @@ def _matrices_6dof(p, km):
     return M, K, C, T
 
 
-def test_6dof_transient_matches_matrix_exponential(ctable):
+def test_6dof_transient_matches_matrix_exponential(ctable, engine):
     """Constant stiffness: the 6-DOF model is LTI; compare with expm of the state matrix."""
     p = parameters_from_table(ctable, model="6dof")
     M, K, C, T = _matrices_6dof(p, K_CONST)
@@ -86,7 +100,8 @@ def test_6dof_transient_matches_matrix_exponential(ctable):
     A[n : 2 * n, -1] = np.linalg.solve(M, f)
     u0 = np.array([2e-6, 0.0, 0.0, -1e-6, 0.0, 0.0])  # unloaded teeth, displaced centres
     ud0 = np.zeros(n)
-    r = simulate(
+    r = _simulate(
+        engine,
         ctable,
         p,
         duration_s=2e-3,
@@ -107,7 +122,7 @@ def test_6dof_transient_matches_matrix_exponential(ctable):
         assert err < 1e-7, f"6-DOF state {name} vs expm of the LTI state matrix: rel err {err:.2e}"
 
 
-def test_6dof_eigenfrequencies_from_free_vibration(ctable):
+def test_6dof_eigenfrequencies_from_free_vibration(ctable, engine):
     """Start on each undamped mode shape: the response is u(t) = phi cos(w t) with w from eigh(K, M)."""
     p = parameters_from_table(ctable, model="6dof", mesh_damping_ratio=0.0, bearing_damping=0.0)
     M, K, _, T = _matrices_6dof(p, K_CONST)
@@ -122,7 +137,8 @@ def test_6dof_eigenfrequencies_from_free_vibration(ctable):
     for j in range(1, 6):
         w = math.sqrt(w2[j])
         phi = V[:, j] / np.max(np.abs(T @ V[:, j])) * 1e-6
-        r = simulate(
+        r = _simulate(
+            engine,
             ctable,
             p,
             duration_s=2 * 2 * np.pi / w,
@@ -137,11 +153,11 @@ def test_6dof_eigenfrequencies_from_free_vibration(ctable):
         assert err < 1e-6, f"mode {j} ({w / 2 / np.pi:.1f} Hz, eigh of K, M): response error {err:.2e}"
 
 
-def test_low_speed_dte_is_static_transmission_error():
+def test_low_speed_dte_is_static_transmission_error(engine):
     """At 20 rpm (mesh 5.3 Hz << mesh mode 6 kHz) the DTE follows F0 / k(theta) between the jumps."""
     table = square_wave_table(dip=0.15, speed_rpm=20.0)
     p = parameters_from_table(table, model="1dof")
-    r = simulate(table, p, duration_s=0.3, rate_hz=5000, warmup_revs=0)
+    r = _simulate(engine, table, p, duration_s=0.3, rate_hz=5000, warmup_revs=0)
     k = table(r["angle"])
     ste = p.nominal_force / k
     # skip 4 ms after each breakpoint: the jump transient decays as exp(-zeta w_n t) = 2.5e-5
@@ -154,13 +170,13 @@ def test_low_speed_dte_is_static_transmission_error():
     assert err < 2e-4, f"low-speed DTE vs static transmission error F0/k(theta): {err:.2e}"
 
 
-def test_backlash_free_flight_and_contact_loss():
+def test_backlash_free_flight_and_contact_loss(engine):
     """STE excitation near the mesh resonance (mesh frequency ~ f_n): the teeth separate, and in
     the gap m_e q'' = F0 exactly (free flight)."""
     table = constant_table(K_CONST)
     d0 = 2956.0 / K_CONST
     p = parameters_from_table(table, model="1dof", speed_rpm=21_000.0, backlash=50e-6, ste_amplitude=0.5 * d0)
-    r = simulate(table, p, duration_s=0.01, rate_hz=500_000, warmup_revs=2)
+    r = _simulate(engine, table, p, duration_s=0.01, rate_hz=500_000, warmup_revs=2)
     gap = r["contact"] == 0
     assert r.info["contact_events"] > 0 and gap.sum() > 10, "expected contact loss"
     assert np.all(r["mesh_force"][gap] == 0.0)
@@ -171,11 +187,12 @@ def test_backlash_free_flight_and_contact_loss():
     assert np.all((d[gap] <= 1e-12) & (d[gap] >= -p.backlash - 1e-12))
 
 
-def test_backlash_without_separation_equals_linear_mesh():
+def test_backlash_without_separation_equals_linear_mesh(engine):
     table = square_wave_table(dip=0.15)
     p0 = parameters_from_table(table, model="1dof")
-    r0 = simulate(table, p0, duration_s=0.02, rate_hz=20_000, warmup_revs=0.5, rtol=1e-9, atol=1e-16)
-    r1 = simulate(
+    r0 = _simulate(engine, table, p0, duration_s=0.02, rate_hz=20_000, warmup_revs=0.5, rtol=1e-9, atol=1e-16)
+    r1 = _simulate(
+        engine,
         table,
         p0.with_(backlash=20e-6),
         duration_s=0.02,
@@ -212,7 +229,7 @@ def _matrices_8dof(p, km):
     return M, K, C, T, f
 
 
-def test_8dof_transient_matches_matrix_exponential(ctable):
+def test_8dof_transient_matches_matrix_exponential(ctable, engine):
     """Motor and load on torsional shafts: LTI for constant k; compare with expm (shaft terms incl.)."""
     p = parameters_from_table(ctable, model="8dof")
     M, K, C, T, f = _matrices_8dof(p, K_CONST)
@@ -224,7 +241,8 @@ def test_8dof_transient_matches_matrix_exponential(ctable):
     A[n : 2 * n, -1] = np.linalg.solve(M, f)
     u0 = np.zeros(n)
     u0[2] = 5e-3  # motor twisted ahead by 5 mrad (shaft loaded ~ T1/k_s1 = 19 mrad at rest)
-    r = simulate(
+    r = _simulate(
+        engine,
         ctable,
         p,
         duration_s=4e-3,

@@ -45,10 +45,11 @@ def test_default_tolerance_is_accurate(table):
     assert e_acc < 1e-3, f"default rtol: bearing acceleration error {e_acc:.2e} of p-p vs the reference"
 
 
-def test_integration_stops_exactly_at_breakpoints(table):
+@pytest.mark.parametrize("engine", ["dop853", "solve_ivp"])
+def test_integration_stops_exactly_at_breakpoints(table, engine):
     """Every recorded sample sits on the correct side of the jumps: k in use = table value."""
     p = parameters_from_table(table, model="6dof")
-    r = simulate(table, p, duration_s=0.05, rate_hz=51_200, warmup_revs=0.5)
+    r = simulate(table, p, duration_s=0.05, rate_hz=51_200, warmup_revs=0.5, engine=engine)
     np.testing.assert_array_equal(r["mesh_stiffness"], table(r["angle"]))
     # one breakpoint event per transition passed: 32 per revolution
     revs = (0.5 * p.revolution_period + 0.05) / p.revolution_period
