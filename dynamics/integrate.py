@@ -265,7 +265,6 @@ class Integrator:
         chunks: list[dict] = []
         state_chunks: list[np.ndarray] = []
         same_time_events = 0
-        rtol, atol = self.rtol, self.atol
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # scipy warns on idid < 0; we raise instead
             while t < t1:
@@ -295,7 +294,9 @@ class Integrator:
                 budget = self.max_nfev - self.nfev
                 if budget <= 0:
                     raise self._budget_error(t, t1)
-                r = ode(rhs).set_integrator("dop853", rtol=rtol, atol=atol, nsteps=max(10, budget // 12 + 1))
+                r = ode(rhs).set_integrator(
+                    "dop853", rtol=self.rtol, atol=self.atol, nsteps=max(10, budget // 12 + 1)
+                )
                 if evs:
                     r.set_solout(solout)
                 r.set_initial_value(y, t)
@@ -308,16 +309,12 @@ class Integrator:
                         yk, code = r.y, 1
                     else:
                         yk = r.integrate(target)
-                        self.nfev += int(r._integrator.iwork[16])
+                        self.nfev += int(r._integrator.iwork[16])  # Hairer's NFCN of this call
                         code = r.get_return_code()
+                    if code == -2 or self.nfev > self.max_nfev:
+                        raise self._budget_error(r.t, t1)
                     if code < 0:
-                        if code == -2:
-                            raise self._budget_error(r.t, t1)
-                        raise ConvergenceError(
-                            f"DOP853 (scipy.integrate.ode, rtol={rtol:g}, atol={atol:g}) failed at "
-                            f"t = {r.t:.9g} s in the {REGIMES[regime]} regime: "
-                            f"{r._integrator.messages.get(code, code)}"
-                        )
+                        raise self._dop853_error(r, code, regime)
                     if hit:
                         break
                     if i_s < len(ts_list) and target == ts_list[i_s]:
@@ -364,6 +361,13 @@ class Integrator:
             samples = _concat(chunks, state_chunks, m)
         return y, samples
 
+    def _dop853_error(self, r, code: int, regime: int | None) -> ConvergenceError:
+        where = f" in the {REGIMES[regime]} regime" if regime is not None else " (event location)"
+        return ConvergenceError(
+            f"DOP853 (scipy.integrate.ode, rtol={self.rtol:g}, atol={self.atol:g}) failed at "
+            f"t = {r.t:.9g} s{where}: {r._integrator.messages.get(code, f'return code {code}')}"
+        )
+
     def _locate(self, rhs, g, gdot, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray):
         """Event time in ``(ta, tb]`` and the state there: safeguarded Newton on ``g``.
 
@@ -381,6 +385,9 @@ class Integrator:
             r.set_initial_value(ya, ta)
             yk = np.array(r.integrate(tk))
             self.nfev += int(r._integrator.iwork[16])
+            code = r.get_return_code()
+            if code < 0:
+                raise self._dop853_error(r, code, None)
             return yk
 
         ga, gb = g(ta, ya), g(tb, yb)

@@ -110,3 +110,13 @@ def test_rhs_budget_stops_a_too_stiff_model(table, engine):
     p = parameters_from_table(table, model="6dof", bearing_stiffness=1e16)
     with pytest.raises(ConvergenceError, match="max_nfev = 20000"):
         simulate(table, p, duration_s=0.01, warmup_revs=0, max_nfev=20_000, engine=engine)
+
+
+def test_dop853_reports_a_stiff_model(table):
+    """Hairer's DOP853 stiffness detection (Hairer & Wanner, Solving ODEs II, IV.2) stops a 1e16 N/m
+    bearing quickly, with the solver's message, before the RHS budget is spent."""
+    from itvms.errors import ConvergenceError
+
+    p = parameters_from_table(table, model="6dof", bearing_stiffness=1e16)
+    with pytest.raises(ConvergenceError, match="DOP853 .* problem is probably stiff"):
+        simulate(table, p, duration_s=0.01, warmup_revs=0, engine="dop853")
