@@ -50,6 +50,8 @@ METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 #: integration engines: "auto" = "dop853" for method DOP853, else "solve_ivp"
 ENGINES = ("auto", "dop853", "solve_ivp")
 TWO_PI = 2.0 * math.pi
+#: time intervals below ``_TINY max(1, |t|)`` are not integrated (DOP853 rejects them as too small)
+_TINY = 1e-14
 _EVENT_KINDS = {"leave_drive": GAP, "enter_drive": DRIVE, "enter_back": BACK, "leave_back": GAP}
 
 
@@ -305,7 +307,9 @@ class Integrator:
                 seg_y: list[np.ndarray] = []
                 while True:
                     target = ts_list[i_s] if i_s < len(ts_list) and ts_list[i_s] <= t1 else t1
-                    if target <= r.t:  # a sample at the start of the segment
+                    if target - r.t <= _TINY * max(1.0, abs(target)):
+                        # a sample at the start of the segment (or within round-off of it: DOP853
+                        # refuses steps below ~10 eps |t|; the state moves by < 1e-14 s x speed)
                         yk, code = r.y, 1
                     else:
                         yk = r.integrate(target)
@@ -380,7 +384,7 @@ class Integrator:
         def state(tk):
             if tk == tb:
                 return yb
-            if tk == ta:
+            if tk - ta <= _TINY * max(1.0, abs(tk)):
                 return ya
             r.set_initial_value(ya, ta)
             yk = np.array(r.integrate(tk))
