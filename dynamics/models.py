@@ -317,6 +317,13 @@ def _lin(coefs: np.ndarray, names: list[str], const: float = 0.0) -> str:
     return src[2:] if src.startswith("+ ") else src
 
 
+def _compile(src: str, filename: str, name: str, kf: Callable):
+    """Execute generated source (made here from numbers only) and return its function ``name``."""
+    ns = {"array": np.array, "sin": math.sin, "cos": math.cos, "abs": abs, "kf": kf}
+    exec(compile(src, filename, "exec"), ns)  # noqa: S102
+    return ns[name]
+
+
 def _clean(X: np.ndarray) -> np.ndarray:
     """Round-off residues of cancelling products (``rb1 - rb2 (rb1/rb2)``) set to exact zeros, per row."""
     X = np.array(X, dtype=float)
@@ -372,7 +379,7 @@ class GearModel:
         self._c = _clean(s.mesh @ Ti)
         a = s.dof_names.index("phi1" if params.angle_gear == "pinion" else "phi2")
         self._ang = _clean(Ti[a])  # phi_a = ang . z
-        self._rhs_cache: dict[tuple, Callable] = {}
+        self._factories: dict = {}
 
     # ------------------------------------------------------------------ mesh kinematics
     def angle(self, t: float, y) -> float:
@@ -462,82 +469,78 @@ class GearModel:
         return mesh
 
     # ------------------------------------------------------------------ generated right-hand side
-    def rhs_source(self, seg: Segment) -> str:
-        """Python source of the right-hand side ``rhs(t, y)`` for one segment (straight-line code)."""
+    def rhs_source(self, regime: int) -> str:
+        """Python source of ``make(lo, hi)``, the factory of the right-hand sides ``rhs(t, y)`` of
+        the segments of one contact regime (straight-line code; ``lo``, ``hi``: the clamp angles)."""
         nd = self.n_dof
         zs = [f"z{i}" for i in range(nd)]
         vs = [f"v{i}" for i in range(nd)]
-        kc = self._mesh_constants(seg)
-        L = ["def rhs(t, y):", f"    {', '.join(zs + vs)}, = y.tolist()"]
+        kc = self._mesh_constants(Segment(regime=regime))
+        L = [
+            "def make(lo, hi):",
+            "    def rhs(t, y, kf=kf, array=array):",
+            f"        {', '.join(zs + vs)}, = y.tolist()",
+        ]
         if kc["on"]:
-            L.append(f"    th = {self.p.omega_a!r} * t + {_lin(self._ang, zs)}")
-            L.append(f"    d = {_lin(self._c, zs)}")
-            L.append(f"    dd = {_lin(self._c, vs)}")
+            L.append(f"        th = {self.p.omega_a!r} * t + {_lin(self._ang, zs)}")
+            L.append(f"        d = {_lin(self._c, zs)}")
+            L.append(f"        dd = {_lin(self._c, vs)}")
             if kc["ea"] != 0.0:
-                L.append(f"    wa = {_lin(self._ang, vs, self.p.omega_a)}")
-                L.append(f"    s = {kc['za']!r} * th")
-                L.append(f"    d -= {kc['ea']!r} * sin(s)")
-                L.append(f"    dd -= {kc['ea'] * kc['za']!r} * wa * cos(s)")
-            lo, hi = kc["lo"], kc["hi"]
-            if math.isfinite(lo) and math.isfinite(hi):
-                L.append(f"    tc = {lo!r} if th < {lo!r} else ({hi!r} if th > {hi!r} else th)")
-            elif math.isfinite(lo):
-                L.append(f"    tc = {lo!r} if th < {lo!r} else th")
-            elif math.isfinite(hi):
-                L.append(f"    tc = {hi!r} if th > {hi!r} else th")
-            else:
-                L.append("    tc = th")
+                L.append(f"        wa = {_lin(self._ang, vs, self.p.omega_a)}")
+                L.append(f"        s = {kc['za']!r} * th")
+                L.append(f"        d -= {kc['ea']!r} * sin(s)")
+                L.append(f"        dd -= {kc['ea'] * kc['za']!r} * wa * cos(s)")
+            L.append("        tc = lo if th < lo else (hi if th > hi else th)")
             fd = f"(d + {kc['shift']!r})" if kc["shift"] else "d"
             if self.has_load_axis:
-                L.append(f"    k = kf(tc, {kc['F0']!r})")
-                L.append(f"    k = kf(tc, abs(k * {fd}))")
-                L.append(f"    k = kf(tc, abs(k * {fd}))")
+                L.append(f"        k = kf(tc, {kc['F0']!r})")
+                L.append(f"        k = kf(tc, abs(k * {fd}))")
+                L.append(f"        k = kf(tc, abs(k * {fd}))")
             else:
-                L.append("    k = kf(tc)")
-            L.append(f"    F = k * {fd} + {kc['cm']!r} * dd")
-            force = "F"
-        else:
-            force = None
+                L.append("        k = kf(tc)")
+            L.append(f"        F = k * {fd} + {kc['cm']!r} * dd")
         rows = list(vs)
         for i in range(nd):
             src = _lin(-self._A[i], zs, self._b[i])
             src2 = _lin(-self._B[i], vs)
             expr = src if src2 == "0.0" else f"{src} {src2}" if src2.startswith("-") else f"{src} + {src2}"
             h = float(self._h[i])
-            if force and h != 0.0:
+            if kc["on"] and h != 0.0:
                 expr += f" - {h!r} * F" if h > 0 else f" + {-h!r} * F"
             rows.append(expr)
-        L.append("    return array((" + ", ".join(rows) + ",))")
+        L.append("        return array((" + ", ".join(rows) + ",))")
+        L += ["", "    return rhs"]
         return "\n".join(L) + "\n"
+
+    def rhs(self, seg: Segment) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Right-hand side ``z' = rhs(t, z)`` of one segment (source generated once per regime)."""
+        key = ("rhs", seg.regime)
+        make = self._factories.get(key)
+        if make is None:
+            src = self.rhs_source(seg.regime)
+            name = f"<{self.name} rhs {REGIMES[seg.regime]}>"
+            make = self._factories[key] = _compile(src, name, "make", self.k_of)
+        kc = self._mesh_constants(seg)
+        return make(kc["lo"], kc["hi"])
 
     def event_function(self, what: str, offset: float = 0.0) -> Callable[[float, np.ndarray], float]:
         """Generated scalar ``g(t, y)``: ``theta_a + offset`` (``what="angle"``) or
         ``delta + offset`` (``what="delta"``); cheap enough to evaluate at every solver step."""
-        ys = [f"y[{i}]" for i in range(self.n_dof)]
-        th = f"{self.p.omega_a!r} * t + {_lin(self._ang, ys)}"
-        if what == "angle":
-            body = f"{th} + {float(offset)!r}"
-        elif what == "delta":
-            body = f"{_lin(self._c, ys)} + {float(offset)!r}"
-            if self.p.ste_amplitude:
-                body += f" - {self.p.ste_amplitude!r} * sin({float(self.p.z_a)!r} * ({th}))"
-        else:
-            raise ValueError(f"what must be 'angle' or 'delta'; got {what!r}")
-        ns = {"sin": math.sin}
-        exec(compile(f"def g(t, y):\n    return {body}\n", f"<{self.name} {what}>", "exec"), ns)  # noqa: S102
-        return ns["g"]
-
-    def rhs(self, seg: Segment) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Right-hand side ``z' = rhs(t, z)`` of one segment (generated, cached per segment)."""
-        key = (seg.lo, seg.hi, seg.regime)
-        f = self._rhs_cache.get(key)
-        if f is None:
-            if len(self._rhs_cache) > 4096:
-                self._rhs_cache.clear()
-            ns = {"array": np.array, "sin": math.sin, "cos": math.cos, "kf": self.k_of, "abs": abs}
-            exec(compile(self.rhs_source(seg), f"<{self.name} rhs>", "exec"), ns)  # noqa: S102
-            f = self._rhs_cache[key] = ns["rhs"]
-        return f
+        make = self._factories.get(what)
+        if make is None:
+            ys = [f"y[{i}]" for i in range(self.n_dof)]
+            th = f"{self.p.omega_a!r} * t + {_lin(self._ang, ys)}"
+            if what == "angle":
+                body = f"{th} + offset"
+            elif what == "delta":
+                body = f"{_lin(self._c, ys)} + offset"
+                if self.p.ste_amplitude:
+                    body += f" - {self.p.ste_amplitude!r} * sin({float(self.p.z_a)!r} * ({th}))"
+            else:
+                raise ValueError(f"what must be 'angle' or 'delta'; got {what!r}")
+            src = f"def make(offset):\n    def g(t, y):\n        return {body}\n\n    return g\n"
+            make = self._factories[what] = _compile(src, f"<{self.name} {what}>", "make", self.k_of)
+        return make(float(offset))
 
     # ------------------------------------------------------------------ outputs
     @property
