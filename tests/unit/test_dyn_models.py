@@ -195,3 +195,26 @@ def test_cli_writes_mcap(tmp_path, capsys):
 
     back = read_mcap(path)
     assert back is not None
+
+
+@pytest.mark.parametrize("name", ["1dof", "6dof", "8dof"])
+def test_model_description_signals_and_generated_rhs(ctable, name):
+    """The description lists the documented signals in order; one generated factory per regime."""
+    from dynamics.models import EIGHT_DOF_SIGNALS, ONE_DOF_SIGNALS, SIX_DOF_SIGNALS
+
+    p = parameters_from_table(ctable, model=name)
+    m = make_model(p, ctable)
+    expect = {"1dof": ONE_DOF_SIGNALS, "6dof": SIX_DOF_SIGNALS, "8dof": EIGHT_DOF_SIGNALS}[name]
+    assert tuple(m.output_units) == expect + ("contact",)
+    assert m.spec.dof_names == m.physical_names and m.state_names[: m.n_dof] == m.spec.state_names
+    assert m.position_units[m.i_q] == "m" and m.position_units[m.i_phi1] == "rad"
+    # two segments of one regime share the generated code and differ only in the clamp angles
+    f1, f2 = m.rhs(Segment(0.0, 0.5)), m.rhs(Segment(0.5, 1.0))
+    assert f1.__code__ is f2.__code__
+    z = m.initial_state()
+    assert np.all(np.isfinite(f1(0.0, z)))
+    # the signals of one sample are the linear forms of the description
+    out = m.outputs(Segment(), np.array([1e-3]), z[:, None])
+    assert out["speed1"][0] == pytest.approx(p.omega1)
+    assert out["dte"][0] == pytest.approx(z[m.i_q], rel=1e-15)
+    assert out["mesh_stiffness"][0] == K_CONST
