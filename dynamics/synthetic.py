@@ -20,7 +20,6 @@ __all__ = [
     "sine_table",
     "square_wave_table",
     "baseline_like_table",
-    "baseline_settings",
 ]
 
 
@@ -49,26 +48,6 @@ def baseline_geometry() -> dict:
         "youngs_modulus_Pa": 212e9,
         "poisson_ratio": 0.289,
         "density_kg_m3": 7850.0,
-    }
-
-
-def baseline_settings() -> dict:
-    """SI dynamics settings of the baseline (a fixture mirroring the ``[dynamics]`` defaults of
-    ``itvms/config.py``; ``tests/unit/test_architecture.py`` checks it equals
-    ``itvms.assembly.assemble(Config()).dynamics``)."""
-    return {
-        "model": "6dof",
-        "mesh_damping_ratio": 0.07,
-        "bearing_stiffness": 6.6e8,
-        "bearing_damping": 1.8e3,
-        "backlash": 0.0,
-        "ste_amplitude": 0.0,
-        "motor_inertia": 0.05,
-        "load_inertia": 0.10,
-        "shaft_stiffness1": 0.0,
-        "shaft_stiffness2": 0.0,
-        "shaft_length": 0.1,
-        "shaft_damping_ratio": 0.02,
     }
 
 

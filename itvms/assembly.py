@@ -185,7 +185,7 @@ class TableSettings:
 class DynamicsSettings:
     """Every vibration-model setting in SI units (the mapping :func:`dynamics.params.parameters_from_table` reads).
 
-    ``model``, solver ``method``/``rtol``/``atol``, ``duration`` s, ``rate`` Hz, ``warmup_revs``,
+    ``model``, solver ``method``/``engine``/``rtol``/``atol``, ``duration`` s, ``rate`` Hz, ``warmup_revs``,
     ``shooting``, ``mesh_damping_ratio``, ``bearing_stiffness`` N/m, ``bearing_damping`` N s/m,
     ``backlash`` m, ``ste_amplitude`` m, ``motor_inertia``/``load_inertia`` kg m^2,
     ``shaft_stiffness1``/``shaft_stiffness2`` N m/rad (0 = derive from the bores), ``shaft_length`` m,
@@ -194,6 +194,7 @@ class DynamicsSettings:
 
     model: str
     method: str
+    engine: str
     rtol: float
     atol: float
     duration: float
@@ -216,6 +217,7 @@ class DynamicsSettings:
         """Keyword arguments of :func:`dynamics.integrate.simulate` (solver and record settings)."""
         return {
             "method": self.method,
+            "engine": self.engine,
             "rtol": self.rtol,
             "atol": self.atol,
             "duration_s": self.duration,
@@ -279,6 +281,7 @@ def _dynamics(cfg: Config) -> DynamicsSettings:
     return DynamicsSettings(
         model=d.model,
         method=d.method,
+        engine=d.engine,
         rtol=d.rtol,
         atol=d.atol,
         duration=d.duration_s,

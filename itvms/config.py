@@ -275,6 +275,9 @@ class DynamicsConfig:
 
     model: str = "6dof"
     method: str = "DOP853"
+    #: integration engine: "auto" (compiled DOP853 of scipy.integrate.ode when method is DOP853, else
+    #: solve_ivp), "dop853" or "solve_ivp" (docs/model/dynamics.md section 7)
+    engine: str = "auto"
     rtol: float = 1e-6
     atol: float = 1e-12
     duration_s: float = 0.25
@@ -309,6 +312,12 @@ class DynamicsConfig:
         _check_range("dynamics.shaft_length_mm", self.shaft_length_mm, 1.0, 1e5)
         _check_range("dynamics.shaft_damping_ratio", self.shaft_damping_ratio, 0.0, 1.0)
         _check_choice("dynamics.model", self.model, ("1dof", "6dof", "8dof"))
+        _check_choice("dynamics.engine", self.engine, ("auto", "dop853", "solve_ivp"))
+        if self.engine == "dop853" and self.method != "DOP853":
+            raise ConfigError(
+                f"dynamics.engine = 'dop853' integrates with dynamics.method = 'DOP853' only; got method "
+                f"{self.method!r} (use engine 'solve_ivp' or 'auto')"
+            )
         _check_range("dynamics.rtol", self.rtol, 1e-13, 1e-1)
         _check_range("dynamics.atol", self.atol, 0.0, 1.0, lo_open=True)
         _check_range("dynamics.duration_s", self.duration_s, 0.0, 1e4, lo_open=True)

@@ -6,7 +6,6 @@ import-linter (``lint-imports``); a deliberate forbidden import in a copy of the
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import shutil
 import subprocess
@@ -16,8 +15,6 @@ from pathlib import Path
 
 import pytest
 
-from dynamics.synthetic import baseline_settings
-from itvms.assembly import assemble
 from itvms.config import Config, load_config
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -74,12 +71,6 @@ def test_forbidden_import_breaks_the_contracts(tmp_path, module, line, contract)
     res = _lint(tmp_path)
     assert res.returncode != 0, res.stdout
     assert contract in res.stdout and "BROKEN" in res.stdout
-
-
-def test_synthetic_baseline_settings_mirror_the_config_defaults():
-    """dynamics.synthetic.baseline_settings (fixture of the FMU's default start values) = assembly of the defaults."""
-    d = dataclasses.asdict(assemble(Config()).dynamics)
-    assert baseline_settings() == {k: d[k] for k in baseline_settings()}
 
 
 def test_baseline_toml_mirrors_the_config_defaults():

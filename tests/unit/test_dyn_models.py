@@ -145,7 +145,10 @@ def test_wheel_as_angle_gear_reads_the_wheel_angle():
     assert p.z_a == 24 and p.omega_a == pytest.approx(p.omega1 * p.rb1 / p.rb2)
     r = simulate(table, p, duration_s=0.005, rate_hz=20_000, warmup_revs=0)
     theta2 = p.omega2 * r.t + (p.rb1 * r.state("phi1") - r.state("q")) / p.rb2
-    np.testing.assert_allclose(r["angle"], np.mod(theta2, 2 * np.pi), atol=1e-12)
+    # compare as angles (a value at the 0 / 2 pi wrap may round to either side)
+    diff = np.mod(r["angle"] - theta2 + np.pi, 2 * np.pi) - np.pi
+    np.testing.assert_allclose(diff, 0.0, atol=1e-12)
+    assert np.all((r["angle"] >= 0) & (r["angle"] < 2 * np.pi))
     assert base.metadata["angle_gear"] == "pinion"
 
 
@@ -190,3 +193,26 @@ def test_cli_writes_mcap(tmp_path, capsys):
 
     back = read_mcap(path)
     assert back is not None
+
+
+@pytest.mark.parametrize("name", ["1dof", "6dof", "8dof"])
+def test_model_description_signals_and_generated_rhs(ctable, name):
+    """The description lists the documented signals in order; one generated factory per regime."""
+    from dynamics.models import EIGHT_DOF_SIGNALS, ONE_DOF_SIGNALS, SIX_DOF_SIGNALS
+
+    p = dyn_params(ctable, model=name)
+    m = make_model(p, ctable)
+    expect = {"1dof": ONE_DOF_SIGNALS, "6dof": SIX_DOF_SIGNALS, "8dof": EIGHT_DOF_SIGNALS}[name]
+    assert tuple(m.output_units) == expect + ("contact",)
+    assert m.spec.dof_names == m.physical_names and m.state_names[: m.n_dof] == m.spec.state_names
+    assert m.position_units[m.i_q] == "m" and m.position_units[m.i_phi1] == "rad"
+    # two segments of one regime share the generated code and differ only in the clamp angles
+    f1, f2 = m.rhs(Segment(0.0, 0.5)), m.rhs(Segment(0.5, 1.0))
+    assert f1.__code__ is f2.__code__
+    z = m.initial_state()
+    assert np.all(np.isfinite(f1(0.0, z)))
+    # the signals of one sample are the linear forms of the description
+    out = m.outputs(Segment(), np.array([1e-3]), z[:, None])
+    assert out["speed1"][0] == pytest.approx(p.omega1)
+    assert out["dte"][0] == pytest.approx(z[m.i_q], rel=1e-15)
+    assert out["mesh_stiffness"][0] == K_CONST

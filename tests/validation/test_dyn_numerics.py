@@ -45,10 +45,11 @@ def test_default_tolerance_is_accurate(table):
     assert e_acc < 1e-3, f"default rtol: bearing acceleration error {e_acc:.2e} of p-p vs the reference"
 
 
-def test_integration_stops_exactly_at_breakpoints(table):
+@pytest.mark.parametrize("engine", ["dop853", "solve_ivp"])
+def test_integration_stops_exactly_at_breakpoints(table, engine):
     """Every recorded sample sits on the correct side of the jumps: k in use = table value."""
     p = dyn_params(table, model="6dof")
-    r = simulate(table, p, duration_s=0.05, rate_hz=51_200, warmup_revs=0.5)
+    r = simulate(table, p, duration_s=0.05, rate_hz=51_200, warmup_revs=0.5, engine=engine)
     np.testing.assert_array_equal(r["mesh_stiffness"], table(r["angle"]))
     # one breakpoint event per transition passed: 32 per revolution
     revs = (0.5 * p.revolution_period + 0.05) / p.revolution_period
@@ -98,4 +99,24 @@ def test_solver_failure_raises_with_scipy_message(table, monkeypatch):
 
     monkeypatch.setattr(di, "solve_ivp", failing)
     with pytest.raises(ConvergenceError, match="Required step size is less than spacing"):
-        simulate(table, p, duration_s=1e-3, warmup_revs=0)
+        simulate(table, p, duration_s=1e-3, warmup_revs=0, engine="solve_ivp")
+
+
+@pytest.mark.parametrize("engine", ["dop853", "solve_ivp"])
+def test_rhs_budget_stops_a_too_stiff_model(table, engine):
+    """Bearings 1e8 x stiffer than the mesh: the explicit step collapses; the RHS budget stops it."""
+    from itvms.errors import ConvergenceError
+
+    p = dyn_params(table, model="6dof", bearing_stiffness=1e16)
+    with pytest.raises(ConvergenceError, match="max_nfev = 20000"):
+        simulate(table, p, duration_s=0.01, warmup_revs=0, max_nfev=20_000, engine=engine)
+
+
+def test_dop853_reports_a_stiff_model(table):
+    """Hairer's DOP853 stiffness detection (Hairer & Wanner, Solving ODEs II, IV.2) stops a 1e16 N/m
+    bearing quickly, with the solver's message, before the RHS budget is spent."""
+    from itvms.errors import ConvergenceError
+
+    p = dyn_params(table, model="6dof", bearing_stiffness=1e16)
+    with pytest.raises(ConvergenceError, match="DOP853 .* problem is probably stiff"):
+        simulate(table, p, duration_s=0.01, warmup_revs=0, engine="dop853")

@@ -123,9 +123,16 @@ def test_event_restarting_me_loop_matches_scipy(harness, scipy_ref):
     y = y[y[:, 0] <= scipy_ref.t[-1]]
     stats = dict(zip(rows[-1][::2], map(int, rows[-1][1::2]), strict=True))
     assert stats["events"] >= 10 and stats["restarts"] == stats["events"], stats
+    # a sample that falls exactly on a stiffness jump (here one in 1023) may sit on either side of it
+    # (the angle is a rounded product omega t in both codes): compare the samples off the jumps
+    theta = np.interp(y[:, 0], scipy_ref.t, np.unwrap(scipy_ref["angle"]))
+    bp = reference_table().breakpoints_rad
+    gap = np.abs((theta[:, None] - bp[None, :] + np.pi) % (2 * np.pi) - np.pi).min(axis=1)
+    off_jump = gap > 1e-9
+    assert off_jump.sum() >= len(off_jump) - 2
     for j, name in ((1, "dte"), (2, "mesh_force")):
         ref = np.interp(y[:, 0], scipy_ref.t, scipy_ref[name])
-        err = np.max(np.abs(y[:, j] - ref)) / np.ptp(scipy_ref[name])
+        err = np.max(np.abs(y[:, j] - ref)[off_jump]) / np.ptp(scipy_ref[name])
         # 1e-4 of p-p: the harness's DOPRI5 at rtol 1e-9 is ~1e-6 accurate; a missed restart is ~0.4
         assert err < 1e-4, f"event-restarting ME loop: {name} max error {err:.2e} of p-p vs dynamics.simulate"
 
