@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -9,7 +10,100 @@ import numpy as np
 
 from dynamics.params import DynamicsParameters
 
-__all__ = ["SimulationResult"]
+__all__ = ["SignalInfo", "SIGNAL_CATALOGUE", "signal_info", "SimulationResult"]
+
+
+@dataclass(frozen=True)
+class SignalInfo:
+    """How a signal is shown: the view (one physical quantity in one unit) it belongs to.
+
+    Attributes
+    ----------
+    group : str
+        View title, the quantity plotted (e.g. ``"DTE"``, ``"Bearing accelerations"``); every signal of a
+        group has the same ``unit``.
+    unit : str
+        Unit string of the signal (``docs/model/dynamics.md`` section 8).
+    label : str
+        Legend label, e.g. ``"ay1 (pinion bearing, LOA)"``.
+    section : str
+        Tab that holds the view (``"Mesh"``, ``"Vibration"``, ``"Rotation"``, ``"Other"``).
+    """
+
+    group: str
+    unit: str
+    label: str
+    section: str = "Other"
+
+
+#: Declared signals of the models (``docs/model/dynamics.md`` section 8): name -> (section, group,
+#: unit, label). A group holds one quantity in one unit; the DTE is alone in its view.
+SIGNAL_CATALOGUE: dict[str, tuple[str, str, str, str]] = {
+    "dte": ("Mesh", "DTE", "m", "dte (dynamic transmission error)"),
+    "mesh_stiffness": ("Mesh", "Mesh stiffness", "N/m", "mesh_stiffness"),
+    "mesh_force": ("Mesh", "Mesh force", "N", "mesh_force"),
+    "mesh_deflection": ("Mesh", "Mesh deflection", "m", "mesh_deflection"),
+    "contact": ("Mesh", "Contact (1 = in contact)", "1", "contact"),
+    "dte_acceleration": ("Vibration", "DTE acceleration", "m/s^2", "dte_acceleration"),
+    "ax1": ("Vibration", "Bearing accelerations", "m/s^2", "ax1 (pinion, x)"),
+    "ay1": ("Vibration", "Bearing accelerations", "m/s^2", "ay1 (pinion, LOA)"),
+    "ax2": ("Vibration", "Bearing accelerations", "m/s^2", "ax2 (wheel, x)"),
+    "ay2": ("Vibration", "Bearing accelerations", "m/s^2", "ay2 (wheel, LOA)"),
+    "dte_velocity": ("Vibration", "DTE velocity", "m/s", "dte_velocity"),
+    "x1": ("Vibration", "Bearing displacements", "m", "x1 (pinion, x)"),
+    "y1": ("Vibration", "Bearing displacements", "m", "y1 (pinion, LOA)"),
+    "x2": ("Vibration", "Bearing displacements", "m", "x2 (wheel, x)"),
+    "y2": ("Vibration", "Bearing displacements", "m", "y2 (wheel, LOA)"),
+    "speed1": ("Rotation", "Gear speeds", "rad/s", "speed1 (pinion)"),
+    "speed2": ("Rotation", "Gear speeds", "rad/s", "speed2 (wheel)"),
+    "speed_motor": ("Rotation", "Motor and load speeds", "rad/s", "speed_motor"),
+    "speed_load": ("Rotation", "Motor and load speeds", "rad/s", "speed_load"),
+    "shaft_torque1": ("Rotation", "Shaft torques", "N.m", "shaft_torque1 (motor side)"),
+    "shaft_torque2": ("Rotation", "Shaft torques", "N.m", "shaft_torque2 (load side)"),
+    "angle": ("Rotation", "Angle of the angle gear (mod 2 pi)", "rad", "angle"),
+}
+
+#: Quantity named after a unit, for the view of signals the catalogue does not declare.
+_UNIT_QUANTITY = {
+    "m": "Displacement",
+    "m/s": "Velocity",
+    "m/s^2": "Acceleration",
+    "N": "Force",
+    "N/m": "Stiffness",
+    "N.m": "Torque",
+    "rad": "Angle",
+    "rad/s": "Angular speed",
+    "s": "Time",
+    "1": "Dimensionless",
+}
+
+
+def signal_info(units: Mapping[str, str]) -> dict[str, SignalInfo]:
+    """View of each signal: the declared one (:data:`SIGNAL_CATALOGUE`) when its unit matches, else by unit.
+
+    A signal the catalogue does not know (or logged in another unit than declared) goes to the view
+    ``"<quantity of its unit> (other)"`` of the ``"Other"`` tab, so a view never mixes units.
+
+    Parameters
+    ----------
+    units : dict[str, str]
+        Signal name -> unit string.
+
+    Returns
+    -------
+    dict[str, SignalInfo]
+        Same keys and order as ``units``.
+    """
+    out: dict[str, SignalInfo] = {}
+    for name, unit in units.items():
+        entry = SIGNAL_CATALOGUE.get(name)
+        if entry is not None and entry[2] == unit:
+            section, group, _, label = entry
+            out[name] = SignalInfo(group, unit, label, section)
+        else:
+            quantity = _UNIT_QUANTITY.get(unit, f"Signals in {unit or 'no unit'}")
+            out[name] = SignalInfo(f"{quantity} (other)", unit, name, "Other")
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,6 +136,10 @@ class SimulationResult:
     def signals(self) -> dict[str, tuple[str, np.ndarray]]:
         """``{name: (unit, array)}`` of every recorded signal (what the MCAP/rerun writers take)."""
         return dict(self.signals_)
+
+    def signal_groups(self) -> dict[str, SignalInfo]:
+        """View of every signal (``name -> SignalInfo``), what the log writers take as ``groups=``."""
+        return signal_info({k: u for k, (u, _) in self.signals_.items()})
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:

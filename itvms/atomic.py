@@ -5,14 +5,23 @@ A reader never sees a half-written file, and a failed write leaves the previous 
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from itvms.errors import ItvmsError
 
-__all__ = ["atomic_write", "atomic_write_bytes", "atomic_write_text", "atomic_savetxt"]
+__all__ = [
+    "atomic_write",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "atomic_savetxt",
+    "unique_temp_path",
+    "commit_temp",
+    "atomic_path",
+]
 
 
 def _file_mode(path: Path) -> int:
@@ -72,3 +81,44 @@ def atomic_savetxt(path, columns, header: str, *, error: type[Exception] = Itvms
         binary=False,
         error=error,
     )
+
+
+def unique_temp_path(path, *, error: type[Exception] = ItvmsError) -> Path:
+    """Create an empty file with a unique name beside ``path`` and return its path.
+
+    The name is ``.<name>.<pid>.<random>.partial``: hidden, same directory (so that ``os.replace`` is
+    atomic), never shared by two writers, and recognisably unfinished if its writer dies.
+    ``error`` is raised (naming the directory) when the target directory does not exist.
+    """
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    if not directory.is_dir():
+        raise error(f"cannot write {path}: directory {directory} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".partial", dir=directory)
+    os.close(fd)
+    return Path(tmp)
+
+
+def commit_temp(tmp, path) -> None:
+    """Make the finished file ``tmp`` durable (fsync) and move it to ``path`` atomically (last one wins)."""
+    tmp, path = Path(tmp), Path(path)
+    with open(tmp, "rb+") as fh:
+        os.fsync(fh.fileno())
+    os.chmod(tmp, _file_mode(path))  # mkstemp creates 0600; use what open() would give
+    os.replace(tmp, path)
+
+
+@contextlib.contextmanager
+def atomic_path(path, *, error: type[Exception] = ItvmsError) -> Iterator[Path]:
+    """Yield a unique temporary path beside ``path`` to write to; on success move it into place.
+
+    When the body raises (or is interrupted) the temporary file is removed and ``path`` is untouched.
+    """
+    tmp = unique_temp_path(path, error=error)
+    try:
+        yield tmp
+        commit_temp(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise

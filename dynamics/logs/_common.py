@@ -3,23 +3,42 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from dynamics.result import SIGNAL_CATALOGUE, SignalInfo, signal_info
 from itvms.errors import ItvmsError
 
 __all__ = [
     "LogError",
+    "IncompleteLogWarning",
     "RESERVED_NAMES",
+    "DEFAULT_CASE",
+    "PALETTE",
+    "Series",
+    "View",
+    "Section",
     "check_name",
+    "check_case",
     "check_time",
     "check_signals",
     "check_metadata",
     "check_table",
+    "json_text",
+    "nonfinite_kind",
+    "split_zero_signals",
+    "zero_series",
+    "plan_views",
 ]
+
+#: Topic prefix / recording name when neither ``case`` nor ``metadata["case"]`` gives one.
+DEFAULT_CASE = "sim"
+_CASE_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_-]*$")
 
 #: Field names the MCAP state message uses itself.
 RESERVED_NAMES = frozenset({"t", "nonfinite"})
@@ -28,6 +47,55 @@ _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 class LogError(ItvmsError, ValueError):
     """A time history cannot be logged or a log file cannot be read back."""
+
+
+class IncompleteLogWarning(UserWarning):
+    """A log file was read although its writer did not finish it (``status`` other than ``complete``)."""
+
+
+def check_case(case: Any, metadata: Mapping[str, Any] | None = None) -> str:
+    """Case name used as topic prefix (``/<case>/state``) and recording name.
+
+    Parameters
+    ----------
+    case : str or None
+        Case name (``[A-Za-z0-9_][A-Za-z0-9_-]*``, e.g. ``"healthy"``, ``"cracked"``). ``None``: the
+        ``"case"`` entry of ``metadata`` if it is such a name, else :data:`DEFAULT_CASE`.
+    metadata : dict, optional
+        Run metadata.
+
+    Returns
+    -------
+    str
+    """
+    if case is None:
+        guess = (metadata or {}).get("case")
+        return guess if isinstance(guess, str) and _CASE_RE.match(guess) else DEFAULT_CASE
+    if not isinstance(case, str) or not _CASE_RE.match(case):
+        raise LogError(f"case must match [A-Za-z0-9_][A-Za-z0-9_-]* (a topic prefix); got {case!r}")
+    return case
+
+
+def json_text(obj: Any, *, param: str, indent: int | None = None) -> str:
+    """``obj`` as strict JSON (no NaN/Infinity); numpy arrays/scalars become lists/numbers.
+
+    Raises :class:`LogError` naming ``param`` when it cannot be encoded.
+    """
+    try:
+        return json.dumps(obj, allow_nan=False, indent=indent, default=_json_default)
+    except (TypeError, ValueError) as exc:
+        raise LogError(f"{param} must be JSON-serialisable with finite numbers only; {exc}") from None
+
+
+def _json_default(o: Any) -> Any:
+    if hasattr(o, "tolist"):
+        return o.tolist()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def nonfinite_kind(x: float) -> str:
+    """``"nan"``, ``"inf"`` or ``"-inf"`` for a non-finite float."""
+    return "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")
 
 
 def check_name(name: Any) -> str:
@@ -185,3 +253,169 @@ def check_table(table: Any, attrs: tuple[str, ...]) -> None:
             raise LogError(
                 f"table must be a StiffnessTable (with .{attr}) or None; got {type(table).__name__}"
             )
+
+
+def split_zero_signals(
+    signals: Mapping[str, tuple[str, np.ndarray]],
+) -> tuple[dict[str, tuple[str, np.ndarray]], dict[str, dict[str, str]]]:
+    """Separate the identically-zero signals (structurally zero DOFs) from the others.
+
+    A series counts as zero when every sample is ``+0.0``, or every sample is ``-0.0`` (a zero force
+    times a negative factor); the sign is recorded so that the series round-trips bit-exactly. A series
+    mixing ``+0.0`` and ``-0.0`` is kept. An empty time axis has no zero signals, and when every signal
+    is zero none is omitted (the time axis needs one series).
+
+    Returns
+    -------
+    logged : dict[str, tuple[str, numpy.ndarray]]
+        The signals to write, in order.
+    zero : dict[str, dict[str, str]]
+        Name -> ``{"unit": <unit>, "value": "0.0" | "-0.0"}`` of the omitted signals, in order.
+    """
+    logged: dict[str, tuple[str, np.ndarray]] = {}
+    zero: dict[str, dict[str, str]] = {}
+    neg_zero = np.array(-0.0).view(np.uint64)
+    for name, (unit, values) in signals.items():
+        bits = np.ascontiguousarray(values, dtype=np.float64).view(np.uint64)
+        if bits.size and not bits.any():
+            zero[name] = {"unit": unit, "value": "0.0"}
+        elif bits.size and np.all(bits == neg_zero):
+            zero[name] = {"unit": unit, "value": "-0.0"}
+        else:
+            logged[name] = (unit, values)
+    if not logged:
+        return dict(signals), {}
+    return logged, zero
+
+
+def zero_series(spec: Mapping[str, str], n: int) -> tuple[str, np.ndarray]:
+    """``(unit, values)`` of an omitted zero signal from its :func:`split_zero_signals` entry."""
+    return spec["unit"], np.full(n, float(spec["value"]))
+
+
+#: Distinct series colours (RGB), readable on the viewers' dark and light backgrounds.
+PALETTE: tuple[tuple[int, int, int], ...] = tuple(
+    (int(h[0:2], 16), int(h[2:4], 16), int(h[4:6], 16))
+    for h in (
+        "4e9ae8 ff8c1a 3cb44b e6194b a479e2 c08552 f06cc0 a0a0a0 c8c81e 17c3d6 "
+        "ffd700 1e5cb3 9fe07a ff9d9a 7b3fa0 8b5a2b ffb3e0 5f8f2f 00a087 b8860b "
+        "ff6f00 6a8ec8 d2691e 40e0d0"
+    ).split()
+)
+_SECTION_ORDER = ("Mesh", "Vibration", "Rotation", "Other")
+_CATALOGUE_ORDER = {name: i for i, name in enumerate(SIGNAL_CATALOGUE)}
+
+
+@dataclass(frozen=True)
+class Series:
+    """One plotted signal: name, legend label, unit and RGB colour."""
+
+    name: str
+    label: str
+    unit: str
+    color: tuple[int, int, int]
+
+    @property
+    def hex_color(self) -> str:
+        return "#{:02x}{:02x}{:02x}".format(*self.color)
+
+
+@dataclass(frozen=True)
+class View:
+    """One plot: one quantity in one unit."""
+
+    title: str
+    unit: str
+    series: tuple[Series, ...]
+
+    @property
+    def heading(self) -> str:
+        """Title with the unit, e.g. ``"DTE [m]"``: the y axis label."""
+        return f"{self.title} [{self.unit}]"
+
+
+@dataclass(frozen=True)
+class Section:
+    """A tab of views."""
+
+    title: str
+    views: tuple[View, ...]
+
+
+def _as_info(name: str, item: Any, param: str) -> SignalInfo:
+    if isinstance(item, SignalInfo):
+        return item
+    if isinstance(item, tuple) and len(item) in (3, 4) and all(isinstance(x, str) for x in item):
+        return SignalInfo(*item)
+    raise LogError(
+        f"{param}[{name!r}] must be a SignalInfo or a (group, unit, label[, section]) tuple of str; "
+        f"got {item!r:.80}"
+    )
+
+
+def plan_views(
+    units: Mapping[str, str],
+    groups: Mapping[str, Any] | None = None,
+    *,
+    omitted: Mapping[str, Any] | None = None,
+    param: str = "groups",
+) -> tuple[Section, ...]:
+    """Tabs and views of a set of signals: one view per group, one unit per view, distinct colours.
+
+    Parameters
+    ----------
+    units : dict[str, str]
+        Logged signal name -> unit.
+    groups : dict[str, SignalInfo or tuple], optional
+        Signal name -> view (``SimulationResult.signal_groups()``); signals not listed get
+        :func:`dynamics.result.signal_info`'s view. A name neither in ``units`` nor in ``omitted`` is
+        an error.
+    omitted : dict, optional
+        Names of signals not logged (identically zero): their entries in ``groups`` are ignored.
+    param : str
+        Parameter name used in error messages.
+
+    Returns
+    -------
+    tuple[Section, ...]
+        Tabs in the order Mesh, Vibration, Rotation, Other, then custom sections; views ordered by
+        their first signal in :data:`dynamics.result.SIGNAL_CATALOGUE` (others after, as given).
+    """
+    given = {k: v for k, v in (groups or {}).items() if k not in (omitted or {})}
+    unknown = sorted(set(given) - set(units))
+    if unknown:
+        raise LogError(f"{param} must name logged signals {list(units)}; got unknown {unknown}")
+    default = signal_info(units)
+    infos: dict[str, SignalInfo] = {}
+    for name, unit in units.items():
+        info = _as_info(name, given[name], param) if name in given else default[name]
+        if info.unit != unit:
+            raise LogError(f"{param}[{name!r}] unit must be the signal's unit {unit!r}; got {info.unit!r}")
+        infos[name] = info
+    by_group: dict[tuple[str, str], list[str]] = {}
+    group_unit: dict[str, str] = {}
+    for name, info in infos.items():
+        if group_unit.setdefault(info.group, info.unit) != info.unit:
+            raise LogError(
+                f"{param}: group {info.group!r} must hold one unit; got {group_unit[info.group]!r} "
+                f"and {info.unit!r} ({name!r})"
+            )
+        by_group.setdefault((info.section, info.group), []).append(name)
+    position = {name: i for i, name in enumerate(units)}
+
+    def rank(key: tuple[str, str]) -> tuple[int, int, int]:
+        section, _ = key
+        s_rank = _SECTION_ORDER.index(section) if section in _SECTION_ORDER else len(_SECTION_ORDER)
+        first = min(_CATALOGUE_ORDER.get(n, len(_CATALOGUE_ORDER)) for n in by_group[key])
+        return (s_rank, first, min(position[n] for n in by_group[key]))
+
+    sections: dict[str, list[View]] = {}
+    k = 0
+    for key in sorted(by_group, key=rank):
+        section, group = key
+        series = []
+        for name in by_group[key]:
+            series.append(Series(name, infos[name].label, infos[name].unit, PALETTE[k % len(PALETTE)]))
+            k += 1
+        sections.setdefault(section, []).append(View(group, group_unit[group], tuple(series)))
+    return tuple(Section(title, tuple(views)) for title, views in sections.items())

@@ -1,21 +1,24 @@
-"""Time histories to MCAP: one JSON message per output sample, zstd chunks, recoverable when killed.
+"""Time histories to MCAP: one JSON message per output sample, zstd chunks, written atomically.
 
-Format (see ``docs/model/logs.md``):
+Format (``FORMAT_VERSION = 2``; see ``docs/model/logs.md``):
 
-* topic ``/state`` (``message_encoding="json"``), schema ``itvms.State`` (``encoding="jsonschema"``): one
+* topic ``/<case>/state`` (``message_encoding="json"``), schema ``itvms.State`` (``jsonschema``): one
   message per sample ``{"t": <s>, "<name>": <value>, ...}``; floats are written with ``repr`` (shortest
-  exact round trip); a non-finite value is written as ``null`` and its kind listed in an extra
-  ``"nonfinite": {"<name>": "nan" | "inf" | "-inf"}`` object (present only in such messages).
-* log time = publish time = simulated time in ns (``round(t * 1e9)``); sequence = sample index (mod 2^32).
-* channel metadata: ``unit.<name>`` (``unit.t = "s"``), ``fields`` (JSON list, in order), ``format``,
-  ``format_version``.
-* metadata records: ``itvms.run`` (each top-level key of the run metadata, JSON-encoded), ``itvms.table``
-  (``content_hash``, ``attachment``, ``shape``, ``metadata`` as JSON) when a table is given, and
-  ``itvms.status`` (``status`` = ``complete`` | ``error`` | ``interrupted``, ``exception``, ``n_samples``,
-  ``t_end_s``) written when the logger closes.
-* attachment ``stiffness_table.npz`` (``application/x-npz``): the bytes of ``table.save(...)``.
+  exact round trip). Only ``t`` is required: a non-finite value is left out of its message and its kind
+  listed in ``"nonfinite": {"<name>": "nan" | "inf" | "-inf"}`` (present only in such messages).
+* topic ``/<case>/stiffness_table`` (schema ``itvms.StiffnessTable``, one message at the first log time)
+  when a table is given: ``angle_deg``, ``angle_rad`` and ``levels[i].k`` / ``levels[i].k_raw`` arrays
+  (N/m) for an XY plot, plus the ``stiffness_table.npz`` attachment (``table.save`` bytes).
+* log time = publish time = ``start_epoch_ns + round(t * 1e9)``; sequence = sample index (mod 2^32).
+* channel metadata: ``unit.<name>`` (``unit.t = "s"``), ``fields`` (JSON list), ``zero_signals`` (JSON),
+  ``case``, ``format``, ``format_version``, ``start_epoch_ns``.
+* metadata records: ``itvms.run`` (each top-level key of the run metadata, JSON-encoded), ``itvms.table``,
+  ``itvms.views`` and ``itvms.status`` (``complete`` | ``error`` | ``interrupted``) written on close.
 
-The ``mcap`` package is imported inside the functions that need it.
+The file is written under a unique hidden temporary name beside the target and moved into place only
+when complete; an interrupted or failed write ends as ``<stem>.incomplete.mcap``, which
+:func:`read_mcap` refuses (or reads with a warning when asked). The ``mcap`` package is imported inside
+the functions that need it.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ import signal
 import tempfile
 import threading
 import time
+import warnings
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,13 +40,32 @@ from typing import Any
 
 import numpy as np
 
-from dynamics.logs._common import LogError, check_metadata, check_name, check_signals, check_table, check_time
+from dynamics.logs._common import (
+    IncompleteLogWarning,
+    LogError,
+    Section,
+    check_case,
+    check_metadata,
+    check_name,
+    check_signals,
+    check_table,
+    check_time,
+    json_text,
+    nonfinite_kind,
+    plan_views,
+    split_zero_signals,
+    zero_series,
+)
+from dynamics.logs.foxglove_layout import layout_path, write_layout
+from itvms.atomic import commit_temp, unique_temp_path
 
 __all__ = [
     "FORMAT",
     "FORMAT_VERSION",
-    "STATE_TOPIC",
     "TABLE_ATTACHMENT",
+    "state_topic",
+    "table_topic",
+    "incomplete_path",
     "McapLogger",
     "RecoveryReport",
     "write_mcap",
@@ -53,9 +76,9 @@ __all__ = [
 ]
 
 FORMAT = "itvms-log"
-FORMAT_VERSION = 1
-STATE_TOPIC = "/state"
+FORMAT_VERSION = 2
 SCHEMA_NAME = "itvms.State"
+TABLE_SCHEMA_NAME = "itvms.StiffnessTable"
 TABLE_ATTACHMENT = "stiffness_table.npz"
 _MAGIC = b"\x89MCAP0\r\n"
 _BLOCK = 4096  # samples encoded per batch (bounds the memory held by encoded messages)
@@ -121,18 +144,35 @@ def _sigint_deferred() -> Iterator[None]:
                 signal.raise_signal(signal.SIGINT)
 
 
+def state_topic(case: str) -> str:
+    """Topic of the state messages of a case, e.g. ``/cracked/state``."""
+    return f"/{case}/state"
+
+
+def table_topic(case: str) -> str:
+    """Topic of the stiffness-table message of a case, e.g. ``/cracked/stiffness_table``."""
+    return f"/{case}/stiffness_table"
+
+
+def incomplete_path(path: str | os.PathLike) -> Path:
+    """Where an interrupted or failed write of ``path`` is left: ``<stem>.incomplete.mcap``."""
+    p = Path(path)
+    return p.with_name(f"{p.stem}.incomplete{p.suffix or '.mcap'}")
+
+
 def _json_schema(names: list[str], units: Mapping[str, str]) -> bytes:
     """JSON Schema of a state message, restricted to what Foxglove's ``parseJsonSchema`` accepts.
 
     Foxglove maps each property with a single ``"type"`` string (``number`` -> float64, ``object`` with
-    ``properties`` -> nested message, ...) and rejects union types such as ``["number", "null"]``. The
-    signals are therefore declared ``number``; a ``null`` value (non-finite sample) is simply not plotted.
+    ``properties`` -> nested message) and rejects union types such as ``["number", "null"]``. The signals
+    are therefore ``number`` and not required: a non-finite sample is absent from its message (kind in
+    ``nonfinite``), which the schema allows and Foxglove shows as a gap.
     """
     props: dict[str, Any] = {"t": {"type": "number", "description": "simulated time [s]"}}
     for name in names:
         props[name] = {
             "type": "number",
-            "description": f"{name} [{units[name]}]; null when non-finite (kind in nonfinite.{name})",
+            "description": f"{name} [{units[name]}]; absent when non-finite (kind in nonfinite.{name})",
         }
     props["nonfinite"] = {
         "type": "object",
@@ -144,13 +184,64 @@ def _json_schema(names: list[str], units: Mapping[str, str]) -> bytes:
         "title": SCHEMA_NAME,
         "type": "object",
         "properties": props,
-        "required": ["t", *names],
+        "required": ["t"],
     }
     return json.dumps(schema).encode()
 
 
-def _nonfinite_kind(x: float) -> str:
-    return "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")
+def _table_schema() -> bytes:
+    """JSON Schema of the stiffness-table message (arrays for an XY plot; every value finite)."""
+    arr = {"type": "array", "items": {"type": "number"}}
+    level = {
+        "type": "object",
+        "properties": {
+            "load_N": {"type": "number", "description": "load level [N] (tables with a load axis only)"},
+            "k": {**arr, "description": "mesh stiffness used by the model [N/m], per angle"},
+            "k_raw": {**arr, "description": "stiffness before regularisation [N/m], per angle"},
+        },
+        "required": ["k"],
+    }
+    schema = {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": TABLE_SCHEMA_NAME,
+        "type": "object",
+        "properties": {
+            "angle_deg": {**arr, "description": "angle of the angle gear [deg]"},
+            "angle_rad": {**arr, "description": "angle of the angle gear [rad]"},
+            "levels": {"type": "array", "items": level, "description": "one entry per load level"},
+            "content_hash": {"type": "string"},
+        },
+        "required": ["angle_deg", "angle_rad", "levels", "content_hash"],
+    }
+    return json.dumps(schema).encode()
+
+
+def _table_message(table: Any) -> bytes:
+    """The stiffness-table message: finite arrays, ``levels[i]`` per load level."""
+    angle = np.asarray(table.angle_rad, dtype=np.float64)
+    k = np.atleast_2d(np.asarray(table.k, dtype=np.float64))
+    k_raw = getattr(table, "k_raw", None)
+    k_raw = None if k_raw is None else np.atleast_2d(np.asarray(k_raw, dtype=np.float64))
+    if angle.ndim != 1 or k.shape[-1] != angle.size or (k_raw is not None and k_raw.shape != k.shape):
+        raise LogError(f"table.k must have shape (N,) or (L, N) with N = {angle.size}; got {k.shape}")
+    load = getattr(table, "load_N", None)
+    loads = None if load is None else np.atleast_1d(np.asarray(load, dtype=np.float64))
+    levels = []
+    for i in range(k.shape[0]):
+        level: dict[str, Any] = {}
+        if loads is not None and loads.size == k.shape[0]:
+            level["load_N"] = float(loads[i])
+        level["k"] = k[i]
+        if k_raw is not None:
+            level["k_raw"] = k_raw[i]
+        levels.append(level)
+    msg = {
+        "angle_deg": np.degrees(angle),
+        "angle_rad": angle,
+        "levels": levels,
+        "content_hash": str(table.content_hash),
+    }
+    return json_text(msg, param="table (its arrays must be finite)").encode()
 
 
 def _table_payload(table: Any) -> tuple[bytes, dict[str, str]]:
@@ -160,11 +251,7 @@ def _table_payload(table: Any) -> tuple[bytes, dict[str, str]]:
         p = Path(tmp) / "table.npz"
         table.save(p)
         data = p.read_bytes()
-    meta = getattr(table, "metadata", {}) or {}
-    try:
-        meta_json = json.dumps(meta, allow_nan=False)
-    except (TypeError, ValueError) as exc:
-        raise LogError(f"table.metadata must be JSON-serialisable; {exc}") from None
+    meta_json = json_text(getattr(table, "metadata", {}) or {}, param="table.metadata")
     record = {
         "content_hash": str(table.content_hash),
         "attachment": TABLE_ATTACHMENT,
@@ -180,30 +267,50 @@ class McapLogger:
     Parameters
     ----------
     path : str or Path
-        Output ``.mcap`` file (overwritten).
+        Output ``.mcap`` file. It is replaced only when the logger closes with status ``complete``;
+        until then the data go to a unique hidden file ``.<name>.<pid>.<random>.partial`` beside it.
     units : dict[str, str]
         Signal names (identifiers, in the order they are written) -> unit strings, e.g. ``{"dte": "m"}``.
     metadata : dict, optional
         JSON-serialisable run metadata (configuration, table content hash ...), stored in the
         ``itvms.run`` metadata record.
     table : StiffnessTable, optional
-        Stored as the ``stiffness_table.npz`` attachment plus an ``itvms.table`` record.
-    topic : str
-        State topic name.
+        Stored as the ``/<case>/stiffness_table`` message, the ``stiffness_table.npz`` attachment and
+        an ``itvms.table`` record.
+    case : str, optional
+        Topic prefix (``/<case>/state``), e.g. ``"healthy"`` or ``"cracked"``, so that several files
+        opened together in Foxglove stay apart. Default: ``metadata["case"]`` when it is a valid name,
+        else ``"sim"``.
+    groups : dict[str, SignalInfo], optional
+        Signal name -> view for the Foxglove layout (``SimulationResult.signal_groups()``); default
+        :func:`dynamics.result.signal_info`.
+    zero_signals : dict, optional
+        Signals known to be identically zero and therefore not written (see
+        :func:`dynamics.logs._common.split_zero_signals`); recorded so that :func:`read_mcap` restores them.
+    start_epoch_ns : int
+        Log time of ``t = 0`` in ns since the Unix epoch. Default 0: log time = simulated time, which
+        Foxglove's timeline shows as a date in January 1970 (its plots show seconds since the start).
+    layout : bool
+        Write the Foxglove layout ``<stem>.layout.json`` beside ``path`` when the file is complete.
+    signal_order : list of str, optional
+        Order of all signals (written and zero) that :func:`read_mcap` returns; default the written
+        signals then the zero ones.
     chunk_size : int
         Chunk size in bytes of uncompressed messages (~250 B per sample with 10 signals). Each chunk
         reaches the OS when full, so a killed process loses at most this much; default 1 MiB.
 
     Notes
     -----
-    The file is finished (summary and footer) by :meth:`close`, which the context manager calls also when
-    the body raises or is interrupted (``KeyboardInterrupt``); the ``itvms.status`` record then says
-    ``error`` or ``interrupted``. A process killed outright leaves a file without footer: recover its
-    complete chunks with :func:`recover_mcap`.
+    :meth:`close` (called by the context manager also when the body raises or is interrupted) finishes
+    the file. With status ``complete`` it is fsynced and renamed to ``path`` (atomic; of two concurrent
+    writers the last rename wins); with ``error`` / ``interrupted`` it is renamed to
+    ``<stem>.incomplete.mcap`` and ``path`` keeps its previous content. A process killed outright leaves
+    the hidden ``.partial`` file (no footer): :func:`read_mcap` refuses it; :func:`recover_mcap` recovers
+    its complete chunks.
 
     Examples
     --------
-    >>> with McapLogger("run.mcap", {"dte": "m"}, {"config": {}}) as log:  # doctest: +SKIP
+    >>> with McapLogger("run.mcap", {"dte": "m"}, {"config": {}}, case="cracked") as log:  # doctest: +SKIP
     ...     log.write_block(t, {"dte": x})
     """
 
@@ -214,7 +321,12 @@ class McapLogger:
         metadata: Mapping[str, Any] | None = None,
         *,
         table: Any = None,
-        topic: str = STATE_TOPIC,
+        case: str | None = None,
+        groups: Mapping[str, Any] | None = None,
+        zero_signals: Mapping[str, Mapping[str, str]] | None = None,
+        start_epoch_ns: int = 0,
+        layout: bool = True,
+        signal_order: list[str] | None = None,
         chunk_size: int = 1 << 20,
     ) -> None:
         from mcap.writer import CompressionType, Writer
@@ -227,21 +339,42 @@ class McapLogger:
                 raise LogError(f"units[{name!r}] must be a str; got {unit!r}")
         if not isinstance(chunk_size, int) or not 1024 <= chunk_size <= 1 << 30:
             raise LogError(f"chunk_size must be an int in [1024, 2**30] bytes; got {chunk_size!r}")
-        if not isinstance(topic, str) or not topic:
-            raise LogError(f"topic must be a non-empty str; got {topic!r}")
+        if (
+            not isinstance(start_epoch_ns, int)
+            or isinstance(start_epoch_ns, bool)
+            or not 0 <= start_epoch_ns < 1 << 62
+        ):
+            raise LogError(
+                f"start_epoch_ns must be an int in [0, 2**62) ns since 1970; got {start_epoch_ns!r}"
+            )
         self.path = Path(path)
         self.units: dict[str, str] = dict(units)
         self.names: list[str] = list(units)
         self.metadata = check_metadata(metadata)
+        self.case = check_case(case, self.metadata)
+        self.zero_signals = {k: dict(v) for k, v in (zero_signals or {}).items()}
+        for name in self.zero_signals:
+            check_name(name)
+        order = list(signal_order) if signal_order is not None else [*self.names, *self.zero_signals]
+        if sorted(order) != sorted([*self.names, *self.zero_signals]):
+            raise LogError(
+                f"signal_order must list the signals {self.names + list(self.zero_signals)}; got {order}"
+            )
+        self.sections: tuple[Section, ...] = plan_views(self.units, groups, omitted=self.zero_signals)
+        self.start_epoch_ns = start_epoch_ns
+        self._layout = bool(layout)
         table_data = _table_payload(table) if table is not None else None
+        table_msg = _table_message(table) if table is not None else None
 
         # "%r" gives float.__repr__: shortest string that round-trips exactly, valid JSON when finite.
         self._template = "{" + ",".join(f'"{k}":%r' for k in ["t", *self.names]) + "}"
         self._n = 0
         self._t_last = -math.inf
         self._closed = False
+        self.written_path: Path | None = None
 
-        self._file = open(self.path, "wb")  # noqa: SIM115 - closed in close()
+        self._tmp = unique_temp_path(self.path, error=LogError)
+        self._file = open(self._tmp, "wb")  # noqa: SIM115 - closed in close()
         try:
             self._writer = Writer(
                 _FlushingStream(self._file), chunk_size=chunk_size, compression=CompressionType.ZSTD
@@ -249,17 +382,35 @@ class McapLogger:
             w = self._writer
             w.start(profile="", library=f"itvms {_version()} (mcap-python)")
             w.add_metadata("itvms.run", {k: json.dumps(v) for k, v in self.metadata.items()})
+            w.add_metadata(
+                "itvms.views", {"case": self.case, "views": json.dumps(_views_json(self.sections))}
+            )
+            schema_id = w.register_schema(SCHEMA_NAME, "jsonschema", _json_schema(self.names, self.units))
+            chan_meta = {
+                "format": FORMAT,
+                "format_version": str(FORMAT_VERSION),
+                "case": self.case,
+                "start_epoch_ns": str(start_epoch_ns),
+                "unit.t": "s",
+            }
+            chan_meta.update({f"unit.{k}": u for k, u in self.units.items()})
+            chan_meta["fields"] = json.dumps(self.names)
+            chan_meta["zero_signals"] = json.dumps(self.zero_signals)
+            chan_meta["all_fields"] = json.dumps(order)
+            self._channel = w.register_channel(state_topic(self.case), "json", schema_id, chan_meta)
             if table_data is not None:
                 data, record = table_data
                 w.add_metadata("itvms.table", record)
-                w.add_attachment(time.time_ns(), 0, TABLE_ATTACHMENT, "application/x-npz", data)
-            schema_id = w.register_schema(SCHEMA_NAME, "jsonschema", _json_schema(self.names, self.units))
-            chan_meta = {"format": FORMAT, "format_version": str(FORMAT_VERSION), "unit.t": "s"}
-            chan_meta.update({f"unit.{k}": u for k, u in self.units.items()})
-            chan_meta["fields"] = json.dumps(self.names)
-            self._channel = w.register_channel(topic, "json", schema_id, chan_meta)
+                w.add_attachment(time.time_ns(), start_epoch_ns, TABLE_ATTACHMENT, "application/x-npz", data)
+                tsid = w.register_schema(TABLE_SCHEMA_NAME, "jsonschema", _table_schema())
+                tcid = w.register_channel(
+                    table_topic(self.case), "json", tsid, {"format": FORMAT, "unit.k": "N/m"}
+                )
+                w.add_message(tcid, start_epoch_ns, table_msg, start_epoch_ns, 0)
+            self.has_table = table_data is not None
         except BaseException:
             self._file.close()
+            self._tmp.unlink(missing_ok=True)
             raise
 
     # ------------------------------------------------------------------ writing
@@ -297,7 +448,7 @@ class McapLogger:
         except (TypeError, ValueError) as exc:
             raise LogError(f"values must be floats; {exc}") from None
         data = self._encode_row(tf, row)
-        ns = round(tf * 1e9)
+        ns = self.start_epoch_ns + round(tf * 1e9)
         with _sigint_deferred():
             self._writer.add_message(self._channel, ns, data, ns, self._n % _SEQ_MOD)
             self._n += 1
@@ -312,8 +463,7 @@ class McapLogger:
             if math.isfinite(v):
                 msg[k] = v
             else:
-                msg[k] = None
-                nonfinite[k] = _nonfinite_kind(v)
+                nonfinite[k] = nonfinite_kind(v)
         msg["nonfinite"] = nonfinite
         return json.dumps(msg, separators=(",", ":")).encode()
 
@@ -337,7 +487,7 @@ class McapLogger:
                 f"t must continue after the previous sample {self._t_last!r} s; got t[0] = {t_arr[0]!r}"
             )
         cols = [sig[k][1] for k in self.names]
-        ns_all = np.rint(t_arr * 1e9).astype(np.int64)
+        ns_all = np.rint(t_arr * 1e9).astype(np.int64) + self.start_epoch_ns
         add = self._writer.add_message
         cid = self._channel
         tmpl = self._template
@@ -373,12 +523,14 @@ class McapLogger:
         return self._closed
 
     def close(self, status: str = "complete", exception: str = "") -> None:
-        """Write the ``itvms.status`` record, the summary and the footer; close the file. Idempotent.
+        """Write the ``itvms.status`` record, the summary and the footer, and move the file. Idempotent.
 
         Parameters
         ----------
         status : {"complete", "error", "interrupted"}
-            Outcome of the run, stored in the ``itvms.status`` record.
+            Outcome of the run, stored in the ``itvms.status`` record. ``complete``: the file (and the
+            Foxglove layout) replace ``path``; otherwise it goes to :func:`incomplete_path` and ``path``
+            is untouched.
         exception : str
             Description of the exception that ended the run, if any.
         """
@@ -387,6 +539,7 @@ class McapLogger:
         if status not in ("complete", "error", "interrupted"):
             raise LogError(f"status must be 'complete', 'error' or 'interrupted'; got {status!r}")
         self._closed = True
+        target = self.path if status == "complete" else incomplete_path(self.path)
         try:
             with _sigint_deferred():
                 self._writer.add_metadata(
@@ -399,8 +552,16 @@ class McapLogger:
                     },
                 )
                 self._writer.finish()
+                self._file.close()
+                commit_temp(self._tmp, target)
+                self.written_path = target
+                if status == "complete" and self._layout:
+                    write_layout(layout_path(self.path), self.case, self.sections, has_table=self.has_table)
         finally:
-            self._file.close()
+            if not self._file.closed:
+                self._file.close()
+            if self.written_path is None:
+                self._tmp.unlink(missing_ok=True)
 
     def __enter__(self) -> McapLogger:
         return self
@@ -415,6 +576,19 @@ class McapLogger:
         return False
 
 
+def _views_json(sections: tuple[Section, ...]) -> list[dict[str, Any]]:
+    return [
+        {
+            "section": sec.title,
+            "title": v.title,
+            "unit": v.unit,
+            "series": [{"name": s.name, "label": s.label, "color": s.hex_color} for s in v.series],
+        }
+        for sec in sections
+        for v in sec.views
+    ]
+
+
 def write_mcap(
     path: str | os.PathLike,
     t: np.ndarray,
@@ -422,14 +596,19 @@ def write_mcap(
     metadata: Mapping[str, Any] | None = None,
     table: Any = None,
     *,
+    case: str | None = None,
+    groups: Mapping[str, Any] | None = None,
+    start_epoch_ns: int = 0,
+    drop_zero: bool = True,
+    layout: bool = True,
     chunk_size: int = 1 << 20,
 ) -> Path:
-    """Write a whole time history to an MCAP file.
+    """Write a whole time history to an MCAP file (and its Foxglove layout ``<stem>.layout.json``).
 
     Parameters
     ----------
     path : str or Path
-        Output ``.mcap`` file (overwritten).
+        Output ``.mcap`` file, replaced atomically when complete (see :class:`McapLogger`).
     t : numpy.ndarray
         (n,) simulated time, s, >= 0 and strictly increasing.
     signals : dict[str, tuple[str, numpy.ndarray]]
@@ -437,7 +616,18 @@ def write_mcap(
     metadata : dict, optional
         JSON-serialisable run metadata.
     table : StiffnessTable, optional
-        Attached as ``stiffness_table.npz``.
+        Written as the ``/<case>/stiffness_table`` message and the ``stiffness_table.npz`` attachment.
+    case : str, optional
+        Topic prefix, e.g. ``"cracked"``; default ``metadata["case"]`` or ``"sim"``.
+    groups : dict[str, SignalInfo], optional
+        Views of the layout (``SimulationResult.signal_groups()``).
+    start_epoch_ns : int
+        Log time of ``t = 0``, ns since 1970 (default 0: simulated time).
+    drop_zero : bool
+        Do not write signals that are identically zero (structurally zero DOFs); they are listed in the
+        channel metadata ``zero_signals`` and :func:`read_mcap` returns them as zeros.
+    layout : bool
+        Write the Foxglove layout file.
     chunk_size : int
         Chunk size in bytes, see :class:`McapLogger`.
 
@@ -448,10 +638,21 @@ def write_mcap(
     """
     t_arr = check_time(t)
     sig = check_signals(signals, t_arr.size)
+    logged, zero = split_zero_signals(sig) if drop_zero else (sig, {})
     with McapLogger(
-        path, {k: u for k, (u, _) in sig.items()}, metadata, table=table, chunk_size=chunk_size
+        path,
+        {k: u for k, (u, _) in logged.items()},
+        metadata,
+        table=table,
+        case=case,
+        groups=groups,
+        zero_signals=zero,
+        start_epoch_ns=start_epoch_ns,
+        layout=layout,
+        signal_order=list(sig),
+        chunk_size=chunk_size,
     ) as log:
-        log.write_block(t_arr, sig)
+        log.write_block(t_arr, logged)
     return Path(path)
 
 
@@ -474,7 +675,7 @@ def _check_complete(path: Path) -> None:
 
 
 def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
-    """Metadata records of a finished MCAP file.
+    """Metadata records of a finished MCAP file (whatever its status).
 
     Parameters
     ----------
@@ -522,23 +723,30 @@ def read_mcap_table_npz(path: str | os.PathLike) -> bytes | None:
 
 
 def read_mcap(
-    path: str | os.PathLike, *, topic: str = STATE_TOPIC
+    path: str | os.PathLike, *, case: str | None = None, allow_incomplete: bool = False
 ) -> tuple[np.ndarray, dict[str, tuple[str, np.ndarray]], dict[str, Any]]:
     """Read a time history written by :class:`McapLogger` / :func:`write_mcap` back into arrays.
+
+    A file whose ``itvms.status`` is not ``complete`` (interrupted, failed, or recovered from a killed
+    writer) is refused with a :class:`LogError` naming its status, unless ``allow_incomplete=True``:
+    then it is read and an :class:`IncompleteLogWarning` says how far it goes.
 
     Parameters
     ----------
     path : str or Path
         Finished ``.mcap`` file (for a killed writer's file, run :func:`recover_mcap` first).
-    topic : str
-        State topic.
+    case : str, optional
+        Case whose state topic to read; needed only when the file holds several.
+    allow_incomplete : bool
+        Read a file that was not completed (with a warning).
 
     Returns
     -------
     t : numpy.ndarray
         (n,) simulated time, s (exactly as written).
     signals : dict[str, tuple[str, numpy.ndarray]]
-        name -> (unit, (n,) float64 values), in the written order; non-finite values restored.
+        name -> (unit, (n,) float64 values), in the written order; non-finite values and identically
+        zero signals restored.
     metadata : dict
         The run metadata (``itvms.run`` record).
     """
@@ -549,26 +757,49 @@ def read_mcap(
     with open(p, "rb") as f:
         reader = make_reader(f)
         summary = reader.get_summary()
-        channels = [c for c in (summary.channels.values() if summary else []) if c.topic == topic]
-        if not channels:
-            raise LogError(f"{str(p)!r} has no channel on topic {topic!r}")
+        channels = [
+            c
+            for c in (summary.channels.values() if summary else [])
+            if c.metadata.get("format") == FORMAT and "fields" in c.metadata
+        ]
+        if case is not None:
+            channels = [c for c in channels if c.topic == state_topic(case)]
+        if len(channels) != 1:
+            topics = [c.topic for c in (summary.channels.values() if summary else [])]
+            raise LogError(
+                f"{str(p)!r} must hold exactly one {FORMAT} state channel"
+                + (f" for case {case!r}" if case is not None else " (pass case=...)")
+                + f"; its topics are {topics}"
+            )
         chan = channels[0]
-        if chan.metadata.get("format") != FORMAT:
-            raise LogError(f"channel {topic!r} of {str(p)!r} is not an {FORMAT} state channel")
         version = int(chan.metadata.get("format_version", "0"))
         if version > FORMAT_VERSION:
             raise LogError(f"format_version must be <= {FORMAT_VERSION}; got {version} in {str(p)!r}")
+        records = {rec.name: dict(rec.metadata) for rec in reader.iter_metadata()}
+        status = records.get("itvms.status", {})
+        state = status.get("status", "missing")
+        if state != "complete":
+            what = (
+                f"{str(p)!r} is not a complete log: itvms.status is {state!r}"
+                f" ({status.get('n_samples', '?')} samples up to t = {status.get('t_end_s', '?')} s"
+                f"{'; ' + status['exception'] if status.get('exception') else ''})"
+            )
+            if not allow_incomplete:
+                raise LogError(what + "; pass allow_incomplete=True to read what it holds")
+            warnings.warn(what, IncompleteLogWarning, stacklevel=2)
         names = json.loads(chan.metadata["fields"])
         units = {k: chan.metadata[f"unit.{k}"] for k in names}
+        zero = json.loads(chan.metadata.get("zero_signals", "{}"))
+        order = json.loads(chan.metadata.get("all_fields", "null")) or [*names, *zero]
         datas = [m.data for _, c, m in reader.iter_messages(log_time_order=False) if c.id == chan.id]
-        metadata: dict[str, Any] = {}
-        for rec in reader.iter_metadata():
-            if rec.name == "itvms.run":
-                metadata = {k: json.loads(v) for k, v in rec.metadata.items()}
+        metadata = {k: json.loads(v) for k, v in records.get("itvms.run", {}).items()}
     rows = json.loads(b"[" + b",".join(datas) + b"]") if datas else []
     keys = ["t", *names]
     if rows:
-        arr = np.array([[r[k] for k in keys] for r in rows], dtype=np.float64)
+        nan = math.nan  # absent (format 2) or null (format 1): a non-finite value, kind in "nonfinite"
+        arr = np.array(
+            [[nan if (v := r.get(k)) is None else v for k in keys] for r in rows], dtype=np.float64
+        )
     else:
         arr = np.empty((0, len(keys)))
     for i, r in enumerate(rows):
@@ -578,7 +809,9 @@ def read_mcap(
                 arr[i, keys.index(k)] = {"nan": np.nan, "inf": np.inf, "-inf": -np.inf}[kind]
     t = arr[:, 0].copy()
     signals = {k: (units[k], arr[:, j + 1].copy()) for j, k in enumerate(names)}
-    return t, signals, metadata
+    for name, spec in zero.items():
+        signals[name] = zero_series(spec, t.size)
+    return t, {k: signals[k] for k in order}, metadata
 
 
 # ---------------------------------------------------------------------- recovery

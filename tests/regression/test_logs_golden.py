@@ -2,9 +2,12 @@
 
 Golden files (tests/regression/golden/):
 
-* ``logs_state.mcap``: a small log written by ``write_mcap`` (read back by today's ``read_mcap``);
+* ``logs_state.mcap``: a small log written by ``write_mcap`` (format 2, case ``golden``; read back by
+  today's ``read_mcap``), with its Foxglove layout ``logs_state.layout.json``;
 * ``logs_state_messages.json``: its schema, channel metadata, log times and message payloads (compared
-  with what today's writer produces for the same input).
+  with what today's writer produces for the same input);
+* ``logs_state_v1.mcap``: the same history written by the format-1 writer (topic ``/state``, non-finite
+  values as ``null``): old files stay readable. Never regenerated.
 
 Regenerate (only after an intended format change, and bump ``FORMAT_VERSION``)::
 
@@ -23,7 +26,10 @@ from dynamics.logs import read_mcap, read_mcap_records, write_mcap
 
 GOLDEN = Path(__file__).parent / "golden"
 MCAP_FILE = GOLDEN / "logs_state.mcap"
+LAYOUT_FILE = GOLDEN / "logs_state.layout.json"
+V1_FILE = GOLDEN / "logs_state_v1.mcap"
 MESSAGES_FILE = GOLDEN / "logs_state_messages.json"
+CASE = "golden"
 META = {
     "config": {"dynamics": {"dt_s": 2.5e-5, "model": "1dof"}},
     "table_content_hash": "sha256:" + "ab" * 32,
@@ -40,6 +46,13 @@ def history():
         "k_mesh": ("N/m", 3.1e8 + ((i * 5) % 17) * 1e6),
         "acc_pinion": ("m/s^2", (i - 31.5) / 9.0),
     }
+    return t, sig
+
+
+def history_v2():
+    """:func:`history` plus an identically-zero signal (not written; restored by the reader)."""
+    t, sig = history()
+    sig["x1"] = ("m", np.zeros(t.size))
     sig["dte"][1][5] = np.nan
     sig["acc_pinion"][1][6] = np.inf
     return t, sig
@@ -68,20 +81,32 @@ def dump(path: Path) -> dict:
 
 def regenerate() -> None:
     GOLDEN.mkdir(exist_ok=True)
-    t, sig = history()
-    write_mcap(MCAP_FILE, t, sig, META)
+    t, sig = history_v2()
+    write_mcap(MCAP_FILE, t, sig, META, case=CASE)
     MESSAGES_FILE.write_text(json.dumps(dump(MCAP_FILE), indent=1) + "\n")
     print(f"wrote {MCAP_FILE} and {MESSAGES_FILE}")
 
 
 def test_writer_output_matches_golden_messages(tmp_path):
-    t, sig = history()
-    write_mcap(tmp_path / "now.mcap", t, sig, META)
+    t, sig = history_v2()
+    write_mcap(tmp_path / "now.mcap", t, sig, META, case=CASE)
     assert dump(tmp_path / "now.mcap") == json.loads(MESSAGES_FILE.read_text())
+    assert (tmp_path / "now.layout.json").read_text() == LAYOUT_FILE.read_text()
+
+
+def test_format_1_file_still_reads_back():
+    t_ref, sig_ref = history()
+    t, sig, meta = read_mcap(V1_FILE)
+    assert t.tobytes() == t_ref.tobytes()
+    assert list(sig) == list(sig_ref)
+    for k, (unit, v) in sig_ref.items():
+        assert sig[k][0] == unit
+        np.testing.assert_array_equal(sig[k][1], v)
+    assert meta == META
 
 
 def test_golden_file_reads_back():
-    t_ref, sig_ref = history()
+    t_ref, sig_ref = history_v2()
     t, sig, meta = read_mcap(MCAP_FILE)
     assert t.tobytes() == t_ref.tobytes()
     assert list(sig) == list(sig_ref)

@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -19,8 +20,10 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from dynamics.logs import (
+    IncompleteLogWarning,
     LogError,
     McapLogger,
+    incomplete_path,
     read_mcap,
     read_mcap_records,
     read_mcap_table_npz,
@@ -149,7 +152,7 @@ def test_messages_are_valid_json_with_units_and_ns_times(tmp_path):
         summary = reader.get_summary()
         (chan,) = summary.channels.values()
         schema = summary.schemas[chan.schema_id]
-        assert chan.topic == "/state" and chan.message_encoding == "json"
+        assert chan.topic == "/sim/state" and chan.message_encoding == "json"
         assert schema.encoding == "jsonschema" and schema.name == "itvms.State"
         props = json.loads(schema.data)["properties"]
         assert list(props) == ["t", "dte", "mesh_force", "k_mesh", "acc_pinion", "nonfinite"]
@@ -164,8 +167,9 @@ def test_messages_are_valid_json_with_units_and_ns_times(tmp_path):
         assert m.sequence == i
         body = json.loads(m.data, parse_constant=_no_constants)
         assert body["t"] == t[i]
-    assert json.loads(msgs[2][2].data)["dte"] is None
+    assert "dte" not in json.loads(msgs[2][2].data)  # absent: the schema requires only "t"
     assert json.loads(msgs[2][2].data)["nonfinite"] == {"dte": "nan"}
+    assert json.loads(schema.data)["required"] == ["t"]
 
 
 def test_streaming_equals_one_shot(tmp_path):
@@ -205,12 +209,19 @@ def test_table_attachment_and_record(tmp_path):
 def test_file_finished_when_simulation_raises(tmp_path, exc, status):
     t, sig = _history(50)
     units = {k: u for k, (u, _) in sig.items()}
+    write_mcap(tmp_path / "e.mcap", t, sig, {"previous": True})
     with pytest.raises(type(exc)), McapLogger(tmp_path / "e.mcap", units, META) as log:
         log.write_block(t[:20], {k: v[:20] for k, (_, v) in sig.items()})
         raise exc
-    t2, sig2, _ = read_mcap(tmp_path / "e.mcap")  # has a footer: readable directly
+    assert log.written_path == incomplete_path(tmp_path / "e.mcap") == tmp_path / "e.incomplete.mcap"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["e.incomplete.mcap", "e.layout.json", "e.mcap"]
+    assert read_mcap(tmp_path / "e.mcap")[2] == {"previous": True}  # the previous file is intact
+    with pytest.raises(LogError, match=f"itvms.status is '{status}'.*20 samples"):
+        read_mcap(log.written_path)
+    with pytest.warns(IncompleteLogWarning, match=status):
+        t2, sig2, _ = read_mcap(log.written_path, allow_incomplete=True)
     assert np.array_equal(t2, t[:20])
-    rec = read_mcap_records(tmp_path / "e.mcap")["itvms.status"]
+    rec = read_mcap_records(log.written_path)["itvms.status"]
     assert rec["status"] == status and rec["n_samples"] == "20"
 
 
@@ -252,7 +263,7 @@ def test_bad_input_is_rejected_before_writing(tmp_path, kwargs, match):
     path = tmp_path / "bad.mcap"
     with pytest.raises(LogError, match=match):
         write_mcap(path, **args)
-    assert not path.exists()
+    assert list(tmp_path.iterdir()) == []  # neither the file nor a temporary one
 
 
 def test_streaming_misuse(tmp_path):
@@ -294,9 +305,16 @@ def test_truncated_file_is_refused_then_recovered(tmp_path):
         fixed = tmp_path / f"fixed{frac}.mcap"
         report = recover_mcap(cut, fixed)
         assert not report.source_complete and report.stopped_by
-        t2, sig2, meta2 = read_mcap(fixed)
+        status = read_mcap_records(fixed)["itvms.status"]["status"]
+        if status != "complete":
+            with pytest.raises(LogError, match="not a complete log"):
+                read_mcap(fixed)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            t2, sig2, meta2 = read_mcap(fixed, allow_incomplete=True)
+        assert (status != "complete") == any(issubclass(w.category, IncompleteLogWarning) for w in caught)
         n = t2.size
-        assert n == report.n_messages and n >= previous  # more file, more samples
+        assert n + 1 == report.n_messages and n >= previous  # + the table message; more file, more samples
         previous = n
         assert np.array_equal(t2, t[:n])
         _assert_same({k: (u, v[:n]) for k, (u, v) in sig.items()}, sig2)
@@ -307,7 +325,7 @@ def test_truncated_file_is_refused_then_recovered(tmp_path):
         assert read_mcap_table_npz(fixed) is not None
     assert previous > 1000  # 95 % of the file holds most chunks
     report = recover_mcap(full, tmp_path / "again.mcap")
-    assert report.source_complete and report.n_messages == 2000 and report.stopped_by == ""
+    assert report.source_complete and report.n_messages == 2001 and report.stopped_by == ""  # + table
     with pytest.raises(LogError, match="differ"):
         recover_mcap(full, full)
 
@@ -329,19 +347,22 @@ KILL_SCRIPT = textwrap.dedent(
 
 
 def test_killed_writer_loses_at_most_one_chunk(tmp_path):
-    src = tmp_path / "killed.mcap"
+    final = tmp_path / "killed.mcap"
     proc = subprocess.run(
-        [sys.executable, "-c", KILL_SCRIPT, str(src)],
+        [sys.executable, "-c", KILL_SCRIPT, str(final)],
         capture_output=True,
         text=True,
         timeout=60,
         cwd=os.getcwd(),
     )
     assert proc.returncode == -signal.SIGKILL, proc.stderr
+    assert not final.exists()  # never appears before it is complete
+    (src,) = tmp_path.glob(".killed.mcap.*.partial")
     with pytest.raises(LogError, match="no MCAP footer"):
         read_mcap(src)
     report = recover_mcap(src, tmp_path / "fixed.mcap")
-    t, sig, meta = read_mcap(tmp_path / "fixed.mcap")
+    with pytest.warns(IncompleteLogWarning, match="recovered"):
+        t, sig, meta = read_mcap(tmp_path / "fixed.mcap", allow_incomplete=True)
     assert meta == {"run": "killed"}
     # one message is ~100 bytes: a 4 KiB chunk holds ~40 samples, so well under 200 of 4000 are lost
     assert 3800 <= t.size < 4000 and report.n_messages == t.size

@@ -25,8 +25,12 @@ EP = reduced_modulus(212e9, 0.289)
 def test_baseline_hertz_numbers():
     # the reference values are quoted to 3-4 significant digits: tolerance = half a unit of the last quoted digit
     assert EP == pytest.approx(231.3e9, rel=3e-4), "E' = E/(1-nu^2) of Table 1"
-    assert hertz_half_width(W, R, EP) == pytest.approx(110e-6, rel=5e-3), "Hertz half-width b_H (Johnson 1985, eq. 4.43) of Table 1"
-    assert hertz_max_pressure(W, R, EP) == pytest.approx(0.858e9, rel=1e-3), "Hertz pressure p_H (Johnson 1985, eq. 4.45) of Table 1"
+    assert hertz_half_width(W, R, EP) == pytest.approx(110e-6, rel=5e-3), (
+        "Hertz half-width b_H (Johnson 1985, eq. 4.43) of Table 1"
+    )
+    assert hertz_max_pressure(W, R, EP) == pytest.approx(0.858e9, rel=1e-3), (
+        "Hertz pressure p_H (Johnson 1985, eq. 4.45) of Table 1"
+    )
 
 
 def test_pan_hamrock_baseline_film():
