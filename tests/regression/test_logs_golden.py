@@ -46,6 +46,8 @@ def history():
         "k_mesh": ("N/m", 3.1e8 + ((i * 5) % 17) * 1e6),
         "acc_pinion": ("m/s^2", (i - 31.5) / 9.0),
     }
+    sig["dte"][1][5] = np.nan
+    sig["acc_pinion"][1][6] = np.inf
     return t, sig
 
 
@@ -53,8 +55,6 @@ def history_v2():
     """:func:`history` plus an identically-zero signal (not written; restored by the reader)."""
     t, sig = history()
     sig["x1"] = ("m", np.zeros(t.size))
-    sig["dte"][1][5] = np.nan
-    sig["acc_pinion"][1][6] = np.inf
     return t, sig
 
 
