@@ -297,7 +297,7 @@ def zero_series(spec: Mapping[str, str], n: int) -> tuple[str, np.ndarray]:
 PALETTE: tuple[tuple[int, int, int], ...] = tuple(
     (int(h[0:2], 16), int(h[2:4], 16), int(h[4:6], 16))
     for h in (
-        "4e9ae8 ff8c1a 3cb44b e6194b a479e2 c08552 f06cc0 a0a0a0 c8c81e 17c3d6 "
+        "4e9ae8 ff8c1a 3cb44b e6194b a479e2 c08552 f06cc0 b0f000 c8c81e 17c3d6 "
         "ffd700 1e5cb3 9fe07a ff9d9a 7b3fa0 8b5a2b ffb3e0 5f8f2f 00a087 b8860b "
         "ff6f00 6a8ec8 d2691e 40e0d0"
     ).split()
