@@ -24,6 +24,7 @@ the functions that need it.
 from __future__ import annotations
 
 import contextlib
+import gc
 import io
 import json
 import math
@@ -158,6 +159,23 @@ def incomplete_path(path: str | os.PathLike) -> Path:
     """Where an interrupted or failed write of ``path`` is left: ``<stem>.incomplete.mcap``."""
     p = Path(path)
     return p.with_name(f"{p.stem}.incomplete{p.suffix or '.mcap'}")
+
+
+@contextlib.contextmanager
+def _gc_paused() -> Iterator[None]:
+    """Pause the cyclic garbage collector while a block of messages is built.
+
+    Encoding creates ~2 short-lived lists per sample; with a large heap (numpy, scipy and the models
+    imported) the collections they trigger scan every live object and cost ~25 % of the write time.
+    Nothing cyclic is created here, so pausing is safe; the previous state is restored.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def _json_schema(names: list[str], units: Mapping[str, str]) -> bytes:
@@ -488,6 +506,10 @@ class McapLogger:
             )
         cols = [sig[k][1] for k in self.names]
         ns_all = np.rint(t_arr * 1e9).astype(np.int64) + self.start_epoch_ns
+        with _gc_paused():
+            self._write_rows(t_arr, cols, ns_all)
+
+    def _write_rows(self, t_arr: np.ndarray, cols: list[np.ndarray], ns_all: np.ndarray) -> None:
         add = self._writer.add_message
         cid = self._channel
         tmpl = self._template
