@@ -101,8 +101,9 @@ def _simulate(cfg: Config, table, table_h, out: Path, figs: Path, quick: bool) -
     for name, tab in (("healthy", table_h), ("cracked", table)):
         r = simulate_run(tab, cfg, **kw)
         md = log_metadata(r, cfg)
-        write_mcap(out / f"{name}.mcap", r.t, r.signals(), md, table=tab)
-        write_rrd(out / f"{name}.rrd", r.t, r.signals(), md, table=tab)
+        groups = r.signal_groups()
+        write_mcap(out / f"{name}.mcap", r.t, r.signals(), md, table=tab, case=name, groups=groups)
+        write_rrd(out / f"{name}.rrd", r.t, r.signals(), md, table=tab, case=name, groups=groups)
         res[name] = r
     save_overview(res["cracked"], figs / "vibration_overview.png", healthy=res["healthy"])
     return {name: summary(r) for name, r in res.items()}

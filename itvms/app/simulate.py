@@ -15,6 +15,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 from dynamics.diagnostics import compare
@@ -149,9 +150,25 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         healthy = simulate_run(table_healthy, cfg, **kw)
         out["healthy"] = summary(healthy)
     if getattr(args, "mcap", None):
-        write_mcap(args.mcap, result.t, result.signals(), log_metadata(result, cfg), table=table)
+        write_mcap(
+            args.mcap,
+            result.t,
+            result.signals(),
+            log_metadata(result, cfg),
+            table=table,
+            case=Path(args.mcap).stem,
+            groups=result.signal_groups(),
+        )
     if getattr(args, "rrd", None):
-        write_rrd(args.rrd, result.t, result.signals(), log_metadata(result, cfg), table=table)
+        write_rrd(
+            args.rrd,
+            result.t,
+            result.signals(),
+            log_metadata(result, cfg),
+            table=table,
+            case=Path(args.rrd).stem,
+            groups=result.signal_groups(),
+        )
     if getattr(args, "plot", None):
         save_overview(result, args.plot, healthy=healthy)
     if getattr(args, "json", False):
