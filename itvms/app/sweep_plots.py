@@ -1,0 +1,223 @@
+"""Figures of a sweep (``DIR/figures``): indicators against crack depth, spectra maps against speed.
+
+matplotlib is imported inside the functions (only the figure step needs it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from itvms.app.sweep_spec import SweepSpec
+from itvms.app.sweep_store import SweepDir
+
+__all__ = ["sweep_figures", "indicator_figures", "spectra_maps"]
+
+DEPTH = "crack.depth_pct"
+SPEED = "operating.speed_rpm"
+TORQUE = "operating.torque_Nm"
+MAX_FIGURES = 12
+
+#: (column, axis label, scale to the plotted unit)
+PANELS = (
+    ("rms", r"RMS [m/s$^2$]", 1.0),
+    ("kurtosis", "kurtosis [-]", 1.0),
+    ("crest_factor", "crest factor [-]", 1.0),
+    ("fm0", "FM0 [-]", 1.0),
+    ("fm4", "FM4 [-]", 1.0),
+    ("na4", "NA4 [-]", 1.0),
+    ("mesh_h1_amp", r"mesh order 1 amplitude [m/s$^2$]", 1.0),
+    ("sb_h1", r"1st-order sidebands of mesh order 1, sum [m/s$^2$]", 1.0),
+    ("dte_pp", r"DTE peak-to-peak [$\mu$m]", 1e6),
+)
+_LABELS = {SPEED: ("speed", "rpm"), TORQUE: ("torque", r"N$\cdot$m")}
+
+
+def _label(key: str) -> str:
+    name, unit = _LABELS.get(key, (key, ""))
+    return f"{name} [{unit}]" if unit else name
+
+
+def _fmt(key: str, v: Any) -> str:
+    if isinstance(v, float):
+        v = f"{v:g}"
+    return f"{key.split('.')[-1]}={v}"
+
+
+def _slug(items: Sequence[tuple[str, Any]]) -> str:
+    s = "_".join(_fmt(k, v) for k, v in items) or "all"
+    return "".join(ch if ch.isalnum() or ch in "-_=." else "-" for ch in s).replace("=", "")
+
+
+def _records(sp: SweepSpec, store: SweepDir) -> list[dict[str, Any]]:
+    out = []
+    done = store.finished()
+    for c in sp.cases:
+        if c.case_id not in done:
+            continue
+        doc = store.read_case(c.case_id)
+        if doc["row"].get("status") != "ok":
+            continue
+        rec = {**doc["row"], **doc["values"], "case_id": c.case_id}
+        for suffix in ("", "_noiseless"):
+            m, p = rec.get(f"sb_h1_m1_amp{suffix}"), rec.get(f"sb_h1_p1_amp{suffix}")
+            rec[f"sb_h1{suffix}"] = None if m is None or p is None else m + p
+        out.append(rec)
+    return out
+
+
+def _groups(records, keys: list[str]) -> dict[tuple, list[dict]]:
+    groups: dict[tuple, list[dict]] = {}
+    for r in records:
+        groups.setdefault(tuple((k, r[k]) for k in keys), []).append(r)
+    return groups
+
+
+def sweep_figures(sp: SweepSpec, store: SweepDir) -> list[Path]:
+    """All figures the grid allows; returns their paths."""
+    recs = _records(sp, store)
+    if not recs:
+        return []
+    return indicator_figures(sp, recs, store.figures_dir) + spectra_maps(sp, recs, store)
+
+
+def indicator_figures(sp: SweepSpec, recs: list[dict], out: Path) -> list[Path]:
+    """One figure per combination of the other grid keys: each indicator against crack depth.
+
+    Lines: one per speed (or torque when the speed is fixed), coloured by a colour map; the depth-0
+    (healthy) point is marked; dashed = the noiseless twin.
+    """
+    if DEPTH not in sp.grid or len(sp.grid[DEPTH]) < 2:
+        return []
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+
+    fam = next((k for k in (SPEED, TORQUE) if k in sp.grid and len(sp.grid[k]) > 1), None)
+    others = [k for k in sp.grid if k not in (DEPTH, fam)]
+    paths = []
+    noise = "no noise" if sp.settings.noise is None else sp.settings.noise.describe()
+    for gkey, grecs in list(_groups(recs, others).items())[:MAX_FIGURES]:
+        fvals = sorted({r[fam] for r in grecs}) if fam else [None]
+        cmap = plt.get_cmap("viridis")
+        norm = Normalize(min(fvals), max(fvals)) if fam and len(fvals) > 1 else None
+        fig, axes = plt.subplots(3, 3, figsize=(13, 10), constrained_layout=True)
+        for ax, (col, ylabel, scale) in zip(axes.flat, PANELS, strict=True):
+            for fv in fvals:
+                rr = sorted((r for r in grecs if fam is None or r[fam] == fv), key=lambda r: r[DEPTH])
+                x = np.array([r[DEPTH] for r in rr], dtype=float)
+                colour = cmap(norm(fv)) if norm else "C0"
+                for suffix, ls, alpha in (("", "-", 1.0), ("_noiseless", "--", 0.45)):
+                    key = col if col.startswith("dte") or suffix == "" else f"{col}{suffix}"
+                    if col.startswith("dte") and suffix:
+                        continue
+                    y = np.array([np.nan if r.get(key) is None else r[key] * scale for r in rr])
+                    ax.plot(x, y, ls, color=colour, alpha=alpha, marker="o" if not suffix else None, ms=3)
+                    if not suffix and x.size and x[0] == 0.0:
+                        ax.plot(x[:1], y[:1], "*", ms=11, mfc="none", mec="k", zorder=5)
+            ax.set_xlabel("crack depth [%]")
+            ax.set_ylabel(ylabel)
+            ax.grid(alpha=0.3)
+            if col in ("fm4", "na4", "kurtosis"):
+                ax.axhline(3.0, color="0.5", lw=0.8, ls=":")
+        if norm:
+            sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+            fig.colorbar(sm, ax=axes, label=_label(fam), shrink=0.6)
+        title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
+        fig.suptitle(
+            f"Condition indicators vs crack depth ({title}); solid: with sensor noise ({noise}), "
+            "dashed: noiseless; star: healthy (depth 0); dotted: 3 (Gaussian)",
+            fontsize=10,
+        )
+        p = out / f"indicators_{_slug(gkey)}.png"
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        paths.append(p)
+    return paths
+
+
+def _edges(v: np.ndarray) -> np.ndarray:
+    if v.size == 1:
+        return np.array([v[0] * 0.95, v[0] * 1.05])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]:
+    """Amplitude spectra against speed, one figure per combination of the other grid keys.
+
+    Left: frequency (mesh harmonics are rays from the origin, resonances vertical bands; natural
+    frequencies of the linearised model dotted). Right: orders of the cracked gear around the first
+    mesh orders (mesh orders and the shaft-order sidebands are vertical lines). Log colour scale.
+    """
+    if SPEED not in sp.grid or len(sp.grid[SPEED]) < 2:
+        return []
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    others = [k for k in sp.grid if k != SPEED]
+    groups = _groups(recs, others)
+    if len(groups) > MAX_FIGURES and DEPTH in others:
+        # keep the shallowest and deepest crack of every other combination
+        lo, hi = min(sp.grid[DEPTH]), max(sp.grid[DEPTH])
+        groups = {k: v for k, v in groups.items() if dict(k)[DEPTH] in (lo, hi)}
+    paths = []
+    H = sp.settings.harmonics
+    for gkey, grecs in list(groups.items())[:MAX_FIGURES]:
+        grecs = sorted(grecs, key=lambda r: r[SPEED])
+        specs = [store.read_spectrum(r["case_id"]) for r in grecs]
+        keep = [(r, s) for r, s in zip(grecs, specs, strict=True) if s is not None]
+        if len(keep) < 2:
+            continue
+        speeds = np.array([r[SPEED] for r, _ in keep], dtype=float)
+        fmax = min(float(keep[0][1]["f_hz"][-1]), (H + 1.5) * max(r["mesh_frequency_hz"] for r, _ in keep))
+        f = keep[0][1]["f_hz"].astype(float)
+        f = f[f <= fmax]
+        A = np.array([np.interp(f, s["f_hz"], s["amp"]) for _, s in keep])
+        z = int(round(keep[0][0]["mesh_frequency_hz"] / keep[0][0]["shaft_frequency_hz"]))
+        orders = np.linspace(0.5 * z, (H + 0.5) * z, 1200)
+        Ao = np.array([np.interp(orders * r["shaft_frequency_hz"], s["f_hz"], s["amp"]) for r, s in keep])
+        vmax = float(np.max(A))
+        norm = LogNorm(
+            vmin=max(vmax * 1e-5, float(np.percentile(A[A > 0], 5)) if np.any(A > 0) else 1e-12), vmax=vmax
+        )
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(14, 5.5), constrained_layout=True)
+        m = a1.pcolormesh(f / 1e3, speeds, A, shading="nearest", norm=norm, cmap="magma")
+        for n in range(1, H + 2):
+            a1.plot(
+                n * keep[0][0]["mesh_frequency_hz"] / speeds[0] * speeds / 1e3,
+                speeds,
+                "w--",
+                lw=0.6,
+                alpha=0.6,
+            )
+        for fn in keep[0][0].get("natural_frequencies_hz") or []:
+            if 1.0 < fn <= fmax:
+                a1.axvline(fn / 1e3, color="c", ls=":", lw=0.9)
+        a1.set_xlim(0, fmax / 1e3)
+        a1.set_ylim(_edges(speeds)[0], _edges(speeds)[-1])
+        a1.set_xlabel("frequency [kHz]")
+        a1.set_ylabel("pinion speed [rpm]")
+        a1.set_title("spectrum (dashed: mesh harmonics, dotted: natural frequencies)", fontsize=9)
+        a2.pcolormesh(orders, speeds, Ao, shading="nearest", norm=norm, cmap="magma")
+        a2.set_xlabel(f"order of the cracked gear (mesh order = {z})")
+        a2.set_ylabel("pinion speed [rpm]")
+        a2.set_title("order spectrum around the mesh orders (sidebands at mesh order ± k)", fontsize=9)
+        fig.colorbar(m, ax=(a1, a2), label=r"amplitude [m/s$^2$] (Hann window, with sensor noise)")
+        title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
+        fig.suptitle(
+            f"Vibration spectra ({keep[0][0].get('signal', '')}) against speed: {title}", fontsize=10
+        )
+        p = store.figures_dir / f"spectra_map_{_slug(gkey)}.png"
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        paths.append(p)
+    return paths
