@@ -143,7 +143,9 @@ class _DaskEngine:
         return self._client.submit(fn, *args, pure=False)
 
     def as_completed(self, futures):
-        return self._distributed.as_completed(futures)
+        if not futures:
+            return iter(())
+        return self._distributed.as_completed(futures, loop=self._client.loop)
 
     def close(self) -> None:
         self._client.close()
