@@ -130,7 +130,7 @@ def indicator_figures(sp: SweepSpec, recs: list[dict], out: Path) -> list[Path]:
             fig.colorbar(sm, ax=axes, label=_label(fam), shrink=0.6)
         title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
         fig.suptitle(
-            f"Condition indicators vs crack depth ({title}); solid: with sensor noise ({noise}), "
+            f"Condition indicators vs crack depth ({title})\nsolid: with sensor noise ({noise}); "
             "dashed: noiseless; star: healthy (depth 0); dotted: 3 (Gaussian)",
             fontsize=10,
         )
