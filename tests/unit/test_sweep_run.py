@@ -45,7 +45,9 @@ def test_error_case_recorded_and_sweep_goes_on(error_sweep):
     assert (res.n_cases, res.n_run, res.n_errors) == (2, 2, 1)
     t = pq.read_table(out / "results.parquet").to_pylist()
     assert [r["crack.angle_deg"] for r in t] == [5.0, 45.0]
-    assert t[0]["status"] == "error" and t[0]["error"].startswith("CrackError: the crack tip would lie inside")
+    assert t[0]["status"] == "error" and t[0]["error"].startswith(
+        "CrackError: the crack tip would lie inside"
+    )
     assert t[0]["fm4"] is None
     assert t[1]["status"] == "ok" and t[1]["error"] is None and t[1]["revolutions"] == 1
     assert t[1]["fm4"] > 0 and t[1]["fm4_noiseless"] > 0 and t[1]["rms"] > 0
@@ -55,9 +57,26 @@ def test_results_schema_and_metadata(error_sweep):
     out, _, res = error_sweep
     pf = pq.read_table(out / "results.parquet")
     s = pf.schema
-    for c in ("case_id", "crack.angle_deg", "rms", "kurtosis", "crest_factor", "fm0", "fm4", "na4", "dte_pp",
-              "dte_mean", "mesh_h1_amp", "sb_h1_m1_amp", "sb_h1_p1_amp", "fm4_noiseless", "table_sha256",
-              "wall_s", "status", "error"):
+    for c in (
+        "case_id",
+        "crack.angle_deg",
+        "rms",
+        "kurtosis",
+        "crest_factor",
+        "fm0",
+        "fm4",
+        "na4",
+        "dte_pp",
+        "dte_mean",
+        "mesh_h1_amp",
+        "sb_h1_m1_amp",
+        "sb_h1_p1_amp",
+        "fm4_noiseless",
+        "table_sha256",
+        "wall_s",
+        "status",
+        "error",
+    ):
         assert c in s.names, c
     assert s.field("rms").metadata[b"unit"] == "m/s²".encode()
     assert b"sensor noise" in s.field("fm4").metadata[b"signal"]
@@ -94,7 +113,9 @@ def test_tables_shared_across_dynamics_and_reused_from_cache(tmp_path):
     rows = pq.read_table(tmp_path / "results.parquet").to_pylist()
     assert rows[0]["table_sha256"] == rows[1]["table_sha256"] and rows[0]["rms"] != rows[1]["rms"]
     # a new sweep in another directory does not see the cache; the same table file is rebuilt bitwise
-    res2 = run_sweep(_spec({"dynamics.mesh_damping_ratio": [0.07]}), tmp_path / "b", workers=1, progress=False)
+    res2 = run_sweep(
+        _spec({"dynamics.mesh_damping_ratio": [0.07]}), tmp_path / "b", workers=1, progress=False
+    )
     assert res2.tables_built == 1
     assert {p.name for p in (tmp_path / "b" / "tables").glob("*.npz")} == {
         p.name for p in (tmp_path / "tables").glob("*.npz")
@@ -111,7 +132,17 @@ def test_resume_after_sigkill(tmp_path):
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen(
-        [sys.executable, "-m", "itvms.app.sweep", str(spec_path), "--out", str(out), "--workers", "1", "--no-progress"],
+        [
+            sys.executable,
+            "-m",
+            "itvms.app.sweep",
+            str(spec_path),
+            "--out",
+            str(out),
+            "--workers",
+            "1",
+            "--no-progress",
+        ],
         env=env,
         start_new_session=True,  # its own process group: the kill reaches the pool worker too
         stdout=subprocess.DEVNULL,

@@ -12,7 +12,11 @@ DRY = {"model.lubrication": False, "model.roughness": False}
 
 
 def spec(grid=None, sweep=None, fixed=None, **top):
-    d = {"sweep": {"duration_s": 0.02, **(sweep or {})}, "grid": grid or {}, "set": DRY if fixed is None else fixed}
+    d = {
+        "sweep": {"duration_s": 0.02, **(sweep or {})},
+        "grid": grid or {},
+        "set": DRY if fixed is None else fixed,
+    }
     d.update(top)
     return d
 
@@ -31,7 +35,7 @@ def test_cartesian_expansion_in_order_and_coerced():
 
 def test_bare_dotted_keys_equal_quoted_keys(tmp_path):
     (tmp_path / "a.toml").write_text(
-        '[sweep]\nduration_s = 0.02\n[grid]\ncrack.depth_pct = [0, 20]\n[set]\nmodel.lubrication = false\n'
+        "[sweep]\nduration_s = 0.02\n[grid]\ncrack.depth_pct = [0, 20]\n[set]\nmodel.lubrication = false\n"
         "model.roughness = false\n"
     )
     (tmp_path / "b.toml").write_text(
@@ -43,13 +47,17 @@ def test_bare_dotted_keys_equal_quoted_keys(tmp_path):
 
 def test_config_file_relative_to_spec(tmp_path):
     (tmp_path / "c.toml").write_text("[gear]\nz1 = 18\n")
-    (tmp_path / "s.toml").write_text('config = "c.toml"\n[sweep]\nduration_s = 0.02\n[grid]\n"crack.depth_pct" = [0]\n')
+    (tmp_path / "s.toml").write_text(
+        'config = "c.toml"\n[sweep]\nduration_s = 0.02\n[grid]\n"crack.depth_pct" = [0]\n'
+    )
     sp = load_spec(tmp_path / "s.toml")
     assert sp.cases[0].config.gear.z1 == 18
 
 
 def test_ramp_adds_an_axis():
-    sp = load_spec(spec(sweep={"ramp": {"key": "operating.speed_rpm", "start": 600, "stop": 3000, "steps": 5}}))
+    sp = load_spec(
+        spec(sweep={"ramp": {"key": "operating.speed_rpm", "start": 600, "stop": 3000, "steps": 5}})
+    )
     assert [c.values["operating.speed_rpm"] for c in sp.cases] == [600.0, 1200.0, 1800.0, 2400.0, 3000.0]
 
 
@@ -69,11 +77,20 @@ def test_noise_settings():
         ({"sweep": {"duration_s": 0.1, "log": True}}, r"unknown key 'log' in \[sweep\]; expected one of"),
         ({"sweep": {"duration_s": -1}}, r"\[sweep\] duration_s must be a number in \(0, 10000\]; got -1"),
         ({"sweep": {"duration_s": 0.1, "logs": "yes"}}, r"logs must be true or false; got 'yes'"),
-        ({"sweep": {"duration_s": 0.1}, "grid": {"crack.depth_pct": []}}, r"'crack.depth_pct' must be a non-empty list; got \[\]"),
-        ({"sweep": {"duration_s": 0.1}, "grid": {"crack.depth_pct": 20}}, r"must be a list of values; got 20"),
+        (
+            {"sweep": {"duration_s": 0.1}, "grid": {"crack.depth_pct": []}},
+            r"'crack.depth_pct' must be a non-empty list; got \[\]",
+        ),
+        (
+            {"sweep": {"duration_s": 0.1}, "grid": {"crack.depth_pct": 20}},
+            r"must be a list of values; got 20",
+        ),
         ({"sweep": {"duration_s": 0.1}, "grid": {"depth_pct": [1]}}, r"must be a config key 'section.key'"),
         ({"sweep": {"duration_s": 0.1, "noise": {"snr": 3}}}, r"unknown key 'snr' in \[sweep\] noise"),
-        ({"sweep": {"duration_s": 0.1, "noise": {"snr_db": 900}}}, r"snr_db must be a number in \[-40, 200\] dB; got 900"),
+        (
+            {"sweep": {"duration_s": 0.1, "noise": {"snr_db": 900}}},
+            r"snr_db must be a number in \[-40, 200\] dB; got 900",
+        ),
         (
             {"sweep": {"duration_s": 0.1}, "grid": {"crack.depth_pct": [1]}, "set": {"crack.depth_pct": 2}},
             "in both",
@@ -93,7 +110,10 @@ def test_bad_config_values_refused_up_front():
     with pytest.raises(ConfigError, match=r"unknown config key 'crack.depthpct'"):
         load_spec(spec({"crack.depthpct": [1, 2]}))
     # the third case is out of range: refused before any work, naming the case and the key's range
-    with pytest.raises(ConfigError, match=r"case 2 \(crack.depth_pct=150\): crack.depth_pct must be in \[0.0, 100.0\]; got 150"):
+    with pytest.raises(
+        ConfigError,
+        match=r"case 2 \(crack.depth_pct=150\): crack.depth_pct must be in \[0.0, 100.0\]; got 150",
+    ):
         load_spec(spec({"crack.depth_pct": [0, 50, 150]}))
     with pytest.raises(ConfigError, match=r"\[set\].*model.roughness = true needs model.lubrication"):
         load_spec(spec(fixed={"model.lubrication": False}))
@@ -106,7 +126,13 @@ def test_missing_spec_file(tmp_path):
 
 def test_cache_key_ignores_dynamics_and_dry_speed():
     sp = load_spec(
-        spec({"dynamics.mesh_damping_ratio": [0.05, 0.1], "dynamics.model": ["1dof", "6dof"], "operating.speed_rpm": [600, 3000]})
+        spec(
+            {
+                "dynamics.mesh_damping_ratio": [0.05, 0.1],
+                "dynamics.model": ["1dof", "6dof"],
+                "operating.speed_rpm": [600, 3000],
+            }
+        )
     )
     assert len({c.table_key for c in sp.cases}) == 1, "dry: dynamics and speed do not change the table"
 
