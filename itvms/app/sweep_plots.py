@@ -148,6 +148,11 @@ def _edges(v: np.ndarray) -> np.ndarray:
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
+def _maxpool(f: np.ndarray, a: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    idx = np.searchsorted(f, edges)
+    return np.array([a[i:j].max() if j > i else np.nan for i, j in zip(idx[:-1], idx[1:], strict=True)])
+
+
 def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]:
     """Amplitude spectra against speed, one figure per combination of the other grid keys.
 
@@ -178,10 +183,13 @@ def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]
         if len(keep) < 2:
             continue
         speeds = np.array([r[SPEED] for r, _ in keep], dtype=float)
-        fmax = min(float(keep[0][1]["f_hz"][-1]), (H + 1.5) * max(r["mesh_frequency_hz"] for r, _ in keep))
-        f = keep[0][1]["f_hz"].astype(float)
-        f = f[f <= fmax]
-        A = np.array([np.interp(f, s["f_hz"], s["amp"]) for _, s in keep])
+        nat = [fn for fn in keep[0][0].get("natural_frequencies_hz") or [] if fn > 1.0]
+        f_top = max((H + 1.5) * max(r["mesh_frequency_hz"] for r, _ in keep), 1.1 * max(nat, default=0.0))
+        fmax = min(float(keep[0][1]["f_hz"][-1]), f_top)
+        # max-pool onto ~800 frequency cells so that single-bin lines stay visible
+        f = np.linspace(0.0, fmax, 801)
+        A = np.array([_maxpool(s["f_hz"], s["amp"], f) for _, s in keep])
+        f = 0.5 * (f[1:] + f[:-1])
         z = int(round(keep[0][0]["mesh_frequency_hz"] / keep[0][0]["shaft_frequency_hz"]))
         orders = np.linspace(0.5 * z, (H + 0.5) * z, 1200)
         Ao = np.array([np.interp(orders * r["shaft_frequency_hz"], s["f_hz"], s["amp"]) for r, s in keep])
