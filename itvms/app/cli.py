@@ -11,7 +11,7 @@ import argparse
 import sys
 
 from itvms import __version__
-from itvms.app import commands, ehl, fmu, simulate, validate
+from itvms.app import commands, ehl, fmu, simulate, sweep, validate
 from itvms.config import load_config
 from itvms.errors import ItvmsError
 
@@ -74,6 +74,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", help="study name or 'all'")
     p.add_argument("--out", default="out/studies", metavar="DIR")
     p.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: cores)")
+
+    p = sub.add_parser(
+        "sweep",
+        help="vibration response sweep over a grid of config keys (resumable; process pool or Dask)",
+    )
+    sweep.add_arguments(p)
 
     p = sub.add_parser(
         "validate",

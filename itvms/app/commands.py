@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.app import ehl, fmu, mainjob, simulate, studies, validate
+from itvms.app import ehl, fmu, mainjob, simulate, studies, sweep, validate
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt
 from itvms.config import Config
@@ -130,5 +130,6 @@ def dispatch(args, cfg: Config) -> int:
         "study": cmd_study,
         "run": cmd_run,
         "validate": validate.run,
+        "sweep": lambda args, cfg: sweep.run(args),
     }
     return table[args.command](args, cfg)
