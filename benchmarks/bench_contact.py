@@ -6,8 +6,7 @@ cache), so the figure is the cost of the load sharing + GW + oil film alone.
 
 from __future__ import annotations
 
-import statistics
-import time
+from _timing import median_time
 
 from itvms.contact import contact_stiffness, pan_hamrock_film, reduced_modulus
 from itvms.ehl import Lubricant, roelands_alpha
@@ -17,17 +16,12 @@ W, R, FW, U = 1.478e5, 7.388e-3, 0.02, 1.547
 
 
 def _median(f, n):
-    ts = []
-    for _ in range(n):
-        t = time.perf_counter()
-        f()
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
+    return median_time(f, n)[0]
 
 
 def main() -> None:
     ep = reduced_modulus(212e9, 0.289)
-    ph = pan_hamrock_film(R, U, 0.05, roelands_alpha(Lubricant(0.05, 1.96e8, 0.68)))
+    ph = pan_hamrock_film(R, U, 0.05, roelands_alpha(Lubricant(0.05, 1.96e8, 0.68, 870.0)))
     cache: dict = {}
 
     def film(w, E):

@@ -88,7 +88,8 @@ def main(argv=None) -> int:
     import dynamics.models as models
     from dynamics.integrate import simulate
     from dynamics.synthetic import baseline_like_table
-    from tests.support import dyn_params
+    from itvms.app.simulate import params_for
+    from itvms.config import Config
 
     if a.table:
         from itvms.table import StiffnessTable
@@ -99,7 +100,7 @@ def main(argv=None) -> int:
     print(f"table {table!r}")
     engines = a.engines.split(",")
     for model in a.models.split(","):
-        p = dyn_params(table, model=model)
+        p = params_for(table, Config().with_(dynamics={"model": model}))
         sim = a.duration + a.warmup_revs * p.revolution_period
         kw = dict(rtol=a.rtol, duration_s=a.duration, rate_hz=a.rate, warmup_revs=a.warmup_revs)
         ref = None
@@ -127,7 +128,7 @@ def main(argv=None) -> int:
             print(f"{model}: speed-up dop853 / solve_ivp = {med['solve_ivp'] / med['dop853']:.2f}x")
     ref_models = _models_at(a.rhs_ref) if a.rhs_ref else None
     for model in a.models.split(","):
-        p = dyn_params(table, model=model)
+        p = params_for(table, Config().with_(dynamics={"model": model}))
         line = f"{model}: RHS alone {1e6 * _rhs_cost(models, table, p):.2f} us (generated)"
         if ref_models is not None:
             line += f", {1e6 * _rhs_cost(ref_models, table, p):.2f} us (hand-written, {a.rhs_ref})"

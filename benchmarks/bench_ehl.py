@@ -16,23 +16,21 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import statistics
 import time
 
+from _timing import median_time
+
+from itvms.assembly import assemble
+from itvms.config import Config
 from itvms.ehl import dowson_higginson_hmin, pan_hamrock, solve_line_contact
-from tests.support import baseline_lubricant
 
 BASE = dict(w=1.478e5, R=7.388e-3, u=1.547, E_reduced=231.3e9)
 NEIGHBOUR = dict(w=1.478e5 * 1.05, R=7.388e-3 * 0.97, u=1.547 * 1.02, E_reduced=231.3e9)
 
 
 def _median_time(fn, repeat: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+    med, _, out = median_time(fn, repeat)
+    return med, out
 
 
 def main(argv=None) -> int:
@@ -40,7 +38,7 @@ def main(argv=None) -> int:
     ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument("--no-table", action="store_true")
     args = ap.parse_args(argv)
-    lub = baseline_lubricant()
+    lub = assemble(Config()).lubricant.laws()
     solve_line_contact(**BASE, lubricant=lub)  # warm the kernel cache
     t_cold, r0 = _median_time(lambda: solve_line_contact(**BASE, lubricant=lub), args.repeat)
     t_warm, r1 = _median_time(

@@ -9,13 +9,13 @@ and the speed-up over the scipy path (target: >= 20x). Run: ``python benchmarks/
 
 from __future__ import annotations
 
-import statistics
-import time
-
 import fmpy
+from _timing import median_time
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+from itvms.app.simulate import params_for
+from itvms.config import Config
 from tests.fmu_support import built_fmus, reference_table
 
 RATE = 51200.0
@@ -23,12 +23,7 @@ DURATION = 1.0
 
 
 def _median(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return median_time(fn, repeat)[0]
 
 
 def main() -> None:
@@ -57,8 +52,11 @@ def main() -> None:
         fmu.terminate()
         fmu.freeInstance()
 
+    table = reference_table()
+    params = params_for(table, Config())
+
     def scipy_run():
-        simulate(reference_table(), warmup_revs=0.0, duration_s=DURATION, rate_hz=RATE)
+        simulate(table, params, warmup_revs=0.0, duration_s=DURATION, rate_hz=RATE)
 
     t_fmpy = _median(fmpy_run, 3)
     t_raw = _median(raw_loop, 3)

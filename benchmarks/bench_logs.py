@@ -8,12 +8,11 @@ assertion, the numbers are reported in the issue / PR.
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from _timing import median_time
 
 from dynamics.logs import read_mcap, read_rrd, write_mcap, write_rrd
 
@@ -37,12 +36,7 @@ def _signals(n: int, m: int, seed: int = 0) -> tuple[np.ndarray, dict[str, tuple
 
 
 def _time(fn, repeat: int) -> float:
-    out = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
+    return median_time(fn, repeat)[0]
 
 
 def main() -> None:

@@ -9,18 +9,13 @@ full lubricated + rough baseline revolution <= 3 s, on the 2-core project machin
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 import warnings
+
+from _timing import median_time
 
 
 def _time(fn, repeat):
-    out = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t)
-    return statistics.median(out), min(out)
+    return median_time(fn, repeat)[:2]
 
 
 def main() -> None:

@@ -7,41 +7,22 @@ Target: <= 1 us per scalar evaluation (pure-Python path used inside ODE right-ha
 
 from __future__ import annotations
 
-import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from _timing import median_time as _median_time
 
-from itvms.table import TWO_PI, StiffnessTable, make_table
+from dynamics.synthetic import square_wave_cracked_table
+from itvms.table import StiffnessTable
 
 
 def build(loads=None, n=1024, z=16, width=0.5):
-    i = np.arange(n)
-    th = i * (TWO_PI / n)
-    phase = (i * z % n) / n
-    k = np.where(phase < 0.55, 5.2e8, 3.1e8) * (1.0 + 0.05 * np.cos(TWO_PI * phase))
-    crack = 0.3 * TWO_PI / z
-    k = np.where(th < crack, 0.8 * k, k)
-    disc = [{"angle_rad": crack, "kind": "surface_crack"}]
-    for m in range(z):
-        disc += [
-            {"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
-            {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"},
-        ]
-    if loads is not None:
-        k = np.stack([k * (f / loads[0]) ** 0.1 for f in loads])
-    return make_table(th, k, load_N=loads, discontinuities=disc, regularise_deg=width)
+    return square_wave_cracked_table(n, z, loads=loads, regularise_deg=width)
 
 
 def median_time(fn, repeat=7):
-    out = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
+    return _median_time(fn, repeat)[0]
 
 
 def main():

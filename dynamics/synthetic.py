@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from itvms.table import make_table
+from itvms.table import TWO_PI, make_table
 
 __all__ = [
     "baseline_geometry",
@@ -20,6 +20,7 @@ __all__ = [
     "sine_table",
     "square_wave_table",
     "baseline_like_table",
+    "square_wave_cracked_table",
 ]
 
 
@@ -120,3 +121,26 @@ def square_wave_table(
 def baseline_like_table(dip: float = 0.15, **meta):
     """Baseline-like table: 3.0e8 / 4.2e8 N/m, contact ratio 1.55, 15 % dip on the cracked tooth."""
     return square_wave_table(3.0e8, 4.2e8, 1.55, 16, 64, dip=dip, **meta)
+
+
+def square_wave_cracked_table(n: int, z: int, *, loads=None, regularise_deg: float = 0.0, metadata=None):
+    """Synthetic cracked-pair table: single/double-contact square wave (5.2e8 / 3.1e8 N/m, 55 % double)
+    with a 5 % cosine ripple, a 20 % dip over the first 0.3 mesh periods (a surface-crack jump) and,
+    with ``loads``, a load axis ``k (F / F_0)^0.1``; ``n`` samples per revolution, ``z`` teeth."""
+    i = np.arange(n)
+    th = i * (TWO_PI / n)
+    phase = (i * z % n) / n
+    k = np.where(phase < 0.55, 5.2e8, 3.1e8) * (1.0 + 0.05 * np.cos(TWO_PI * phase))
+    crack = 0.3 * TWO_PI / z
+    k = np.where(th < crack, 0.8 * k, k)
+    disc = [{"angle_rad": crack, "kind": "surface_crack"}]
+    for m in range(z):
+        disc += [
+            {"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
+            {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"},
+        ]
+    if loads is not None:
+        k = np.stack([k * (f / loads[0]) ** 0.1 for f in loads])
+    return make_table(
+        th, k, load_N=loads, discontinuities=disc, regularise_deg=regularise_deg, metadata=metadata
+    )

@@ -11,6 +11,7 @@ from dataclasses import replace
 from typing import Any
 
 from dynamics.params import parameters_from_table
+from dynamics.synthetic import square_wave_cracked_table  # noqa: F401  (re-exported for tests)
 from itvms.assembly import assemble
 from itvms.config import Config, DynamicsConfig
 

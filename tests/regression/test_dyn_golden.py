@@ -7,7 +7,7 @@ two short runs (``dynamics.synthetic.baseline_like_table``: 3.0e8 / 4.2e8 N/m, c
 Regenerate (only after an intended change of the model equations, the defaults or the integration,
 and say so in the commit message)::
 
-    python tests/regression/test_dyn_golden.py --regenerate
+    python -m tests.regression.test_dyn_golden --regenerate
 """
 
 from __future__ import annotations

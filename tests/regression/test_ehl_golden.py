@@ -2,7 +2,7 @@
 
 Regenerate (only after a deliberate physics/numerics change, and say why in the commit):
 
-    python tests/regression/test_ehl_golden.py --regenerate
+    python -m tests.regression.test_ehl_golden --regenerate
 
 The golden file holds the scalar outputs and the pressure / film on every 5th node of the smooth
 baseline (w' = 1.478e5 N/m, R = 7.388 mm, u = 1.547 m/s, E' = 231.3 GPa, Table 1 lubricant and grid)

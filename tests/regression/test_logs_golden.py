@@ -11,7 +11,7 @@ Golden files (tests/regression/golden/):
 
 Regenerate (only after an intended format change, and bump ``FORMAT_VERSION``)::
 
-    python tests/regression/test_logs_golden.py --regenerate
+    python -m tests.regression.test_logs_golden --regenerate
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Regenerate after an intended change of the model with:
 
-    python tests/regression/test_stiffness_golden.py --regenerate
+    python -m tests.regression.test_stiffness_golden --regenerate
 """
 
 from __future__ import annotations
@@ -72,6 +72,6 @@ def compute_single(case):
 
 if __name__ == "__main__":
     if "--regenerate" not in sys.argv:
-        sys.exit("usage: python tests/regression/test_stiffness_golden.py --regenerate")
+        sys.exit("usage: python -m tests.regression.test_stiffness_golden --regenerate")
     GOLDEN.write_text(json.dumps(compute(), indent=1))
     print(f"wrote {GOLDEN}")

@@ -5,7 +5,7 @@ was written from that model (then the only one) and is compared here to 1e-10.
 
 Regenerate after an intended change of the model with (and say why in the commit):
 
-    python tests/regression/test_stiffness_paper_golden.py --regenerate
+    python -m tests.regression.test_stiffness_paper_golden --regenerate
 """
 
 from __future__ import annotations

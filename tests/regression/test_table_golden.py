@@ -7,44 +7,28 @@ content hash verified, and (2) today's ``make_table`` reproduces the stored arra
 Regenerate (only after an intended change of the regularisation or of the file format, and say so in
 the commit message)::
 
-    python tests/regression/test_table_golden.py --regenerate
+    python -m tests.regression.test_table_golden --regenerate
 """
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from itvms.table import StiffnessTable, make_table
+from dynamics.synthetic import square_wave_cracked_table
+from itvms.table import TWO_PI, StiffnessTable
 
 GOLDEN = Path(__file__).parent / "golden" / "table_synth_v1.npz"
-TWO_PI = 2.0 * math.pi
 
 
 def build() -> StiffnessTable:
-    n, z = 360, 8
-    i = np.arange(n)
-    th = i * (TWO_PI / n)
-    phase = (i * z % n) / n
-    k = np.where(phase < 0.55, 5.2e8, 3.1e8) * (1.0 + 0.05 * np.cos(TWO_PI * phase))
-    crack = 0.3 * TWO_PI / z
-    k = np.where(th < crack, 0.8 * k, k)
-    loads = np.array([1000.0, 3000.0])
-    kk = np.stack([k * (f / 1000.0) ** 0.1 for f in loads])
-    disc = [{"angle_rad": crack, "kind": "surface_crack"}]
-    for m in range(z):
-        disc += [
-            {"angle_rad": m * TWO_PI / z, "kind": "contact_transition"},
-            {"angle_rad": (m + 0.55) * TWO_PI / z, "kind": "contact_transition"},
-        ]
-    return make_table(
-        th,
-        kk,
-        load_N=loads,
-        discontinuities=disc,
+    z = 8
+    return square_wave_cracked_table(
+        360,
+        z,
+        loads=np.array([1000.0, 3000.0]),
         regularise_deg=2.0,
         metadata={"angle_gear": "pinion", "mesh_period_rad": TWO_PI / z, "synthetic": True},
     )
