@@ -3,7 +3,7 @@
 >>> from itvms import load_config
 >>> from itvms.stiffness import compute_stiffness
 >>> res = compute_stiffness(load_config())          # doctest: +SKIP
->>> res.summary()["cracked"]["single_mean"]         # doctest: +SKIP
+>>> res.summary()["cracked"]["single_region_mean_N_per_m"]  # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -27,6 +27,8 @@ __all__ = [
     "compute_stiffness",
     "build_table",
     "curve_stats",
+    "CURVE_STATS_KEYS",
+    "film_summary",
     "model_label",
     "contact_model_for",
     "mesh_model_for",
@@ -83,7 +85,13 @@ class StiffnessResult:
         return as_assembly(self.cfg)
 
     def summary(self) -> dict:
-        """The `itvms stiffness --json` summary (N/m; reductions in percent)."""
+        """The `itvms stiffness --json` summary (stiffness in N/m; reductions in percent).
+
+        Healthy and cracked curves are reduced over the same windows (docs/INTERFACES.md, section
+        "Stiffness summary"): the whole revolution of the angle gear, the cracked tooth's meshing
+        interval (the span in which that tooth is in contact), and its single- and double-contact
+        regions. So ``healthy`` and ``cracked`` entries are equal when the crack is ``"none"``.
+        """
         h, c = self.healthy, self.cracked
         single, double = c.region_masks()
         red = (h.k - c.k) / h.k * 100.0
@@ -93,29 +101,78 @@ class StiffnessResult:
             "contact_ratio": c.contact_ratio,
             "mesh_frequency_hz": self.assembly.operating.omega1 / (2.0 * math.pi) * self.assembly.gear.z1,
             "normal_load_N": c.normal_load,
-            "healthy": {
-                **curve_stats(h.k, single, double, whole=True),
-                # the healthy mean over the same window as the cracked mean (the cracked tooth's interval)
-                "interval_mean": float(np.mean(h.k[single | double])),
-            },
-            "cracked": curve_stats(c.k, single, double, whole=False),
+            "healthy": curve_stats(h.k, single, double),
+            "cracked": curve_stats(c.k, single, double),
             "max_reduction_single_pct": float(np.max(red[single])) if single.any() else 0.0,
             "max_reduction_double_pct": float(np.max(red[double])) if double.any() else 0.0,
         }
-        out["cracked"]["revolution_mean"] = float(np.mean(c.k))
         out.update(self.extras.get("summary", {}))
         return out
 
 
-def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray, *, whole: bool) -> dict[str, float]:
-    """mean/min/max (over the revolution if ``whole`` else over the single+double masks) and region means."""
-    sel = np.ones_like(k, dtype=bool) if whole else (single | double)
+#: keys of :func:`curve_stats` (window_statistic_unit)
+CURVE_STATS_KEYS = (
+    "revolution_mean_N_per_m",
+    "revolution_min_N_per_m",
+    "revolution_max_N_per_m",
+    "meshing_interval_mean_N_per_m",
+    "meshing_interval_min_N_per_m",
+    "meshing_interval_max_N_per_m",
+    "single_region_mean_N_per_m",
+    "double_region_mean_N_per_m",
+)
+
+
+def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray) -> dict[str, float]:
+    """Statistics of one stiffness curve ``k`` (N/m) over the named windows (:data:`CURVE_STATS_KEYS`).
+
+    ``revolution_*``: all samples (one revolution of the angle gear); ``meshing_interval_*``: the
+    samples of ``single | double`` (the cracked tooth's meshing interval); ``single_region_mean`` /
+    ``double_region_mean``: the means over ``single`` / ``double``
+    (:meth:`itvms.mesh.MeshCurve.region_masks`). Apply the same masks to healthy and cracked curves.
+    """
+    k = np.asarray(k, dtype=float)
+    interval = single | double
+    out = {}
+    for window, sel in (("revolution", np.ones_like(k, dtype=bool)), ("meshing_interval", interval)):
+        v = k[sel]
+        out[f"{window}_mean_N_per_m"] = float(np.mean(v)) if v.size else math.nan
+        out[f"{window}_min_N_per_m"] = float(np.min(v)) if v.size else math.nan
+        out[f"{window}_max_N_per_m"] = float(np.max(v)) if v.size else math.nan
+    for region, sel in (("single", single), ("double", double)):
+        out[f"{region}_region_mean_N_per_m"] = float(np.mean(k[sel])) if sel.any() else math.nan
+    return out
+
+
+#: what the ``film`` entry of the summary is, per contact model (docs/INTERFACES.md)
+FILM_DEFINITIONS = {
+    "lubricated": (
+        "ehl_mean_film_thickness",
+        "mean film thickness over the Hertz zone of the smooth-surface isothermal EHL line-contact "
+        "solution (numerical Reynolds solve) at each tooth pair's contact point and load",
+    ),
+    "lubricated+rough": (
+        "mean_plane_separation",
+        "gap between the mean planes of the rough surfaces (GW separation + summit height) from "
+        "Johnson load sharing: the smooth EHL film of the fluid share of the load at the reduced "
+        "modulus of that share, the asperities carrying the rest; thicker than the smooth-EHL film",
+    ),
+}
+
+
+def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) -> dict:
+    """The ``film`` entry of the summary: which film, its definition and its range (m) over every
+    tooth pair in contact during the revolution, healthy and cracked."""
+    quantity, definition = FILM_DEFINITIONS[label]
+    lo_c, hi_c = contact.film_range(cracked)
+    lo_h, hi_h = contact.film_range(healthy)
     return {
-        "mean": float(np.mean(k[sel])),
-        "min": float(np.min(k[sel])),
-        "max": float(np.max(k[sel])),
-        "single_mean": float(np.mean(k[single])),
-        "double_mean": float(np.mean(k[double])),
+        "quantity": quantity,
+        "definition": definition,
+        "healthy_min_m": lo_h,
+        "healthy_max_m": hi_h,
+        "cracked_min_m": lo_c,
+        "cracked_max_m": hi_c,
     }
 
 
@@ -144,8 +201,7 @@ def compute_stiffness(
     extras = {}
     if contact is not None and hasattr(contact, "film_range"):
         extras["summary"] = {
-            "film_thickness_range_m": list(contact.film_range(cracked)),
-            "film_thickness_range_healthy_m": list(contact.film_range(healthy)),
+            "film": film_summary(contact, healthy, cracked, a.model.label),
             **partner_effect(healthy, cracked, contact),
         }
     return StiffnessResult(cfg, healthy, cracked, model, a.model.label, extras)

@@ -37,23 +37,36 @@ def _parse_loads(text: str | None):
     return vals
 
 
+#: (window label, key prefix) of the stiffness summary rows, each shown for healthy and cracked
+_WINDOWS = (
+    ("revolution", "revolution"),
+    ("cracked-tooth meshing interval", "meshing_interval"),
+)
+
+
 def _print_summary(s: dict) -> None:
     print(
         f"model: {s['model']}   contact ratio {s['contact_ratio']:.4f}   normal load {s['normal_load_N']:.1f} N"
     )
-    for name, where in (("healthy", "revolution"), ("cracked", "cracked tooth's meshing interval")):
-        d = s[name]
-        print(
-            f"  {name:8s} mean {d['mean']:.4e}  min {d['min']:.4e}  max {d['max']:.4e}  "
-            f"single {d['single_mean']:.4e}  double {d['double_mean']:.4e}  N/m  (over the {where})"
-        )
-    print(f"  healthy mean over the cracked tooth's meshing interval {s['healthy']['interval_mean']:.4e} N/m")
+    print("  mesh stiffness, N/m".ljust(48) + f"{'healthy':>11} {'cracked':>11}")
+    h, c = s["healthy"], s["cracked"]
+    for where, key in _WINDOWS:
+        for stat in ("mean", "min", "max"):
+            k = f"{key}_{stat}_N_per_m"
+            print(f"  {stat} over the {where}:".ljust(48) + f"{h[k]:11.4e} {c[k]:11.4e}")
+    for region in ("single", "double"):
+        k = f"{region}_region_mean_N_per_m"
+        print(f"  mean over the {region}-contact region:".ljust(48) + f"{h[k]:11.4e} {c[k]:11.4e}")
     print(
         f"  max reduction: single {s['max_reduction_single_pct']:.2f} %   double {s['max_reduction_double_pct']:.2f} %"
     )
-    if "film_thickness_range_m" in s:
-        lo, hi = s["film_thickness_range_m"]
-        print(f"  film thickness: {lo * 1e6:.4f} .. {hi * 1e6:.4f} um")
+    if "film" in s:
+        f = s["film"]
+        print(
+            f"  film ({f['quantity']}): healthy {f['healthy_min_m'] * 1e6:.4f} .. {f['healthy_max_m'] * 1e6:.4f} um, "
+            f"cracked {f['cracked_min_m'] * 1e6:.4f} .. {f['cracked_max_m'] * 1e6:.4f} um"
+        )
+        print(f"    = {f['definition']}")
 
 
 def cmd_stiffness(args, cfg: Config) -> int:

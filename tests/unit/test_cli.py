@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from itvms.app.cli import main
+from itvms.stiffness import CURVE_STATS_KEYS
 
 DRY = ["--set", "model.lubrication=false", "--set", "model.roughness=false"]
 
@@ -22,9 +23,22 @@ def test_stiffness_json_has_the_documented_fields(capsys):
     for key in ("contact_ratio", "max_reduction_single_pct", "max_reduction_double_pct"):
         assert isinstance(s[key], float)
     for name in ("healthy", "cracked"):
-        assert set(s[name]) >= {"mean", "min", "max", "single_mean", "double_mean"}
+        assert set(s[name]) == set(CURVE_STATS_KEYS)
     assert s["model"] == "dry"
     assert s["contact_ratio"] == pytest.approx(1.5503, abs=1e-4)
+
+
+def test_healthy_and_cracked_entries_share_windows(capsys):
+    """Same windows for both curves: without a crack the healthy and cracked entries are equal, and
+    with one the means are computed over the same samples (the revolution mean of the cracked curve
+    is below the healthy one, as the crack only softens)."""
+    none = _json(capsys, ["stiffness", "--json", *DRY, "--set", "crack.type=none"])
+    assert none["healthy"] == none["cracked"]
+    s = _json(capsys, ["stiffness", "--json", *DRY])
+    for key in CURVE_STATS_KEYS:
+        if "_mean_" in key:
+            assert s["cracked"][key] < s["healthy"][key], key
+    assert s["healthy"]["revolution_mean_N_per_m"] == pytest.approx(none["healthy"]["revolution_mean_N_per_m"])
 
 
 def test_stiffness_writes_table_csv_and_plot(tmp_path, capsys):

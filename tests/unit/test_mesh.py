@@ -32,7 +32,7 @@ def test_high_contact_ratio_regions_are_two_and_three_pairs():
     assert single.any() and double.any()
     assert set(np.unique(c.n_contact[single])) == {2} and set(np.unique(c.n_contact[double])) == {3}
     s = res.summary()
-    assert math.isfinite(s["cracked"]["single_mean"]) and s["max_reduction_single_pct"] > 0
+    assert math.isfinite(s["cracked"]["single_region_mean_N_per_m"]) and s["max_reduction_single_pct"] > 0
 
 
 def test_crack_tooth_index_shifts_the_cracked_interval():

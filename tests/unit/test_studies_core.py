@@ -84,7 +84,7 @@ def test_grouped_worker_equals_compute_stiffness(cfg):
         s = ref.summary()
         assert st["max_reduction_single_pct"] == pytest.approx(s["max_reduction_single_pct"], rel=1e-12)
         assert st["max_reduction_double_pct"] == pytest.approx(s["max_reduction_double_pct"], rel=1e-12)
-        assert st["single_mean"] == pytest.approx(s["cracked"]["single_mean"], rel=1e-12)
+        assert st["single_mean"] == pytest.approx(s["cracked"]["single_region_mean_N_per_m"], rel=1e-12)
 
 
 def test_grouped_worker_rejects_mixed_contact_keys(cfg):

@@ -25,7 +25,7 @@ def integrated(*overrides: str):
 
 def _means(res):
     s = res.summary()["cracked"]
-    return s["mean"], s["single_mean"], s["double_mean"]
+    return s["meshing_interval_mean_N_per_m"], s["single_region_mean_N_per_m"], s["double_region_mean_N_per_m"]
 
 
 @pytest.mark.parametrize("mode", ["series", "paper"])
@@ -52,7 +52,7 @@ def test_larger_module_lower_stiffness_at_same_torque():
             f"gear.bore_radius2_mm={12 * m / 4.5}",
         )
 
-    means = [case(m).summary()["cracked"]["mean"] for m in (2.0, 3.0, 4.5)]
+    means = [case(m).summary()["cracked"]["meshing_interval_mean_N_per_m"] for m in (2.0, 3.0, 4.5)]
     assert means[0] > means[1] > means[2], ("paper 3.7: larger module, lower I-TVMS", means)
 
 
@@ -69,8 +69,8 @@ def test_model_ordering_and_crack_effect():
     dry = dry_result()
     # roughness lowers the contact stiffness of the lubricated contact (paper 3.5: real contact area
     # smaller than the nominal one)
-    assert rough.summary()["healthy"]["mean"] < smooth.summary()["healthy"]["mean"]
-    assert dry.summary()["healthy"]["mean"] != pytest.approx(rough.summary()["healthy"]["mean"], rel=1e-3)
+    assert rough.summary()["healthy"]["revolution_mean_N_per_m"] < smooth.summary()["healthy"]["revolution_mean_N_per_m"]
+    assert dry.summary()["healthy"]["revolution_mean_N_per_m"] != pytest.approx(rough.summary()["healthy"]["revolution_mean_N_per_m"], rel=1e-3)
     # crack lowers the I-TVMS in every model
     for r in (rough, smooth, dry):
         assert r.summary()["max_reduction_single_pct"] > 0
@@ -83,7 +83,7 @@ def test_crack_raises_partner_load_and_thins_its_film():
         s = res.summary()
         assert s["partner_load_increase_pct_max"] > 0.5
         assert s["partner_film_change_pct_min"] < 0.0
-        assert s["film_thickness_range_m"][0] < s["film_thickness_range_healthy_m"][0]
+        assert s["film"]["cracked_min_m"] < s["film"]["healthy_min_m"]
 
 
 def test_roughness_is_deterministic_for_a_seed():
@@ -112,7 +112,7 @@ def test_series_lubricated_is_softer_than_dry_paper_stiffer():
             assert np.all(k_p > k_d), (
                 f"paper mode ({curve}, rough={rough}) is stiffer than dry (k_r + k_o > k_h)"
             )
-        assert series.summary()["healthy"]["mean"] > 0.95 * dry.summary()["healthy"]["mean"], (
+        assert series.summary()["healthy"]["revolution_mean_N_per_m"] > 0.95 * dry.summary()["healthy"]["revolution_mean_N_per_m"], (
             "series mode: the layer (k_r + k_o >= 3e9 N/m) can lower a pair by at most ~k_h/(k_h + 3e9) of its "
             "contact share; a >5 % drop of the mean means the layer compliance is double-counted"
         )

@@ -25,7 +25,7 @@ def test_healthy_mesh_stiffness_within_iso_band():
     s = res.summary()
     iso = iso6336_stiffness(16, 24, 0.0, 0.0, s["contact_ratio"], 0.020)  # 100 N m: F_t/b = 139 N/mm
     c_prime, c_ga = iso.single_N_m, iso.mesh_N_m
-    mean = s["healthy"]["mean"]
+    mean = s["healthy"]["revolution_mean_N_per_m"]
     single_max = float(np.max(res.healthy.k[res.cracked.region_masks()[0]]))
     assert mean == pytest.approx(c_ga, rel=0.15), (
         f"mean mesh stiffness {mean:.4g} N/m vs ISO 6336-1 c_gamma_alpha*b {c_ga:.4g} N/m"

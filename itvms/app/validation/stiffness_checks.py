@@ -82,7 +82,7 @@ def _iso_case(cfg: Config, z1: int, z2: int, x1: float, x2: float):
         alpha_pn_deg=math.degrees(a.gear.pressure_angle),
         line_load_N_mm=ft / b * 1e-3,  # ISO 6336 states the line load in N/mm
     )
-    return iso, float(s["healthy"]["mean"]), k_single_max, float(s["contact_ratio"])
+    return iso, float(s["healthy"]["revolution_mean_N_per_m"]), k_single_max, float(s["contact_ratio"])
 
 
 def iso_group(cfg: Config, *, quick: bool = False) -> Group:

@@ -35,8 +35,8 @@ def case_stats(cfg: Config) -> dict:
         res = compute_stiffness(cfg)
     s = res.summary()
     return {
-        "single_mean": s["cracked"]["single_mean"],
-        "double_mean": s["cracked"]["double_mean"],
+        "single_mean": s["cracked"]["single_region_mean_N_per_m"],
+        "double_mean": s["cracked"]["double_region_mean_N_per_m"],
         "max_reduction_single_pct": s["max_reduction_single_pct"],
         "max_reduction_double_pct": s["max_reduction_double_pct"],
         "partner_load_increase_pct_max": s.get("partner_load_increase_pct_max"),
