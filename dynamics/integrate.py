@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -127,6 +128,8 @@ class Integrator:
         self.n_contact_events = 0
         self._cache: dict[tuple, tuple] = {}
         self._budget = [self.max_nfev]
+        #: optional ``progress(t)`` callable, called with the time (s) reached after each segment
+        self.progress = None
 
     # ------------------------------------------------------------------ breakpoints
     def _bp_angle(self, g: int) -> float:
@@ -269,6 +272,8 @@ class Integrator:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # scipy warns on idid < 0; we raise instead
             while t < t1:
+                if self.progress is not None:
+                    self.progress(t)
                 seg = self._segment(g, regime)
                 rhs = m.rhs(seg)
                 evs = self._event_functions(seg)
@@ -432,6 +437,8 @@ class Integrator:
         t_rev = p.revolution_period
         same_time_events = 0
         while t < t1:
+            if self.progress is not None:
+                self.progress(t)
             seg = self._segment(g, regime)
             rhs, (events, kinds) = self._functions(seg)
             # a window that normally contains the next breakpoint, at most one revolution long
@@ -656,6 +663,7 @@ def simulate(
     y0: np.ndarray | None = None,
     max_nfev: int = 50_000_000,
     engine: str = "auto",
+    progress: Callable[[float], object] | None = None,
 ) -> SimulationResult:
     """Simulate the gear pair and record uniform time histories.
 
@@ -688,6 +696,9 @@ def simulate(
         ``"solve_ivp"``: ``scipy.integrate.solve_ivp`` with ``method``; ``"auto"`` (default):
         ``"dop853"`` when ``method="DOP853"``, else ``"solve_ivp"``. The engine that ran is
         ``result.info["engine"]``.
+    progress : callable, optional
+        ``progress(fraction)`` is called during the integration with the fraction in [0, 1] of the
+        simulated time (warm-up + record) done, e.g. to drive a progress bar; last call with 1.0.
 
     Returns
     -------
@@ -720,6 +731,9 @@ def simulate(
     integ = Integrator(model, method, rtol, atol, max_nfev=max_nfev, engine=engine)
     z = model.initial_state() if y0 is None else np.array(y0, dtype=float)
     t_w = warmup_revs * params.revolution_period
+    if progress is not None:
+        t_total = t_w + max(duration_s, 0.5 / rate_hz)
+        integ.progress = lambda t: progress(min(1.0, max(0.0, t / t_total)))
     if t_w > 0.0:
         z, _ = integ.run(0.0, z, t_w)
     info: dict = {}
@@ -739,6 +753,8 @@ def simulate(
     if t_end <= t_w:
         t_end = t_w + 0.5 / rate_hz
     _, samples = integ.run(t_w, z, t_end, t_samples)
+    if progress is not None:
+        progress(1.0)
     wall = time.perf_counter() - wall0
     states = samples.pop("_states")
     ang = np.mod(samples["angle"], TWO_PI)

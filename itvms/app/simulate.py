@@ -18,9 +18,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from dynamics.diagnostics import compare
+from dynamics.diagnostics import compare, indicators
 from dynamics.integrate import simulate
 from dynamics.logs import write_mcap, write_rrd
+from dynamics.noise import NoiseModel, add_noise
 from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.plots import save_overview
 from dynamics.result import SimulationResult
@@ -29,21 +30,37 @@ from itvms.config import Config
 
 __all__ = ["add_arguments", "run", "summary", "params_for", "simulate_run", "log_metadata"]
 
-#: keys of the JSON summary (always present; ``None`` when undefined, e.g. FM4 of < 1 revolution)
+#: run keys of the JSON summary (always present; ``None`` when undefined)
 SUMMARY_KEYS = (
-    "rms",
-    "peak_to_peak",
-    "kurtosis",
-    "crest_factor",
-    "fm0",
-    "fm4",
-    "na4",
-    "dte_pp",
-    "dte_mean",
+    "signal",
+    "signal_unit",
+    "indicators",
     "mesh_frequency_hz",
+    "revolutions",
     "wall_s",
     "nfev",
 )
+
+#: indicators of the summary, in order: name -> unit ("signal" = the unit of the vibration signal,
+#: "1" = dimensionless) and the signal they are computed from ("vibration" = the vibration signal)
+INDICATORS = {
+    "rms": ("signal", "vibration"),
+    "peak_to_peak": ("signal", "vibration"),
+    "kurtosis": ("1", "vibration"),
+    "crest_factor": ("1", "vibration"),
+    "fm0": ("1", "vibration"),
+    "fm4": ("1", "vibration"),
+    "na4": ("1", "vibration"),
+    "difference_rms_ratio": ("1", "vibration"),
+    "dte_pp": ("m", "dte"),
+    "dte_mean": ("m", "dte"),
+}
+
+#: indicators recomputed on the vibration signal plus sensor noise (``sensor_noise`` entry)
+NOISY_INDICATORS = ("rms", "kurtosis", "crest_factor", "fm0", "fm4", "na4")
+
+#: the sensor-noise model of the ``sensor_noise`` entry: the default of ``itvms sweep``
+SENSOR_NOISE = NoiseModel(snr_db=30.0)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -83,31 +100,90 @@ def _finite(v: Any) -> Any:
     return v
 
 
-def summary(result) -> dict[str, Any]:
-    """The diagnostics dict printed by ``itvms simulate`` (JSON-serialisable, no NaN)."""
+def _indicator(value: Any, unit: str, signal: str) -> dict[str, Any]:
+    return {"value": _finite(value), "unit": unit, "signal": signal}
+
+
+def indicator_values(indicators: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """``{name: value}`` of a summary's ``indicators`` (or ``sensor_noise["indicators"]``) entry."""
+    return {k: v["value"] for k, v in indicators.items()}
+
+
+def summary(result, *, noise_key: str = "simulate") -> dict[str, Any]:
+    """The diagnostics dict printed by ``itvms simulate`` (JSON-serialisable, no NaN).
+
+    ``indicators``: ``{name: {"value", "unit", "signal"}}`` of :data:`INDICATORS` (``value`` None when
+    undefined, e.g. FM4 of less than one revolution). ``sensor_noise``: the same indicators of the
+    vibration signal plus the seeded sensor noise :data:`SENSOR_NOISE` (key ``noise_key``), because the
+    FM4/NA4 of a noiseless simulated healthy pair measure integration error only
+    (docs/INTERFACES.md, "Vibration summary").
+    """
     d = result.diagnostics()
     info = result.info
-    out: dict[str, Any] = {k: _finite(d.get(k)) for k in SUMMARY_KEYS if k in d}
+    name = d["signal"]
+    unit = result.unit(name)
+    inds = {}
+    for k, (u, sig) in INDICATORS.items():
+        inds[k] = _indicator(d.get(k), unit if u == "signal" else u, name if sig == "vibration" else sig)
+    out: dict[str, Any] = {
+        "signal": name,
+        "signal_unit": unit,
+        "indicators": inds,
+        "mesh_frequency_hz": d["mesh_frequency_hz"],
+        "revolutions": d["revolutions"],
+        "wall_s": info["wall_s"],
+        "nfev": info["nfev"],
+    }
+    x = result[name]
+    if x.size >= 2:
+        noisy = indicators(
+            add_noise(x, info["rate_hz"], SENSOR_NOISE, noise_key), result["angle"], result.params.z_a
+        )
+        n = SENSOR_NOISE
+        out["sensor_noise"] = {
+            "model": "white Gaussian sensor noise (dynamics.noise), as in itvms sweep",
+            "snr_db": n.snr_db,
+            "seed": n.seed,
+            "key": noise_key,
+            "indicators": {
+                k: _indicator(noisy.get(k), inds[k]["unit"], f"{name}+noise") for k in NOISY_INDICATORS
+            },
+        }
     out.update(
         model=result.params.model,
         engine=info.get("engine"),
         method=info["method"],
         rtol=info["rtol"],
-        signal=d["signal"],
-        revolutions=d["revolutions"],
         duration_s=info["duration_s"],
         rate_hz=info["rate_hz"],
-        wall_s=info["wall_s"],
-        nfev=info["nfev"],
         breakpoints=info["breakpoints"],
         contact_events=info["contact_events"],
         table_hash=info.get("table_hash"),
-        difference_rms_ratio=_finite(d.get("difference_rms_ratio")),
     )
     if "shooting" in info:
         out["shooting_residual"] = info["shooting"]["residual"]
         out["shooting_converged"] = info["shooting"]["converged"]
-    return {k: out.get(k) for k in (*SUMMARY_KEYS, *[k for k in out if k not in SUMMARY_KEYS])}
+    return out
+
+
+class SimulationProgress:
+    """Progress bar on stderr over the simulated time (tqdm), fed by ``simulate(progress=...)``."""
+
+    def __init__(self, desc: str):
+        from tqdm import tqdm  # lazy: the bar is only needed when a command runs a simulation
+
+        self.bar = tqdm(total=100, file=sys.stderr, desc=desc, unit="%", leave=False, bar_format=_BAR)
+
+    def __call__(self, fraction: float) -> None:
+        n = int(100 * fraction)
+        if n > self.bar.n:
+            self.bar.update(n - self.bar.n)
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+_BAR = "{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}]"
 
 
 def params_for(table, cfg: Config | Assembly) -> DynamicsParameters:
@@ -116,11 +192,21 @@ def params_for(table, cfg: Config | Assembly) -> DynamicsParameters:
     return parameters_from_table(table, a.dynamics, torque=a.operating.torque, omega1=a.operating.omega1)
 
 
-def simulate_run(table, cfg: Config | Assembly, **options: Any) -> SimulationResult:
+def simulate_run(
+    table, cfg: Config | Assembly, *, progress: str | None = None, **options: Any
+) -> SimulationResult:
     """:func:`dynamics.integrate.simulate` with every setting of ``cfg``; ``options`` override
-    single solver / record settings (e.g. ``duration_s``)."""
+    single solver / record settings (e.g. ``duration_s``). ``progress``: label of a progress bar on
+    stderr (None: no bar)."""
     a = as_assembly(cfg)
-    return simulate(table, params_for(table, a), **{**a.dynamics.simulate_options(), **options})
+    kw = {**a.dynamics.simulate_options(), **options}
+    if progress is None:
+        return simulate(table, params_for(table, a), **kw)
+    bar = SimulationProgress(progress)
+    try:
+        return simulate(table, params_for(table, a), progress=bar, **kw)
+    finally:
+        bar.close()
 
 
 def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
@@ -143,12 +229,13 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         kw["duration_s"] = args.duration
     if getattr(args, "rate", None) is not None:
         kw["rate_hz"] = args.rate
-    result = simulate_run(table, cfg, **kw)
-    out = summary(result)
+    label = "cracked" if table_healthy is not None else "simulate"
+    result = simulate_run(table, cfg, progress=f"simulate {label}", **kw)
+    out = summary(result, noise_key=label)
     healthy = None
     if table_healthy is not None:
-        healthy = simulate_run(table_healthy, cfg, **kw)
-        out["healthy"] = summary(healthy)
+        healthy = simulate_run(table_healthy, cfg, progress="simulate healthy", **kw)
+        out["healthy"] = summary(healthy, noise_key="healthy")
     if getattr(args, "mcap", None):
         write_mcap(
             args.mcap,
@@ -192,18 +279,31 @@ def _json_default(o: Any) -> Any:
 
 
 def _text(out: dict[str, Any], with_healthy: bool) -> str:
+    ind = out["indicators"]
+    dte_mean, dte_pp = ind["dte_mean"]["value"], ind["dte_pp"]["value"]
     lines = [
-        f"model {out['model']} ({out['method']}, rtol {out['rtol']:g}), signal {out['signal']}, "
-        f"{out['duration_s']:g} s at {out['rate_hz']:g} Hz, {out['revolutions']} revolution(s)",
-        f"mesh frequency {out['mesh_frequency_hz']:.6g} Hz; "
-        f"DTE mean {out['dte_mean']:.6g} m, p-p {out['dte_pp']:.6g} m",
+        f"model {out['model']} ({out['method']}, rtol {out['rtol']:g}), {out['duration_s']:g} s at "
+        f"{out['rate_hz']:g} Hz, {out['revolutions']} revolution(s)",
+        f"mesh frequency {out['mesh_frequency_hz']:.6g} Hz; DTE mean {dte_mean:.6g} m, p-p {dte_pp:.6g} m",
+        f"indicators of {out['signal']} ({out['signal_unit']}): rms and peak_to_peak in "
+        f"{out['signal_unit']}, the others dimensionless",
     ]
+    keys = ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4")
     if with_healthy:
-        lines.append(compare(out["healthy"], out))
+        lines.append(compare(indicator_values(out["healthy"]["indicators"]), indicator_values(ind), keys))
     else:
-        for k in ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4"):
-            v = out.get(k)
+        for k in keys:
+            v = ind[k]["value"]
             lines.append(f"  {k:<14}{'-' if v is None else format(v, '.6g')}")
+    if "sensor_noise" in out:
+        sn = out["sensor_noise"]
+        vals = indicator_values(sn["indicators"])
+        lines.append(f"with sensor noise (SNR {sn['snr_db']:g} dB, as itvms sweep):")
+        if with_healthy:
+            h = indicator_values(out["healthy"]["sensor_noise"]["indicators"])
+            lines.append(compare(h, vals, ("kurtosis", "fm0", "fm4", "na4")))
+        else:
+            lines.append("  " + "  ".join(f"{k} {_g(vals[k])}" for k in ("fm0", "fm4", "na4")))
     if "shooting_residual" in out:
         lines.append(
             f"shooting residual {out['shooting_residual']:.3e} (converged: {out['shooting_converged']})"
@@ -213,3 +313,7 @@ def _text(out: dict[str, Any], with_healthy: bool) -> str:
         f"contact events {out['contact_events']}"
     )
     return "\n".join(lines) + "\n"
+
+
+def _g(v: Any) -> str:
+    return "-" if v is None else format(v, ".6g")

@@ -119,8 +119,20 @@ def test_cli_json(capsys, tmp_path):
         assert k in out and out[k] is not None, k
     assert out["mesh_frequency_hz"] == pytest.approx(320.0)
     # the crack puts energy into the difference signal (healthy: integration error only) and makes it peaky
-    assert out["difference_rms_ratio"] > 100 * out["healthy"]["difference_rms_ratio"]
-    assert out["fm4"] > 5.0
+    ind, ind_h = out["indicators"], out["healthy"]["indicators"]
+    assert ind["difference_rms_ratio"]["value"] > 100 * ind_h["difference_rms_ratio"]["value"]
+    assert ind["fm4"]["value"] > 5.0
+    # every indicator names its signal and unit (the 1-DOF model's vibration signal is the DTE
+    # acceleration, m/s^2); the sensor-noise block recomputes them on the noisy signal
+    assert out["signal"] and out["signal_unit"] == "m/s^2"
+    for k, v in ind.items():
+        assert set(v) == {"value", "unit", "signal"}, k
+    assert ind["rms"] == {**ind["rms"], "unit": out["signal_unit"], "signal": out["signal"]}
+    assert ind["kurtosis"]["unit"] == "1" and ind["dte_pp"] == {**ind["dte_pp"], "unit": "m", "signal": "dte"}
+    sn = out["sensor_noise"]
+    assert sn["snr_db"] == 30.0 and sn["indicators"]["fm4"]["signal"] == f"{out['signal']}+noise"
+    # noise added at SNR 30 dB raises the rms by sqrt(1 + 1e-3) (exact sample SNR, zero-mean noise)
+    assert sn["indicators"]["rms"]["value"] == pytest.approx(ind["rms"]["value"] * (1 + 1e-3) ** 0.5, rel=2e-3)
     assert (tmp_path / "o.png").stat().st_size > 10_000
 
 
