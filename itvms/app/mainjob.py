@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -26,6 +27,7 @@ import numpy as np
 from dynamics.logs import write_mcap, write_rrd
 from dynamics.plots import save_overview
 from fmu.build import build_fmu
+from fmu.compile import host_target
 from itvms.app.simulate import log_metadata, params_for, simulate_run, summary
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt, atomic_write_text
@@ -37,7 +39,18 @@ from itvms.stiffness import build_table, compute_stiffness
 __all__ = ["run_main_job"]
 
 #: diagnostics shown in summary.md (keys of itvms.app.simulate.summary)
-INDICATORS = ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4", "dte_pp", "dte_mean")
+INDICATORS = (
+    "rms",
+    "peak_to_peak",
+    "kurtosis",
+    "crest_factor",
+    "fm0",
+    "fm4",
+    "na4",
+    "difference_rms_ratio",
+    "dte_pp",
+    "dte_mean",
+)
 
 MODELS = {
     "dry": {"lubrication": False, "roughness": False},
@@ -106,7 +119,58 @@ def _simulate(cfg: Config, table, table_h, out: Path, figs: Path, quick: bool) -
         write_rrd(out / f"{name}.rrd", r.t, r.signals(), md, table=tab, case=name, groups=groups)
         res[name] = r
     save_overview(res["cracked"], figs / "vibration_overview.png", healthy=res["healthy"])
-    return {name: summary(r) for name, r in res.items()}
+    return {name: summary(r, noise_key=name) for name, r in res.items()}
+
+
+#: the glossary of summary.md: (quantity, definition)
+GLOSSARY = (
+    (
+        "revolution mean / min / max",
+        "mesh stiffness k(θ) (N/m) over one whole revolution of the cracked gear, every sample",
+    ),
+    (
+        "meshing-interval mean / min / max",
+        "k(θ) over the interval in which the cracked tooth is in contact (the same samples for the "
+        "healthy and the cracked curve; with no crack the two are equal)",
+    ),
+    (
+        "single / double region mean",
+        "mean of k(θ) over the single- (one pair) and double-contact (two pairs) parts of that interval",
+    ),
+    (
+        "max reduction single / double %",
+        "largest (k_healthy − k_cracked)/k_healthy × 100 at one angle in the single / double region",
+    ),
+    (
+        "film: ehl_mean_film_thickness",
+        "model *lubricated*: mean film thickness over the Hertz zone of the smooth-surface isothermal "
+        "EHL line-contact solution at each tooth pair's contact point and load (range over the revolution)",
+    ),
+    (
+        "film: mean_plane_separation",
+        "model *lubricated+rough*: gap between the mean planes of the rough surfaces from Johnson load "
+        "sharing (the smooth EHL film of the fluid share of the load; the asperities carry the rest), "
+        "so it is larger than the smooth film",
+    ),
+    ("rms, peak_to_peak", "of the vibration signal (its name and unit in the table), over the record"),
+    ("kurtosis, crest_factor", "4th standardised moment and peak/rms of the vibration signal (-)"),
+    (
+        "fm0, fm4, na4",
+        "time-synchronous-average indicators (Stewart 1977; Zakrajsek et al. 1993): peak-to-peak over the "
+        "mesh-harmonic sum, kurtosis of the difference signal, normalised kurtosis of the residual (-)",
+    ),
+    (
+        "difference_rms_ratio",
+        "RMS of the difference signal / RMS of the TSA (-); ~1e-6 for a noiseless healthy pair: its FM4 "
+        "and NA4 are then integration error, not a property of the gears",
+    ),
+    (
+        "with sensor noise",
+        "the same indicators with white Gaussian sensor noise at SNR 30 dB added (dynamics.noise, the "
+        "default of itvms sweep): the values a measured healthy pair would show (FM4 ≈ 3)",
+    ),
+    ("dte_pp, dte_mean", "peak-to-peak and mean dynamic transmission error (m)"),
+)
 
 
 def _write_md(path: Path, s: dict) -> None:
@@ -118,36 +182,89 @@ def _write_md(path: Path, s: dict) -> None:
         "",
         "## Mesh stiffness (N/m)",
         "",
-        "| crack | model | healthy mean | cracked mean (meshing interval) | cracked single | cracked double "
-        "| max reduction single % | max reduction double % |",
-        "|---|---|---|---|---|---|---|---|",
+        "Healthy (H) and cracked (C) over the same windows (see the glossary).",
+        "",
+        "| crack | model | revolution mean H | revolution mean C | meshing-interval mean H "
+        "| meshing-interval mean C | single region H | single region C | double region H "
+        "| double region C | max reduction single % | max reduction double % |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+    keys = (
+        "revolution_mean_N_per_m",
+        "meshing_interval_mean_N_per_m",
+        "single_region_mean_N_per_m",
+        "double_region_mean_N_per_m",
+    )
     for ctype, models in st.items():
         for label, m in models.items():
+            cells = [f"{m[w][k]:.4e}" for k in keys for w in ("healthy", "cracked")]
             lines.append(
-                f"| {ctype} | {label} | {m['healthy']['mean']:.4e} | {m['cracked']['mean']:.4e} | "
-                f"{m['cracked']['single_mean']:.4e} | {m['cracked']['double_mean']:.4e} | "
+                f"| {ctype} | {label} | {' | '.join(cells)} | "
                 f"{m['max_reduction_single_pct']:.2f} | {m['max_reduction_double_pct']:.2f} |"
             )
+    film = s["configured_model"].get("film")
+    if film:
+        lines.append(
+            f"\nFilm of the configured model ({s['configured_model']['model']}), `{film['quantity']}`: "
+            f"healthy {film['healthy_min_m'] * 1e6:.3f}–{film['healthy_max_m'] * 1e6:.3f} µm, cracked "
+            f"{film['cracked_min_m'] * 1e6:.3f}–{film['cracked_max_m'] * 1e6:.3f} µm ({film['definition']})."
+        )
     dyn = s.get("dynamics")
     if dyn:
+        h_all, c_all = dyn["healthy"], dyn["cracked"]
         lines += [
             "",
             "## Vibration (configured crack)",
             "",
-            "| indicator | healthy | cracked |",
-            "|---|---|---|",
+            "| indicator | signal | unit | healthy | cracked | healthy, with sensor noise | cracked, with sensor noise |",
+            "|---|---|---|---|---|---|---|",
         ]
+        h_n = h_all.get("sensor_noise", {}).get("indicators", {})
+        c_n = c_all.get("sensor_noise", {}).get("indicators", {})
         for k in INDICATORS:
-            h, c = dyn["healthy"].get(k), dyn["cracked"].get(k)
-            lines.append(f"| {k} | {_fmt(h)} | {_fmt(c)} |")
-        lines.append(f"\nMesh frequency {dyn['cracked']['mesh_frequency_hz']:.6g} Hz.")
+            h, c = h_all["indicators"][k], c_all["indicators"][k]
+            hn, cn = h_n.get(k, {}).get("value"), c_n.get(k, {}).get("value")
+            lines.append(
+                f"| {k} | {c['signal']} | {c['unit']} | {_fmt(h['value'])} | {_fmt(c['value'])} "
+                f"| {_fmt(hn)} | {_fmt(cn)} |"
+            )
+        sn = c_all.get("sensor_noise")
+        noise = f" Sensor noise: white Gaussian, SNR {sn['snr_db']:g} dB." if sn else ""
+        lines.append(f"\nMesh frequency {c_all['mesh_frequency_hz']:.6g} Hz.{noise}")
+    f = s.get("fmu", {})
+    lines += ["", "## FMU", ""]
+    if f.get("status") == "skipped":
+        lines.append(f"Skipped: {f['reason']}")
+    else:
+        lines += [f"- `{p}`" for p in f.get("files", [])]
+    lines += ["", "## Glossary", "", "| quantity | definition |", "|---|---|"]
+    lines += [f"| {q} | {d} |" for q, d in GLOSSARY]
     lines += ["", "## Files", ""] + [f"- `{p}`" for p in s["files"]]
     atomic_write_text(path, "\n".join(lines) + "\n")
 
 
 def _fmt(v) -> str:
     return "-" if v is None else f"{v:.5g}"
+
+
+def c_compiler() -> str | None:
+    """Path of the C compiler the FMU build calls (:func:`fmu.compile.host_target`), None if missing."""
+    return shutil.which(host_target().cc)
+
+
+def _build_fmus(table, cfg: Config, out: Path) -> dict:
+    """The FMU step: built FMUs, or skipped with the reason when there is no C compiler."""
+    if c_compiler() is None:
+        reason = (
+            f"no C compiler found ({host_target().cc} is not on PATH); the FMU compiles its model "
+            "in C: install gcc (or cc) and rerun, or run `itvms fmu build` later"
+        )
+        print(f"itvms run: FMU step skipped: {reason}", file=sys.stderr)
+        return {"status": "skipped", "reason": reason}
+    paths = build_fmu(table, params_for(table, cfg), out, "both")
+    for p in paths:
+        print(p)
+    return {"status": "built", "files": [str(Path(p).name) for p in paths]}
 
 
 def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
@@ -178,9 +295,8 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         dyn = _simulate(cfg, table, table_h, dirs["sim"], dirs["figures"], quick)
         prog.step("simulations")
 
-        for path in build_fmu(table, params_for(table, cfg), dirs["fmu"], "both"):
-            print(path)
-        prog.step("FMU")
+        fmu_step = _build_fmus(table, cfg, dirs["fmu"])
+        prog.step("FMU" if fmu_step["status"] == "built" else "FMU skipped")
 
         c = cfg.crack
         summary = {
@@ -191,6 +307,7 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
             "stiffness": st,
             "tables": {"cracked": table.content_hash, "healthy": table_h.content_hash},
             "dynamics": dyn,
+            "fmu": fmu_step,
             "wall_s": time.perf_counter() - t0,
         }
         summary["files"] = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -38,7 +39,9 @@ def test_healthy_and_cracked_entries_share_windows(capsys):
     for key in CURVE_STATS_KEYS:
         if "_mean_" in key:
             assert s["cracked"][key] < s["healthy"][key], key
-    assert s["healthy"]["revolution_mean_N_per_m"] == pytest.approx(none["healthy"]["revolution_mean_N_per_m"])
+    assert s["healthy"]["revolution_mean_N_per_m"] == pytest.approx(
+        none["healthy"]["revolution_mean_N_per_m"]
+    )
 
 
 def test_stiffness_writes_table_csv_and_plot(tmp_path, capsys):
@@ -130,3 +133,29 @@ def test_main_job_quick_smoke(tmp_path):
         assert (out / f).is_file(), f
     assert s["stiffness"]["root"]["dry"]["max_reduction_single_pct"] > 0
     assert s["dynamics"]["cracked"]["mesh_frequency_hz"] == pytest.approx(320.0)
+    assert s["fmu"]["status"] == "built"
+    fm4 = s["dynamics"]["cracked"]["indicators"]["fm4"]
+    assert fm4["unit"] == "1" and fm4["signal"] == s["dynamics"]["cracked"]["signal"]
+    md = (out / "summary.md").read_text()
+    assert "## Glossary" in md and "meshing-interval mean H" in md and "mean_plane_separation" in md
+
+
+@pytest.mark.slow
+def test_main_job_without_c_compiler_skips_the_fmu(tmp_path, monkeypatch, capsys):
+    """No gcc/cc on PATH: everything but the FMUs is written, the summary says why the FMU is missing."""
+    import shutil
+
+    real = shutil.which
+
+    def which(name, *a, **k):
+        return None if Path(str(name)).name in ("gcc", "cc") else real(name, *a, **k)
+
+    monkeypatch.setattr(shutil, "which", which)
+    out = tmp_path / "out"
+    assert main(["run", "--quick", "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["fmu"]["status"] == "skipped" and "no C compiler" in s["fmu"]["reason"]
+    assert not list((out / "fmu").glob("*.fmu"))
+    assert (out / "sim/cracked.mcap").is_file() and (out / "tables/table_healthy.npz").is_file()
+    assert "Skipped: no C compiler" in (out / "summary.md").read_text()
+    assert "FMU step skipped" in capsys.readouterr().err

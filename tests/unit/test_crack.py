@@ -16,13 +16,19 @@ from tests.conftest import dry_result
 
 def _red(res):
     s = res.summary()
-    return s["max_reduction_single_pct"], s["max_reduction_double_pct"], s["cracked"]["single_region_mean_N_per_m"]
+    return (
+        s["max_reduction_single_pct"],
+        s["max_reduction_double_pct"],
+        s["cracked"]["single_region_mean_N_per_m"],
+    )
 
 
 @pytest.mark.parametrize("kind", ["root", "surface"])
 def test_deeper_crack_is_softer(kind):
     means = [
-        dry_result(f"crack.type={kind}", f"crack.depth_pct={d}").summary()["cracked"]["meshing_interval_mean_N_per_m"]
+        dry_result(f"crack.type={kind}", f"crack.depth_pct={d}").summary()["cracked"][
+            "meshing_interval_mean_N_per_m"
+        ]
         for d in (20, 40, 60)
     ]
     assert means[0] > means[1] > means[2], means
@@ -31,7 +37,9 @@ def test_deeper_crack_is_softer(kind):
 @pytest.mark.parametrize("kind", ["root", "surface"])
 def test_stiffness_rises_with_crack_angle(kind):
     means = [
-        dry_result(f"crack.type={kind}", f"crack.angle_deg={a}").summary()["cracked"]["meshing_interval_mean_N_per_m"]
+        dry_result(f"crack.type={kind}", f"crack.angle_deg={a}").summary()["cracked"][
+            "meshing_interval_mean_N_per_m"
+        ]
         for a in (30, 45, 60, 90)
     ]
     assert np.all(np.diff(means) > 0), means
@@ -66,7 +74,9 @@ def test_surface_crack_jump_at_its_location_only():
 
 def test_crack_location_moves_towards_tip_weakens_less():
     vals = [
-        dry_result("crack.type=surface", f"crack.location_pct={p}").summary()["cracked"]["meshing_interval_mean_N_per_m"]
+        dry_result("crack.type=surface", f"crack.location_pct={p}").summary()["cracked"][
+            "meshing_interval_mean_N_per_m"
+        ]
         for p in (20, 40, 60)
     ]
     assert vals[0] < vals[1] < vals[2]

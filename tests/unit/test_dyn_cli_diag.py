@@ -132,7 +132,9 @@ def test_cli_json(capsys, tmp_path):
     sn = out["sensor_noise"]
     assert sn["snr_db"] == 30.0 and sn["indicators"]["fm4"]["signal"] == f"{out['signal']}+noise"
     # noise added at SNR 30 dB raises the rms by sqrt(1 + 1e-3) (exact sample SNR, zero-mean noise)
-    assert sn["indicators"]["rms"]["value"] == pytest.approx(ind["rms"]["value"] * (1 + 1e-3) ** 0.5, rel=2e-3)
+    assert sn["indicators"]["rms"]["value"] == pytest.approx(
+        ind["rms"]["value"] * (1 + 1e-3) ** 0.5, rel=2e-3
+    )
     assert (tmp_path / "o.png").stat().st_size > 10_000
 
 

@@ -25,7 +25,11 @@ def integrated(*overrides: str):
 
 def _means(res):
     s = res.summary()["cracked"]
-    return s["meshing_interval_mean_N_per_m"], s["single_region_mean_N_per_m"], s["double_region_mean_N_per_m"]
+    return (
+        s["meshing_interval_mean_N_per_m"],
+        s["single_region_mean_N_per_m"],
+        s["double_region_mean_N_per_m"],
+    )
 
 
 @pytest.mark.parametrize("mode", ["series", "paper"])
@@ -69,8 +73,13 @@ def test_model_ordering_and_crack_effect():
     dry = dry_result()
     # roughness lowers the contact stiffness of the lubricated contact (paper 3.5: real contact area
     # smaller than the nominal one)
-    assert rough.summary()["healthy"]["revolution_mean_N_per_m"] < smooth.summary()["healthy"]["revolution_mean_N_per_m"]
-    assert dry.summary()["healthy"]["revolution_mean_N_per_m"] != pytest.approx(rough.summary()["healthy"]["revolution_mean_N_per_m"], rel=1e-3)
+    assert (
+        rough.summary()["healthy"]["revolution_mean_N_per_m"]
+        < smooth.summary()["healthy"]["revolution_mean_N_per_m"]
+    )
+    assert dry.summary()["healthy"]["revolution_mean_N_per_m"] != pytest.approx(
+        rough.summary()["healthy"]["revolution_mean_N_per_m"], rel=1e-3
+    )
     # crack lowers the I-TVMS in every model
     for r in (rough, smooth, dry):
         assert r.summary()["max_reduction_single_pct"] > 0
@@ -112,7 +121,10 @@ def test_series_lubricated_is_softer_than_dry_paper_stiffer():
             assert np.all(k_p > k_d), (
                 f"paper mode ({curve}, rough={rough}) is stiffer than dry (k_r + k_o > k_h)"
             )
-        assert series.summary()["healthy"]["revolution_mean_N_per_m"] > 0.95 * dry.summary()["healthy"]["revolution_mean_N_per_m"], (
+        assert (
+            series.summary()["healthy"]["revolution_mean_N_per_m"]
+            > 0.95 * dry.summary()["healthy"]["revolution_mean_N_per_m"]
+        ), (
             "series mode: the layer (k_r + k_o >= 3e9 N/m) can lower a pair by at most ~k_h/(k_h + 3e9) of its "
             "contact share; a >5 % drop of the mean means the layer compliance is double-counted"
         )
