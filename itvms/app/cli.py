@@ -14,6 +14,7 @@ from itvms import __version__
 from itvms.app import commands, ehl, fmu, simulate, sweep, validate
 from itvms.config import load_config
 from itvms.errors import ItvmsError
+from itvms.studies import STUDIES, STUDY_NAMES
 
 __all__ = ["main", "build_parser"]
 
@@ -30,20 +31,52 @@ def _common(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _study_list() -> str:
+    return "".join(f"\n  {n:<9} {s.title} ({s.figure})" for n, s in STUDIES.items())
+
+
+_EPILOG = "--config FILE and --set SECTION.KEY=VALUE select the configuration (keys: configs/baseline.toml)."
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="itvms",
         description="Integrated time-varying mesh stiffness of cracked spur gears, vibration model, FMU and logs.",
+        epilog="Run `itvms COMMAND --help` for what a command does and its options.",
     )
     parser.add_argument("--version", action="version", version=f"itvms {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("run", help="main job on the configured (baseline) pair: tables, figures, simulations")
+    def add(name: str, help: str, description: str, epilog: str | None = _EPILOG) -> argparse.ArgumentParser:
+        return sub.add_parser(
+            name,
+            help=help,
+            description=description,
+            epilog=epilog,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+
+    p = add(
+        "run",
+        "main job on the configured (baseline) pair: tables, figures, simulations, logs, FMU, summary",
+        "Main job on the configured pair (default: the built-in Table 1 baseline): mesh stiffness of the\n"
+        "dry, lubricated and lubricated+rough models for a root and a surface crack (curves, figures),\n"
+        "the healthy and cracked stiffness tables, W-M surface figures, healthy and cracked vibration\n"
+        "simulations with MCAP and rerun logs, the FMI 2.0/3.0 FMUs (skipped without a C compiler) and\n"
+        "summary.json / summary.md in --out.",
+    )
     _common(p)
     p.add_argument("--out", default="out", metavar="DIR", help="output directory (default ./out)")
     p.add_argument("--quick", action="store_true", help="shorter simulations (for smoke tests)")
 
-    p = sub.add_parser("stiffness", help="healthy and cracked mesh stiffness over one revolution")
+    p = add(
+        "stiffness",
+        "healthy and cracked mesh stiffness over one revolution",
+        "Healthy and cracked mesh stiffness of the configured pair over one revolution of the cracked\n"
+        "gear; prints the means over the revolution, the cracked tooth's meshing interval and its\n"
+        "single/double-contact regions (N/m, both curves over the same windows), the largest reductions\n"
+        "and, for a lubricated model, the film thickness; optionally writes the table, CSV and a plot.",
+    )
     _common(p)
     p.add_argument("--out", metavar="TABLE.npz", help="write the stiffness table (.npz)")
     p.add_argument("--csv", metavar="FILE", help="write the curves as CSV")
@@ -54,36 +87,72 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--loads", metavar="F1,F2,...", help="load axis of the table: mesh forces in N")
 
-    p = sub.add_parser("ehl", help="solve one line-contact EHL problem (default: baseline pitch point)")
+    p = add(
+        "ehl",
+        "solve one line-contact EHL problem (default: baseline pitch point)",
+        "Solve one isothermal line-contact EHL problem (Reynolds equation with elastic deformation)\n"
+        "and print the central and minimum film thickness and the pressure; default: the baseline\n"
+        "pitch point.",
+    )
     _common(p)
     ehl.add_arguments(p)
 
-    p = sub.add_parser("simulate", help="vibration response of the configured pair")
+    p = add(
+        "simulate",
+        "vibration response of the configured pair and its condition indicators",
+        "Simulate the lumped-parameter vibration model (dynamics.model: 1dof, 6dof or 8dof) on the\n"
+        "stiffness table and print the condition indicators of the vibration signal (rms, kurtosis,\n"
+        "crest factor, FM0, FM4, NA4, with signal name and unit; also with sensor noise at SNR 30 dB)\n"
+        "and the dynamic transmission error. Without --table the healthy pair is simulated too and\n"
+        "shown side by side. A progress bar goes to stderr.",
+    )
     _common(p)
     p.add_argument(
         "--table", metavar="FILE", help="stiffness table (.npz); default: computed from the config"
     )
     simulate.add_arguments(p)
 
-    p = sub.add_parser("fmu", help="Functional Mock-up Unit of the vibration model: `itvms fmu build`")
+    p = add(
+        "fmu",
+        "Functional Mock-up Unit of the vibration model: `itvms fmu build`",
+        "Build the vibration model as a Functional Mock-up Unit (FMI 2.0 and/or 3.0, Model Exchange\n"
+        "and Co-Simulation, compiled C with the stiffness table as a resource), zip it and validate it\n"
+        "with fmpy. Needs a C compiler (gcc); Windows binaries too when x86_64-w64-mingw32-gcc exists.",
+    )
     _common(p)
     fmu.add_arguments(p)
 
-    p = sub.add_parser("study", help="parameter studies of the paper's section 3")
+    p = add(
+        "study",
+        "parameter studies of the paper's section 3",
+        "Run one of the paper's parameter studies (section 3), or all of them: stiffness curves per\n"
+        "parameter value, figure, CSV and Markdown tables (relative variations) in --out.\n\n"
+        "Studies:" + _study_list() + "\n  all       every study (shared cases computed once)",
+    )
     _common(p)
-    p.add_argument("name", help="study name or 'all'")
-    p.add_argument("--out", default="out/studies", metavar="DIR")
+    p.add_argument("name", metavar="NAME", help=f"study name: {', '.join(STUDY_NAMES)} or all")
+    p.add_argument(
+        "--out", default="out/studies", metavar="DIR", help="output directory (default out/studies)"
+    )
     p.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: cores)")
 
-    p = sub.add_parser(
+    p = add(
         "sweep",
-        help="vibration response sweep over a grid of config keys (resumable; process pool or Dask)",
+        "vibration response sweep over a grid of config keys (resumable; process pool or Dask)",
+        "Sweep the vibration response over a grid of configuration keys given in a sweep TOML file:\n"
+        "one stiffness table per distinct stiffness input (cached), a simulation per case with the\n"
+        "seeded sensor-noise model, indicators with and without noise in results.parquet, figures.\n"
+        "Resumable after an interruption; runs on a process pool or a Dask cluster.",
+        epilog="The configuration (base config file, overrides, grid) comes from SPEC.toml.",
     )
     sweep.add_arguments(p)
 
-    p = sub.add_parser(
+    p = add(
         "validate",
-        help="every check against its published source (ISO 6336-1, Hertz, Pan-Hamrock, exact solutions, ...)",
+        "every check against its published source (ISO 6336-1, Hertz, Pan-Hamrock, exact solutions, ...)",
+        "Run every validation check of the model against its published source or closed form (ISO\n"
+        "6336-1 stiffness, Hertz contact, Pan-Hamrock film, exact solutions, the paper's trends) and\n"
+        "write validation.md / validation.json and figures; the exit code says whether all passed.",
     )
     _common(p)
     validate.add_arguments(p)

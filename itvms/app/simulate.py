@@ -167,12 +167,15 @@ def summary(result, *, noise_key: str = "simulate") -> dict[str, Any]:
 
 
 class SimulationProgress:
-    """Progress bar on stderr over the simulated time (tqdm), fed by ``simulate(progress=...)``."""
+    """Progress bar on stderr over the simulated time (tqdm, shown on a terminal only), fed by
+    ``simulate(progress=...)``."""
 
     def __init__(self, desc: str):
         from tqdm import tqdm  # lazy: the bar is only needed when a command runs a simulation
 
-        self.bar = tqdm(total=100, file=sys.stderr, desc=desc, unit="%", leave=False, bar_format=_BAR)
+        self.bar = tqdm(
+            total=100, file=sys.stderr, desc=desc, unit="%", leave=False, bar_format=_BAR, disable=None
+        )
 
     def __call__(self, fraction: float) -> None:
         n = int(100 * fraction)

@@ -7,6 +7,7 @@ calls the plotting (:mod:`itvms.plots.studies`).
 from __future__ import annotations
 
 import json
+import sys
 import time
 from collections.abc import Mapping, Sequence
 from concurrent.futures import Executor
@@ -120,6 +121,10 @@ def run_cli(args, cfg: Config) -> int:
     workers = getattr(args, "workers", None)
     if name != "all":
         studies.get_study(name)
+    names = studies.STUDY_NAMES if name == "all" else (name,)
+    n_cases = sum(len(studies.build_cases(n, cfg)) for n in names)
+    # the per-case progress bar (itvms.studies) only shows on a terminal: say what is starting
+    print(f"itvms study {name}: {n_cases} cases -> {out}/", file=sys.stderr, flush=True)
     t0 = time.perf_counter()
     if name == "all":
         results = run_all(cfg, out, workers=workers)

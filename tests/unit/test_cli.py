@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 from pathlib import Path
 
@@ -159,3 +160,32 @@ def test_main_job_without_c_compiler_skips_the_fmu(tmp_path, monkeypatch, capsys
     assert (out / "sim/cracked.mcap").is_file() and (out / "tables/table_healthy.npz").is_file()
     assert "Skipped: no C compiler" in (out / "summary.md").read_text()
     assert "FMU step skipped" in capsys.readouterr().err
+
+
+def test_every_command_help_says_what_it_does(capsys):
+    """Each subcommand has a description (not only a one-line help), and `study` lists its names."""
+    from itvms.app.cli import build_parser
+    from itvms.studies import STUDY_NAMES
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in sub.choices.items():
+        assert p.description and len(p.description) > 80, name
+    with pytest.raises(SystemExit):
+        parser.parse_args(["study", "--help"])
+    text = capsys.readouterr().out
+    for n in STUDY_NAMES:
+        assert f"  {n} " in text, n
+
+
+def test_simulate_reports_progress_through_the_callback():
+    """simulate(progress=) is called with a non-decreasing fraction ending at 1."""
+    from dynamics.integrate import simulate
+    from dynamics.synthetic import baseline_like_table
+    from tests.support import dyn_params
+
+    table = baseline_like_table()
+    seen = []
+    simulate(table, dyn_params(table, {"model": "1dof"}), duration_s=0.01, rate_hz=5000, progress=seen.append)
+    assert seen[-1] == 1.0 and len(seen) > 5
+    assert all(0.0 <= f <= 1.0 for f in seen) and seen == sorted(seen)
