@@ -161,7 +161,7 @@ GLOSSARY = (
     ),
     (
         "difference_rms_ratio",
-        "RMS of the difference signal / RMS of the TSA (-); ~1e-6 for a noiseless healthy pair: its FM4 "
+        "RMS of the difference signal / RMS of the TSA (-); ~1e-7 for a noiseless healthy pair: its FM4 "
         "and NA4 are then integration error, not a property of the gears",
     ),
     (
