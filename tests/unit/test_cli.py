@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from itvms.app.cli import main
+from itvms.stiffness import CURVE_STATS_KEYS
 
 DRY = ["--set", "model.lubrication=false", "--set", "model.roughness=false"]
 
@@ -22,9 +25,24 @@ def test_stiffness_json_has_the_documented_fields(capsys):
     for key in ("contact_ratio", "max_reduction_single_pct", "max_reduction_double_pct"):
         assert isinstance(s[key], float)
     for name in ("healthy", "cracked"):
-        assert set(s[name]) >= {"mean", "min", "max", "single_mean", "double_mean"}
+        assert set(s[name]) == set(CURVE_STATS_KEYS)
     assert s["model"] == "dry"
     assert s["contact_ratio"] == pytest.approx(1.5503, abs=1e-4)
+
+
+def test_healthy_and_cracked_entries_share_windows(capsys):
+    """Same windows for both curves: without a crack the healthy and cracked entries are equal, and
+    with one the means are computed over the same samples (the revolution mean of the cracked curve
+    is below the healthy one, as the crack only softens)."""
+    none = _json(capsys, ["stiffness", "--json", *DRY, "--set", "crack.type=none"])
+    assert none["healthy"] == none["cracked"]
+    s = _json(capsys, ["stiffness", "--json", *DRY])
+    for key in CURVE_STATS_KEYS:
+        if "_mean_" in key:
+            assert s["cracked"][key] < s["healthy"][key], key
+    assert s["healthy"]["revolution_mean_N_per_m"] == pytest.approx(
+        none["healthy"]["revolution_mean_N_per_m"]
+    )
 
 
 def test_stiffness_writes_table_csv_and_plot(tmp_path, capsys):
@@ -116,3 +134,58 @@ def test_main_job_quick_smoke(tmp_path):
         assert (out / f).is_file(), f
     assert s["stiffness"]["root"]["dry"]["max_reduction_single_pct"] > 0
     assert s["dynamics"]["cracked"]["mesh_frequency_hz"] == pytest.approx(320.0)
+    assert s["fmu"]["status"] == "built"
+    fm4 = s["dynamics"]["cracked"]["indicators"]["fm4"]
+    assert fm4["unit"] == "1" and fm4["signal"] == s["dynamics"]["cracked"]["signal"]
+    md = (out / "summary.md").read_text()
+    assert "## Glossary" in md and "meshing-interval mean H" in md and "mean_plane_separation" in md
+
+
+@pytest.mark.slow
+def test_main_job_without_c_compiler_skips_the_fmu(tmp_path, monkeypatch, capsys):
+    """No gcc/cc on PATH: everything but the FMUs is written, the summary says why the FMU is missing."""
+    import shutil
+
+    real = shutil.which
+
+    def which(name, *a, **k):
+        return None if Path(str(name)).name in ("gcc", "cc") else real(name, *a, **k)
+
+    monkeypatch.setattr(shutil, "which", which)
+    out = tmp_path / "out"
+    assert main(["run", "--quick", "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["fmu"]["status"] == "skipped" and "no C compiler" in s["fmu"]["reason"]
+    assert not list((out / "fmu").glob("*.fmu"))
+    assert (out / "sim/cracked.mcap").is_file() and (out / "tables/table_healthy.npz").is_file()
+    assert "Skipped: no C compiler" in (out / "summary.md").read_text()
+    assert "FMU step skipped" in capsys.readouterr().err
+
+
+def test_every_command_help_says_what_it_does(capsys):
+    """Each subcommand has a description (not only a one-line help), and `study` lists its names."""
+    from itvms.app.cli import build_parser
+    from itvms.studies import STUDY_NAMES
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in sub.choices.items():
+        assert p.description and len(p.description) > 80, name
+    with pytest.raises(SystemExit):
+        parser.parse_args(["study", "--help"])
+    text = capsys.readouterr().out
+    for n in STUDY_NAMES:
+        assert f"  {n} " in text, n
+
+
+def test_simulate_reports_progress_through_the_callback():
+    """simulate(progress=) is called with a non-decreasing fraction ending at 1."""
+    from dynamics.integrate import simulate
+    from dynamics.synthetic import baseline_like_table
+    from tests.support import dyn_params
+
+    table = baseline_like_table()
+    seen = []
+    simulate(table, dyn_params(table, {"model": "1dof"}), duration_s=0.01, rate_hz=5000, progress=seen.append)
+    assert seen[-1] == 1.0 and len(seen) > 5
+    assert all(0.0 <= f <= 1.0 for f in seen) and seen == sorted(seen)
