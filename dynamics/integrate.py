@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import ode, solve_ivp
 
-from dynamics.models import BACK, DRIVE, GAP, REGIMES, GearModel, Segment, make_model
+from dynamics.models import BACK, DRIVE, GAP, REGIMES, GearModel, Segment, SpeedRamp, make_model
 from dynamics.params import DynamicsParameters
 from dynamics.result import SimulationResult
 from itvms.errors import ConfigError, ConvergenceError
@@ -436,7 +436,7 @@ class Integrator:
             rhs, (events, kinds) = self._functions(seg)
             # a window that normally contains the next breakpoint, at most one revolution long
             if math.isfinite(seg.hi):
-                dt = (seg.hi - m.angle(t, y)) / p.omega_a
+                dt = _time_to_angle(seg.hi - m.angle(t, y), m.nominal_speed(t), m._alpha_a)
                 window = min(max(1.25 * dt, 1e-3 * t_rev), t_rev)
             else:
                 window = t_rev
@@ -520,9 +520,22 @@ class Integrator:
 
 def _angle_rate(m: GearModel):
     def rate(t, y):
-        return m.angle_rate(y)
+        return m.angle_rate(y, t)
 
     return rate
+
+
+def _time_to_angle(dtheta: float, speed: float, alpha: float) -> float:
+    """Time for the nominal motion to turn by ``dtheta`` rad from speed ``speed`` rad/s under the
+    constant acceleration ``alpha`` rad/s^2: the positive root of ``alpha dt^2 / 2 + speed dt =
+    dtheta`` (``2 dtheta / (speed + sqrt(speed^2 + 2 alpha dtheta))``, free of cancellation);
+    ``inf`` when the motion never gets there (a run-down that stops first)."""
+    if alpha == 0.0:
+        return dtheta / speed
+    disc = speed * speed + 2.0 * alpha * dtheta
+    if disc < 0.0 or speed + math.sqrt(max(disc, 0.0)) <= 0.0:
+        return math.inf
+    return 2.0 * dtheta / (speed + math.sqrt(disc))
 
 
 def _concat(chunks: list[dict], state_chunks: list[np.ndarray], m: GearModel) -> dict:
@@ -656,6 +669,7 @@ def simulate(
     y0: np.ndarray | None = None,
     max_nfev: int = 50_000_000,
     engine: str = "auto",
+    ramp_end_omega1: float | None = None,
 ) -> SimulationResult:
     """Simulate the gear pair and record uniform time histories.
 
@@ -688,6 +702,12 @@ def simulate(
         ``"solve_ivp"``: ``scipy.integrate.solve_ivp`` with ``method``; ``"auto"`` (default):
         ``"dop853"`` when ``method="DOP853"``, else ``"solve_ivp"``. The engine that ran is
         ``result.info["engine"]``.
+    ramp_end_omega1 : float, optional
+        Run-up (or run-down): the nominal pinion speed rises linearly over the record from
+        ``params.omega1`` to this value, rad/s (> 0), i.e. ``alpha1 = (ramp_end_omega1 - omega1) /
+        duration_s`` from the end of the warm-up (run at ``params.omega1``) on; the drive supplies
+        the torque that accelerates the train (``docs/model/dynamics.md`` section 4.5). ``None``
+        (default) or ``params.omega1``: constant speed. The ramp goes to ``result.info["ramp"]``.
 
     Returns
     -------
@@ -715,6 +735,16 @@ def simulate(
         ):
             bracket = "(" if name == "duration_s" else "["
             raise ConfigError(f"dynamics.{name} must be in {bracket}{lo!r}, {hi!r}]; got {v!r}")
+    ramp_alpha = None
+    if ramp_end_omega1 is not None:
+        w_end = ramp_end_omega1
+        if not (isinstance(w_end, int | float) and math.isfinite(w_end) and 0.0 < w_end <= 1e5):
+            raise ConfigError(
+                f"ramp_end_omega1 (end speed of the ramp) must be in (0, 1e5] rad/s; got {w_end!r}"
+            )
+        alpha1 = (float(w_end) - params.omega1) / float(duration_s)
+        if alpha1 != 0.0:
+            ramp_alpha = alpha1
     wall0 = time.perf_counter()
     model = make_model(params, table)
     integ = Integrator(model, method, rtol, atol, max_nfev=max_nfev, engine=engine)
@@ -738,7 +768,24 @@ def simulate(
     t_end = t_samples[-1]
     if t_end <= t_w:
         t_end = t_w + 0.5 / rate_hz
-    _, samples = integ.run(t_w, z, t_end, t_samples)
+    rec = integ
+    if ramp_alpha is not None:
+        # the record runs on the ramped model; its relative states continue the warm-up's (the
+        # nominal angle and speed are continuous at t_w)
+        ramped = make_model(params, table, SpeedRamp(alpha1=ramp_alpha, t0=t_w))
+        rec = Integrator(ramped, method, rtol, atol, max_nfev=max(1, max_nfev - integ.nfev), engine=engine)
+        info["ramp"] = {
+            "start_rpm": params.omega1 * 60.0 / TWO_PI,
+            "end_rpm": float(ramp_end_omega1) * 60.0 / TWO_PI,
+            "alpha1_rad_s2": ramp_alpha,
+            "duration_s": float(duration_s),
+        }
+    _, samples = rec.run(t_w, z, t_end, t_samples)
+    if rec is not integ:
+        integ.nfev += rec.nfev
+        integ.n_calls += rec.n_calls
+        integ.n_breakpoints += rec.n_breakpoints
+        integ.n_contact_events += rec.n_contact_events
     wall = time.perf_counter() - wall0
     states = samples.pop("_states")
     ang = np.mod(samples["angle"], TWO_PI)

@@ -39,6 +39,7 @@ __all__ = [
     "BACK",
     "REGIMES",
     "Segment",
+    "SpeedRamp",
     "Signal",
     "ModelSpec",
     "model_spec",
@@ -69,6 +70,31 @@ class Segment:
     regime: int = LINEAR
 
 
+@dataclass(frozen=True)
+class SpeedRamp:
+    """A linear run-up of the nominal motion (``docs/model/dynamics.md`` section 4.5).
+
+    From ``t0`` on the nominal pinion speed is ``Omega1(t) = Omega1 + alpha1 (t - t0)`` (``Omega1``:
+    ``params.omega1``), so the nominal angles are ``Omega_j t + alpha_j (t - t0)^2 / 2`` with every
+    nominal speed in the fixed ratio of the pair. The model is valid for ``t >= t0`` only.
+
+    Attributes
+    ----------
+    alpha1 : float
+        Nominal angular acceleration of the pinion, rad/s^2 (finite; < 0 = run-down).
+    t0 : float
+        Start of the ramp, s.
+    """
+
+    alpha1: float
+    t0: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, v in (("alpha1", self.alpha1), ("t0", self.t0)):
+            if not (isinstance(v, int | float) and math.isfinite(v)):
+                raise ConfigError(f"SpeedRamp.{name} must be a finite number; got {v!r}")
+
+
 # ---------------------------------------------------------------------------------------- description
 
 
@@ -87,6 +113,8 @@ class Signal:
     udd: Mapping[str, float] = field(default_factory=dict)
     const: float = 0.0
     kind: str = "linear"
+    #: ``const`` is a nominal speed: under a :class:`SpeedRamp` it grows as ``Omega1(t) / Omega1``
+    nominal_speed: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,6 +158,23 @@ class ModelSpec:
     state_units: tuple[str, ...]
     transform: np.ndarray
     signals: tuple[Signal, ...]
+    #: the coordinate driven by the input torque (motor side)
+    drive: str = "phi1"
+
+    def ramp_force(self, alpha1: float) -> np.ndarray:
+        """Extra generalised forces of a nominal pinion acceleration ``alpha1`` rad/s^2 (section 4.5).
+
+        In the relative coordinates each inertia ``I_j`` sees ``-I_j rho_j alpha1`` (``rho_j``: its
+        nominal speed per pinion speed, ``r_b1 x rigid_mode``); the drive supplies the torque
+        ``(rho . M rho) alpha1`` that accelerates the whole train along the nominal motion, so the
+        rigid-body mode stays balanced (``rigid_mode . f = 0``).
+        """
+        i = self.dof_names.index(self.drive)
+        rho = self.rigid_mode / self.rigid_mode[i]
+        Mrho = self.mass @ rho
+        f = -float(alpha1) * Mrho
+        f[i] += float(alpha1) * float(rho @ Mrho)
+        return f
 
     def natural_frequencies(self, k: float) -> np.ndarray:
         """Undamped natural frequencies with mesh stiffness ``k`` N/m, Hz, ascending: the square roots of
@@ -147,6 +192,7 @@ def _assemble(
     rigid: Mapping[str, float],
     states: tuple[tuple[str, str, Mapping[str, float]], ...],
     signals: tuple[Signal, ...],
+    drive: str = "phi1",
 ) -> ModelSpec:
     """Matrices from element lists.
 
@@ -194,6 +240,7 @@ def _assemble(
         state_units=tuple(u for _, u, _ in states),
         transform=T,
         signals=signals,
+        drive=drive,
     )
 
 
@@ -251,8 +298,8 @@ def model_spec(p: DynamicsParameters) -> ModelSpec:
     )
     signals = (
         _mesh_signal("angle", "rad"),
-        Signal("speed1", "rad/s", ud={"phi1": 1.0}, const=p.omega1),
-        Signal("speed2", "rad/s", ud={"phi2": 1.0}, const=p.omega2),
+        Signal("speed1", "rad/s", ud={"phi1": 1.0}, const=p.omega1, nominal_speed=True),
+        Signal("speed2", "rad/s", ud={"phi2": 1.0}, const=p.omega2, nominal_speed=True),
         Signal("dte", "m", u=q),
         Signal("dte_velocity", "m/s", ud=q),
         Signal("dte_acceleration", "m/s^2", udd=q),
@@ -266,8 +313,8 @@ def model_spec(p: DynamicsParameters) -> ModelSpec:
         signals += tuple(Signal("a" + s, "m/s^2", udd={s: 1.0}) for s in xy)
     if shafts:
         signals += (
-            Signal("speed_motor", "rad/s", ud={"phim": 1.0}, const=p.omega1),
-            Signal("speed_load", "rad/s", ud={"phiL": 1.0}, const=p.omega2),
+            Signal("speed_motor", "rad/s", ud={"phim": 1.0}, const=p.omega1, nominal_speed=True),
+            Signal("speed_load", "rad/s", ud={"phiL": 1.0}, const=p.omega2, nominal_speed=True),
             Signal(
                 "shaft_torque1",
                 "N.m",
@@ -282,7 +329,8 @@ def model_spec(p: DynamicsParameters) -> ModelSpec:
             ),
         )
     signals += (_mesh_signal("contact", "1"),)
-    return _assemble(model, tuple(dofs), tuple(supports), mesh, loads, rigid, states, signals)
+    drive = "phim" if shafts else "phi1"
+    return _assemble(model, tuple(dofs), tuple(supports), mesh, loads, rigid, states, signals, drive)
 
 
 #: output signals of the 1-DOF model, in order (``contact`` last)
@@ -352,11 +400,13 @@ class GearModel:
     state_names, state_units : tuple of str
     i_phi1, i_q : int
         Indices of ``phi1`` and ``q`` among the positions.
+    ramp : SpeedRamp or None
+        The linear run-up of the nominal motion (None: constant speed; a zero ``alpha1`` is None).
     """
 
     name = ""
 
-    def __init__(self, params: DynamicsParameters, table) -> None:
+    def __init__(self, params: DynamicsParameters, table, ramp: SpeedRamp | None = None) -> None:
         if params.model != self.name:
             raise ConfigError(f"params.model is {params.model!r}, not {self.name!r}")
         self.p = params
@@ -381,7 +431,15 @@ class GearModel:
         self._Mi = Mi
         self._A = _clean(T @ Mi @ s.stiffness @ Ti)
         self._B = _clean(T @ Mi @ s.damping @ Ti)
-        self._b = T @ Mi @ s.force
+        if ramp is not None and not isinstance(ramp, SpeedRamp):
+            raise ConfigError(f"ramp must be a dynamics.models.SpeedRamp or None; got {ramp!r}")
+        self.ramp = ramp if ramp is not None and ramp.alpha1 != 0.0 else None
+        #: nominal acceleration of the angle gear alpha_a (rad/s^2) and the ramp start t0 (s)
+        self._alpha_a = self.ramp.alpha1 * params.omega_a / params.omega1 if self.ramp else 0.0
+        self._t0 = self.ramp.t0 if self.ramp else 0.0
+        force = s.force + s.ramp_force(self.ramp.alpha1) if self.ramp else s.force
+        self._force = force
+        self._b = T @ Mi @ force
         self._h = T @ Mi @ s.mesh
         self._c = _clean(s.mesh @ Ti)
         a = s.dof_names.index("phi1" if params.angle_gear == "pinion" else "phi2")
@@ -389,9 +447,34 @@ class GearModel:
         self._factories: dict = {}
 
     # ------------------------------------------------------------------ mesh kinematics
+    def nominal_angle(self, t):
+        """Nominal (rigid) angle of the angle gear ``Omega_a t [+ alpha_a (t - t0)^2 / 2]``, rad."""
+        if self.ramp is None:
+            return self.p.omega_a * t
+        return self.p.omega_a * t + 0.5 * self._alpha_a * (t - self._t0) * (t - self._t0)
+
+    def nominal_speed(self, t):
+        """Nominal speed of the angle gear ``Omega_a [+ alpha_a (t - t0)]``, rad/s."""
+        if self.ramp is None:
+            return self.p.omega_a + 0.0 * t
+        return self.p.omega_a + self._alpha_a * (t - self._t0)
+
+    def _th_src(self, t: str, zs: list[str]) -> str:
+        """Source of the unwrapped angle ``theta_a`` (nominal + ``phi_a``)."""
+        src = f"{self.p.omega_a!r} * {t}"
+        if self.ramp is not None:
+            src += f" + {0.5 * self._alpha_a!r} * (({t}) - {self._t0!r}) * (({t}) - {self._t0!r})"
+        return f"{src} + {_lin(self._ang, zs)}"
+
+    def _wa_src(self, t: str, vs: list[str]) -> str:
+        """Source of ``d theta_a / dt``."""
+        if self.ramp is None:
+            return _lin(self._ang, vs, self.p.omega_a)
+        return f"{self.p.omega_a!r} + {self._alpha_a!r} * (({t}) - {self._t0!r}) + {_lin(self._ang, vs)}"
+
     def angle(self, t: float, y) -> float:
-        """Unwrapped angle of the angle gear ``theta_a = Omega_a t + phi_a``, rad."""
-        return self.p.omega_a * t + float(self._ang @ np.asarray(y[: self.n_dof]))
+        """Unwrapped angle of the angle gear ``theta_a = theta_nominal(t) + phi_a``, rad."""
+        return self.nominal_angle(t) + float(self._ang @ np.asarray(y[: self.n_dof]))
 
     def delta(self, t: float, y) -> float:
         """Mesh deflection ``delta = q + y1 - y2 - e(theta_a)``, m."""
@@ -407,12 +490,16 @@ class GearModel:
         ea = self.p.ste_amplitude
         if ea:
             za = self.p.z_a
-            dd -= ea * za * (self.p.omega_a + float(self._ang @ y[nd:])) * math.cos(za * self.angle(t, y))
+            dd -= ea * za * self.angle_rate(y, t) * math.cos(za * self.angle(t, y))
         return dd
 
-    def angle_rate(self, y) -> float:
-        """``d theta_a / dt``, rad/s."""
-        return self.p.omega_a + float(self._ang @ np.asarray(y[self.n_dof :]))
+    def angle_rate(self, y, t: float | None = None) -> float:
+        """``d theta_a / dt``, rad/s (``t`` is needed under a speed ramp)."""
+        if self.ramp is None:
+            return self.p.omega_a + float(self._ang @ np.asarray(y[self.n_dof :]))
+        if t is None:
+            raise ValueError("angle_rate needs the time t under a speed ramp")
+        return self.nominal_speed(t) + float(self._ang @ np.asarray(y[self.n_dof :]))
 
     def regime_of(self, delta: float) -> int:
         """Contact regime at a mesh deflection (``LINEAR`` without backlash)."""
@@ -489,11 +576,11 @@ class GearModel:
             f"        {', '.join(zs + vs)}, = y.tolist()",
         ]
         if kc["on"]:
-            L.append(f"        th = {self.p.omega_a!r} * t + {_lin(self._ang, zs)}")
+            L.append(f"        th = {self._th_src('t', zs)}")
             L.append(f"        d = {_lin(self._c, zs)}")
             L.append(f"        dd = {_lin(self._c, vs)}")
             if kc["ea"] != 0.0:
-                L.append(f"        wa = {_lin(self._ang, vs, self.p.omega_a)}")
+                L.append(f"        wa = {self._wa_src('t', vs)}")
                 L.append(f"        s = {kc['za']!r} * th")
                 L.append(f"        d -= {kc['ea']!r} * sin(s)")
                 L.append(f"        dd -= {kc['ea'] * kc['za']!r} * wa * cos(s)")
@@ -536,7 +623,7 @@ class GearModel:
         make = self._factories.get(what)
         if make is None:
             ys = [f"y[{i}]" for i in range(self.n_dof)]
-            th = f"{self.p.omega_a!r} * t + {_lin(self._ang, ys)}"
+            th = self._th_src("t", ys)
             if what == "angle":
                 body = f"{th} + offset"
             elif what == "delta":
@@ -560,8 +647,8 @@ class GearModel:
         t = np.asarray(t, dtype=float)
         Y = np.asarray(Y, dtype=float).reshape(self.n, -1)
         Z, V = Y[:nd], Y[nd:]
-        th = self.p.omega_a * t + self._ang @ Z
-        wa = self.p.omega_a + self._ang @ V
+        th = self.nominal_angle(t) + self._ang @ Z
+        wa = self.nominal_speed(t) + self._ang @ V
         qb, qbd = self._c @ Z, self._c @ V
         mesh = self.mesh_closure(seg)
         FKD = np.array(
@@ -571,7 +658,7 @@ class GearModel:
         F = FKD[:, 0]
         s = self.spec
         U, Ud = self._Ti @ Z, self._Ti @ V
-        Udd = self._Mi @ (s.force[:, None] - s.stiffness @ U - s.damping @ Ud - np.outer(s.mesh, F))
+        Udd = self._Mi @ (self._force[:, None] - s.stiffness @ U - s.damping @ Ud - np.outer(s.mesh, F))
         idx = {x: i for i, x in enumerate(s.dof_names)}
         mesh_sig = {
             "angle": th,
@@ -586,6 +673,8 @@ class GearModel:
                 out[sig.name] = mesh_sig[sig.name]
                 continue
             v = np.full(t.size, sig.const)
+            if sig.nominal_speed and self.ramp is not None:
+                v = sig.const * (self.nominal_speed(t) / self.p.omega_a)
             for X, coefs in ((U, sig.u), (Ud, sig.ud), (Udd, sig.udd)):
                 for name, a in coefs.items():
                     v = v + a * X[idx[name]]
@@ -688,15 +777,16 @@ class EightDofModel(GearModel):
 _MODELS = {"1dof": OneDofModel, "6dof": SixDofModel, "8dof": EightDofModel}
 
 
-def make_model(params: DynamicsParameters, table) -> GearModel:
-    """The model named by ``params.model`` (``"1dof"``, ``"6dof"`` or ``"8dof"``) for ``table``."""
+def make_model(params: DynamicsParameters, table, ramp: SpeedRamp | None = None) -> GearModel:
+    """The model named by ``params.model`` (``"1dof"``, ``"6dof"`` or ``"8dof"``) for ``table``
+    (``ramp``: an optional linear run-up of the nominal motion)."""
     try:
         cls = _MODELS[params.model]
     except KeyError:
         raise ConfigError(
             f"dynamics.model must be one of {', '.join(map(repr, _MODELS))}; got {params.model!r}"
         ) from None
-    return cls(params, table)
+    return cls(params, table, ramp)
 
 
 def linear_natural_frequencies(params: DynamicsParameters, k: float | None = None) -> np.ndarray:
