@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.signal import spectrogram
 
 from dynamics.diagnostics import spectral_markers, spectrum
 from dynamics.models import linear_natural_frequencies
@@ -21,6 +22,9 @@ __all__ = [
     "plot_compare",
     "plot_difference",
     "save_overview",
+    "plot_spectrogram",
+    "save_spectrogram",
+    "pinion_speed",
     "natural_frequencies_hz",
     "unit_label",
 ]
@@ -495,3 +499,135 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
         return fig
     plt.close(fig)
     return None
+
+
+# ---------------------------------------------------------------------------------------- run-up
+
+
+def pinion_speed(result, t=None) -> np.ndarray:
+    """Nominal pinion speed ``Omega1(t)`` rad/s at the record times ``t`` (default ``result.t``):
+    ``Omega1 + alpha1 t`` under a run-up (``result.info["ramp"]``), else constant."""
+    t = result.t if t is None else np.asarray(t, dtype=float)
+    alpha = (result.info.get("ramp") or {}).get("alpha1_rad_s2", 0.0)
+    return result.params.omega1 + alpha * t
+
+
+def plot_spectrogram(
+    result,
+    signal: str | None = None,
+    ax=None,
+    *,
+    fmax: float | None = None,
+    natural_hz=None,
+    orders: int | None = None,
+    nperseg: int | None = None,
+    dynamic_range_db: float = 80.0,
+):
+    """Spectrogram of a vibration signal with the mesh orders and the natural frequencies overlaid.
+
+    The power spectral density of short Hann-windowed segments (``scipy.signal.spectrogram``, 75 %
+    overlap) in dB re 1 unit^2/Hz against the time since the end of the warm-up (top axis: the
+    nominal pinion speed in rpm under a run-up) and the frequency up to ``fmax`` (default: above the
+    highest natural frequency). Dashed lines: the mesh orders ``k z1 Omega1(t) / 2 pi``,
+    ``k = 1..orders`` (default: every order that starts below ``fmax``, at most 40); dotted lines: the natural frequencies of the linearised model at the mean mesh
+    stiffness (default :func:`natural_frequencies_hz`). Where an order line crosses a mode the
+    response of a run-up peaks (resonance passage). ``nperseg`` defaults to a power of two near
+    1/32 of the record (256..8192 samples); ``dynamic_range_db`` clips the colour scale below the
+    maximum. Returns the figure.
+    """
+    fig, ax = _axes(ax)
+    p = result.params
+    sig = signal or result.vibration_signal
+    fac, unit, sname = _display(result, sig)
+    x = np.asarray(result[sig], dtype=float) * fac
+    fs = result.rate_hz
+    if nperseg is None:
+        nperseg = int(min(8192, max(256, 2 ** round(math.log2(max(x.size / 32, 1.0))))))
+    nperseg = int(min(nperseg, x.size))
+    f, t, S = spectrogram(x - x.mean(), fs=fs, window="hann", nperseg=nperseg, noverlap=3 * nperseg // 4)
+    nat = natural_frequencies_hz(p) if natural_hz is None else np.asarray(natural_hz, dtype=float)
+    if fmax is None:
+        fmax = default_fmax(result, nat)
+    fmax = min(float(fmax), fs / 2.0)
+    keep = f <= fmax
+    db = 10.0 * np.log10(np.maximum(S[keep], np.finfo(float).tiny))
+    top = float(np.max(db)) if db.size else 0.0
+    mesh = ax.pcolormesh(
+        t,
+        f[keep],
+        db,
+        shading="nearest",
+        cmap="magma",
+        vmin=top - dynamic_range_db,
+        vmax=top,
+        rasterized=True,
+    )
+    cb = fig.colorbar(mesh, ax=ax, pad=0.01)
+    cb.set_label(f"PSD of {sname} (dB re 1 ({unit})$^2$/Hz)", fontsize=8)
+    tt = np.linspace(0.0, result.t[-1] if result.t.size else 0.0, 200)
+    w = pinion_speed(result, tt)
+    if orders is None:
+        orders = max(1, min(40, int(fmax // max(p.mesh_frequency, 1e-9))))
+    for k in range(1, int(orders) + 1):
+        ax.plot(
+            tt,
+            k * p.z1 * w / (2 * math.pi),
+            color="w",
+            ls="--",
+            lw=0.7,
+            alpha=0.55,
+            label="mesh orders $k z_1 \\Omega_1(t)/2\\pi$" if k == 1 else None,
+        )
+        if k > 5 and k % 5:
+            continue
+        ax.annotate(
+            f"{k}×",
+            (tt[-1], k * p.z1 * w[-1] / (2 * math.pi)),
+            color="w",
+            fontsize=7,
+            xytext=(-14, 3),
+            textcoords="offset points",
+        )
+    for i, fn in enumerate(nat[nat <= fmax]):
+        ax.axhline(fn, color="cyan", ls=":", lw=1.3, label="natural frequencies" if i == 0 else None)
+        ax.annotate(
+            f"{fn:.0f} Hz",
+            (0.0, fn),
+            xycoords=("axes fraction", "data"),
+            color="cyan",
+            fontsize=7,
+            xytext=(3, 2),
+            textcoords="offset points",
+        )
+    ax.set_ylim(0.0, fmax)
+    ax.set_xlim(t[0] if t.size else 0.0, t[-1] if t.size else 1.0)
+    ax.set_xlabel("time since end of warm-up (s)")
+    ax.set_ylabel("frequency (Hz)")
+    ramp = result.info.get("ramp")
+    rpm0 = p.omega1 * 60.0 / (2 * math.pi)
+    if ramp:
+        a = ramp["alpha1_rad_s2"] * 60.0 / (2 * math.pi)  # rpm per second
+        sec = ax.secondary_xaxis("top", functions=(lambda s: rpm0 + a * s, lambda r: (r - rpm0) / a))
+        sec.set_xlabel("nominal pinion speed (rpm)", fontsize=8)
+        what = f"run-up {ramp['start_rpm']:.0f} → {ramp['end_rpm']:.0f} rpm in {ramp['duration_s']:g} s"
+    else:
+        what = f"constant speed {rpm0:.0f} rpm"
+    ax.set_title(
+        f"Spectrogram of {sname}, {p.model} model, {what} (Hann, {nperseg} samples = {nperseg / fs * 1e3:.0f} ms)",
+        fontsize=9,
+        loc="left",
+    )
+    leg = ax.legend(fontsize=7, loc="upper left", framealpha=0.6)
+    leg.get_frame().set_facecolor("0.3")
+    for txt in leg.get_texts():
+        txt.set_color("w")
+    return fig
+
+
+def save_spectrogram(result, path, signal: str | None = None, **kw) -> None:
+    """Save :func:`plot_spectrogram` of ``result`` to ``path`` (PNG/PDF/SVG by the suffix)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(10, 5.2), layout="constrained")
+    plot_spectrogram(result, signal, ax=ax, **kw)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

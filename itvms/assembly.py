@@ -189,7 +189,8 @@ class DynamicsSettings:
     ``shooting``, ``mesh_damping_ratio``, ``bearing_stiffness`` N/m, ``bearing_damping`` N s/m,
     ``backlash`` m, ``ste_amplitude`` m, ``motor_inertia``/``load_inertia`` kg m^2,
     ``shaft_stiffness1``/``shaft_stiffness2`` N m/rad (0 = derive from the bores), ``shaft_length`` m,
-    ``shaft_damping_ratio``.
+    ``shaft_damping_ratio``, ``ramp_end_omega1`` rad/s (end speed of a run-up over the record; 0 =
+    constant speed).
     """
 
     model: str
@@ -212,6 +213,7 @@ class DynamicsSettings:
     shaft_stiffness2: float
     shaft_length: float
     shaft_damping_ratio: float
+    ramp_end_omega1: float
 
     def simulate_options(self) -> dict[str, Any]:
         """Keyword arguments of :func:`dynamics.integrate.simulate` (solver and record settings)."""
@@ -224,6 +226,7 @@ class DynamicsSettings:
             "rate_hz": self.rate,
             "warmup_revs": self.warmup_revs,
             "shooting": self.shooting,
+            "ramp_end_omega1": self.ramp_end_omega1 or None,
         }
 
 
@@ -299,6 +302,7 @@ def _dynamics(cfg: Config) -> DynamicsSettings:
         shaft_stiffness2=d.shaft_stiffness2_Nm_rad,
         shaft_length=d.shaft_length_mm * 1e-3,
         shaft_damping_ratio=d.shaft_damping_ratio,
+        ramp_end_omega1=d.ramp_end_rpm * 2.0 * math.pi / 60.0,
     )
 
 

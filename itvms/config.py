@@ -302,6 +302,9 @@ class DynamicsConfig:
     shaft_length_mm: float = 100.0
     #: shaft damping ratio (8dof)
     shaft_damping_ratio: float = 0.02
+    #: run-up: pinion speed at the end of the record, rpm; the speed rises linearly over duration_s
+    #: from operating.speed_rpm (0 = constant speed; docs/model/dynamics.md section 4.5)
+    ramp_end_rpm: float = 0.0
 
     def validate(self) -> None:
         _check_range("dynamics.ste_amplitude_um", self.ste_amplitude_um, 0.0, 1e3)
@@ -327,6 +330,8 @@ class DynamicsConfig:
         _check_range("dynamics.bearing_stiffness_N_m", self.bearing_stiffness_N_m, 0.0, None, lo_open=True)
         _check_range("dynamics.bearing_damping_N_s_m", self.bearing_damping_N_s_m, 0.0, None)
         _check_range("dynamics.backlash_um", self.backlash_um, 0.0, 1e4)
+        if self.ramp_end_rpm != 0.0:
+            _check_range("dynamics.ramp_end_rpm (0 = no ramp)", self.ramp_end_rpm, 0.0, 1e6, lo_open=True)
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,7 @@ table; this module adds the simulate-specific options and runs::
 
     itvms simulate [--config FILE] [--table FILE] [--set dynamics.model=1dof ...]
                    [--duration S] [--rate HZ] [--json] [--mcap FILE] [--rrd FILE] [--plot FILE]
+                   [--ramp RPM0:RPM1] [--spectrogram FILE]
 
 Errors (:class:`itvms.errors.ItvmsError` subclasses) propagate to the caller, which prints them.
 """
@@ -22,10 +23,11 @@ from dynamics.diagnostics import compare
 from dynamics.integrate import simulate
 from dynamics.logs import write_mcap, write_rrd
 from dynamics.params import DynamicsParameters, parameters_from_table
-from dynamics.plots import save_overview
+from dynamics.plots import save_overview, save_spectrogram
 from dynamics.result import SimulationResult
 from itvms.assembly import Assembly, as_assembly
 from itvms.config import Config
+from itvms.errors import ConfigError
 
 __all__ = ["add_arguments", "run", "summary", "params_for", "simulate_run", "log_metadata"]
 
@@ -44,6 +46,41 @@ SUMMARY_KEYS = (
     "wall_s",
     "nfev",
 )
+
+
+def parse_ramp(text: str) -> tuple[float, float]:
+    """``"RPM0:RPM1"`` -> ``(rpm0, rpm1)``: the start and end pinion speeds of a run-up, rpm (> 0).
+
+    Raises :class:`itvms.errors.ConfigError` naming the option, the expected form and the value.
+    """
+    parts = str(text).split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        rpm = tuple(float(v) for v in parts)
+    except ValueError:
+        raise ConfigError(
+            f"--ramp must be RPM0:RPM1 (two pinion speeds in rpm, e.g. 600:3000); got {text!r}"
+        ) from None
+    for name, v in zip(("RPM0", "RPM1"), rpm, strict=True):
+        if not (math.isfinite(v) and 0.0 < v <= 1e6):
+            raise ConfigError(f"--ramp {name} must be a pinion speed in (0, 1e6] rpm; got {v!r} in {text!r}")
+    return rpm
+
+
+class _RampAction(argparse.Action):
+    """``--ramp RPM0:RPM1`` sets ``operating.speed_rpm = RPM0`` and ``dynamics.ramp_end_rpm = RPM1``
+    (appended to the ``--set`` overrides, so the table and the run see the start speed)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            rpm0, rpm1 = parse_ramp(values)
+        except ConfigError as exc:
+            raise argparse.ArgumentError(self, str(exc)) from None
+        setattr(namespace, self.dest, (rpm0, rpm1))
+        overrides = list(getattr(namespace, "overrides", None) or [])
+        overrides += [f"operating.speed_rpm={rpm0!r}", f"dynamics.ramp_end_rpm={rpm1!r}"]
+        namespace.overrides = overrides
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -74,6 +111,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="FILE",
         default=None,
         help="save a figure (time signals, spectrum, per-revolution plot) to FILE",
+    )
+    parser.add_argument(
+        "--ramp",
+        action=_RampAction,
+        metavar="RPM0:RPM1",
+        default=None,
+        help="run-up: the pinion speed rises linearly from RPM0 to RPM1 over the recorded duration "
+        "(sets operating.speed_rpm and dynamics.ramp_end_rpm)",
+    )
+    parser.add_argument(
+        "--spectrogram",
+        metavar="FILE",
+        default=None,
+        help="save the spectrogram of the vibration signal (mesh orders, natural frequencies) to FILE",
     )
 
 
@@ -145,6 +196,8 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         kw["rate_hz"] = args.rate
     result = simulate_run(table, cfg, **kw)
     out = summary(result)
+    if "ramp" in result.info:
+        out["ramp"] = dict(result.info["ramp"])
     healthy = None
     if table_healthy is not None:
         healthy = simulate_run(table_healthy, cfg, **kw)
@@ -171,10 +224,16 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         )
     if getattr(args, "plot", None):
         save_overview(result, args.plot, healthy=healthy)
+    if getattr(args, "spectrogram", None):
+        save_spectrogram(result, args.spectrogram)
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(out, allow_nan=False, sort_keys=False) + "\n")
     else:
-        sys.stdout.write(_text(out, healthy is not None))
+        text = _text(out, healthy is not None)
+        if "ramp" in out:
+            r = out["ramp"]
+            text += f"run-up {r['start_rpm']:.6g} -> {r['end_rpm']:.6g} rpm over {r['duration_s']:g} s\n"
+        sys.stdout.write(text)
     return 0
 
 
