@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 from scipy.signal import resample
 
 from itvms.errors import ConfigError
@@ -144,7 +145,11 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
     averaged as they are; otherwise the record is resampled to ``revs * n_per_rev`` points by
     Fourier (band-limited) interpolation. Both assume a constant speed within the record (the
     simulated speed fluctuation is ~1e-5); linear angle-domain interpolation is avoided because it
-    attenuates the mesh-mode ringing by several percent at typical rates.
+    attenuates the mesh-mode ringing by several percent at typical rates. When the angle step varies
+    by more than 0.1 % over the record (a run-up), the signal is instead resampled in the angle
+    domain at ``n_per_rev`` equal angle steps per revolution (default: the power of two >= the
+    samples per revolution at the slowest speed) by a cubic spline through ``(theta_k, x_k)``
+    (order tracking, e.g. Fyfe & Munck 1997, *Mech. Syst. Signal Process.* 11(2), 187-205).
 
     Parameters
     ----------
@@ -171,6 +176,18 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
         raise ConfigError("angle must increase (forward rotation)")
     step = (th[-1] - th[0]) / (th.size - 1)
     spr = 2 * math.pi / step  # samples per revolution
+    dth = np.diff(th)
+    if dth.size > 1 and float(np.max(np.abs(dth - step))) > 1e-3 * step:  # speed not constant
+        if np.any(dth <= 0.0):
+            raise ConfigError("angle must increase (forward rotation)")
+        revs = int(math.floor((th[-1] - th[0]) / (2 * math.pi) * (1.0 + 1e-12)))
+        if revs < 1:
+            return np.empty(0), 0
+        if n_per_rev is None:
+            n_per_rev = 1 << max(3, math.ceil(math.log2(2 * math.pi / float(np.min(dth)))))
+        grid = th[0] + (2 * math.pi / int(n_per_rev)) * np.arange(revs * int(n_per_rev))
+        y = CubicSpline(th, a)(grid)
+        return y.reshape(revs, int(n_per_rev)).mean(axis=0), revs
     revs = int(math.floor((a.size + 0.5) / spr))
     if revs < 1:
         return np.empty(0), 0

@@ -34,6 +34,7 @@ __all__ = [
     "ModelConfig",
     "TableConfig",
     "DynamicsConfig",
+    "parse_speed_ramp",
     "load_config",
     "apply_overrides",
     "config_to_dict",
@@ -267,6 +268,26 @@ class TableConfig:
         _check_range("table.regularise_deg", self.regularise_deg, 0.0, 10.0)
         for i, f in enumerate(self.loads_N):
             _check_range(f"table.loads_N[{i}]", f, 0.0, None, lo_open=True)
+
+
+def parse_speed_ramp(text: Any, name: str = "ramp") -> tuple[float, float]:
+    """``"RPM0:RPM1"`` -> ``(rpm0, rpm1)``: start and end pinion speeds of a run-up, rpm, each in (0, 1e6].
+
+    ``name`` is the option named in the :class:`~itvms.errors.ConfigError` (e.g. ``"--ramp"``).
+    """
+    parts = text.split(":") if isinstance(text, str) else []
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        rpm = (float(parts[0]), float(parts[1]))
+    except ValueError:
+        raise ConfigError(
+            f"{name} must be RPM0:RPM1 (two pinion speeds in rpm, e.g. 600:3000); got {text!r}"
+        ) from None
+    for which, v in zip(("RPM0", "RPM1"), rpm, strict=True):
+        if not (math.isfinite(v) and 0.0 < v <= 1e6):
+            raise ConfigError(f"{name} {which} must be a pinion speed in (0, 1e6] rpm; got {v!r} in {text!r}")
+    return rpm
 
 
 @dataclass(frozen=True)

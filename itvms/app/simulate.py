@@ -26,7 +26,7 @@ from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.plots import save_overview, save_spectrogram
 from dynamics.result import SimulationResult
 from itvms.assembly import Assembly, as_assembly
-from itvms.config import Config
+from itvms.config import Config, parse_speed_ramp
 from itvms.errors import ConfigError
 
 __all__ = ["add_arguments", "run", "summary", "params_for", "simulate_run", "log_metadata"]
@@ -48,33 +48,13 @@ SUMMARY_KEYS = (
 )
 
 
-def parse_ramp(text: str) -> tuple[float, float]:
-    """``"RPM0:RPM1"`` -> ``(rpm0, rpm1)``: the start and end pinion speeds of a run-up, rpm (> 0).
-
-    Raises :class:`itvms.errors.ConfigError` naming the option, the expected form and the value.
-    """
-    parts = str(text).split(":")
-    try:
-        if len(parts) != 2:
-            raise ValueError
-        rpm = tuple(float(v) for v in parts)
-    except ValueError:
-        raise ConfigError(
-            f"--ramp must be RPM0:RPM1 (two pinion speeds in rpm, e.g. 600:3000); got {text!r}"
-        ) from None
-    for name, v in zip(("RPM0", "RPM1"), rpm, strict=True):
-        if not (math.isfinite(v) and 0.0 < v <= 1e6):
-            raise ConfigError(f"--ramp {name} must be a pinion speed in (0, 1e6] rpm; got {v!r} in {text!r}")
-    return rpm
-
-
 class _RampAction(argparse.Action):
     """``--ramp RPM0:RPM1`` sets ``operating.speed_rpm = RPM0`` and ``dynamics.ramp_end_rpm = RPM1``
     (appended to the ``--set`` overrides, so the table and the run see the start speed)."""
 
     def __call__(self, parser, namespace, values, option_string=None):
         try:
-            rpm0, rpm1 = parse_ramp(values)
+            rpm0, rpm1 = parse_speed_ramp(values, "--ramp")
         except ConfigError as exc:
             raise argparse.ArgumentError(self, str(exc)) from None
         setattr(namespace, self.dest, (rpm0, rpm1))

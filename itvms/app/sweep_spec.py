@@ -9,7 +9,8 @@ Format (``docs/INTERFACES.md`` section 5)::
     warmup_revs = 3                 # optional, default dynamics.warmup_revs
     logs = false                    # per-case MCAP + rerun files in DIR/logs/
     noise = { snr_db = 30 }         # or { floor_m_s2_rtHz = 1e-3 } or false; optional seed = N
-    ramp = { key = "operating.speed_rpm", start = 600, stop = 3000, steps = 9 }   # optional
+    ramp = { key = "operating.speed_rpm", start = 600, stop = 3000, steps = 9 }   # optional, stepped
+    # or: ramp = "600:3000"         # true run-up of every case: pinion speed 600 -> 3000 rpm over duration_s
 
     [grid]                          # config key -> list; cases = Cartesian product
     "crack.depth_pct" = [0, 20, 40, 60]
@@ -36,7 +37,7 @@ from typing import Any
 
 from dynamics.noise import NoiseModel
 from itvms import __version__
-from itvms.config import Config, CrackConfig, apply_dict, config_to_dict, load_config
+from itvms.config import Config, CrackConfig, apply_dict, config_to_dict, load_config, parse_speed_ramp
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -262,7 +263,9 @@ def _noise(v: Any) -> NoiseModel | None:
 
 def _ramp(v: Any, grid: dict[str, list[Any]]) -> tuple[str, list[float]]:
     if not isinstance(v, Mapping):
-        raise SweepSpecError(f"[sweep] ramp must be a table {{key, start, stop, steps}}; got {v!r}")
+        raise SweepSpecError(
+            f'[sweep] ramp must be a table {{key, start, stop, steps}} (stepped) or "RPM0:RPM1" (run-up); got {v!r}'
+        )
     _unknown("[sweep] ramp", v, _RAMP_KEYS)
     key = v.get("key", "operating.speed_rpm")
     if not isinstance(key, str):
@@ -346,7 +349,17 @@ def load_spec(spec: str | Path | Mapping[str, Any]) -> SweepSpec:
             raise SweepSpecError(f"[grid] {k!r} must be a non-empty list; got []")
         if any(isinstance(x, list | Mapping) for x in v):
             raise SweepSpecError(f"[grid] {k!r} must be a list of scalars; got {v!r}")
-    if ramp is not None:
+    if isinstance(ramp, str):
+        # true run-up: every case starts at RPM0 and ramps to RPM1 over [sweep] duration_s
+        try:
+            rpm0, rpm1 = parse_speed_ramp(ramp, "[sweep] ramp")
+        except ConfigError as exc:
+            raise SweepSpecError(str(exc)) from None
+        for k, v in (("operating.speed_rpm", rpm0), ("dynamics.ramp_end_rpm", rpm1)):
+            if k in grid or k in fixed:
+                raise SweepSpecError(f"[sweep] ramp = {ramp!r} sets {k!r}, which is also in [grid] or [set]")
+            fixed[k] = v
+    elif ramp is not None:
         rk, rvals = _ramp(ramp, grid)
         grid[rk] = rvals
     for k in grid:

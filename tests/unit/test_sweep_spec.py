@@ -156,3 +156,29 @@ def test_spec_hash_changes_with_spec():
     c = load_spec(spec({"crack.depth_pct": [0, 20]}, sweep={"noise": False}))
     assert len({a.sha256, b.sha256, c.sha256}) == 3
     assert a.sha256 == load_spec(spec({"crack.depth_pct": [0, 20]})).sha256
+
+
+def test_ramp_string_is_a_true_run_up_of_every_case():
+    import math
+
+    from itvms.assembly import assemble
+
+    sp = load_spec(spec({"crack.depth_pct": [0, 40]}, sweep={"ramp": "600:3000"}))
+    assert len(sp.cases) == 2  # no extra axis
+    for c in sp.cases:
+        assert (c.config.operating.speed_rpm, c.config.dynamics.ramp_end_rpm) == (600.0, 3000.0)
+        opts = assemble(c.config).dynamics.simulate_options()
+        assert opts["ramp_end_omega1"] == pytest.approx(3000.0 * 2.0 * math.pi / 60.0)
+
+
+@pytest.mark.parametrize(
+    "sweep, grid, match",
+    [
+        ({"ramp": "600"}, None, r"\[sweep\] ramp must be RPM0:RPM1"),
+        ({"ramp": "600:-3"}, None, r"\[sweep\] ramp RPM1 must be a pinion speed in \(0, 1e6\] rpm"),
+        ({"ramp": "600:3000"}, {"operating.speed_rpm": [600, 900]}, r"also in \[grid\] or \[set\]"),
+    ],
+)
+def test_ramp_string_errors(sweep, grid, match):
+    with pytest.raises(SweepSpecError, match=match):
+        load_spec(spec(grid, sweep=sweep))

@@ -117,3 +117,25 @@ def test_resonance_passage_at_the_natural_frequency():
     f_fast, _, _ = _peak_mesh_frequency(0.25)
     assert f_fast > f_slow, "a faster run-up must pass the resonance later (lag of the response)"
     assert f_fast / fn - 1.0 < 2.0 * zeta
+
+
+def test_time_synchronous_average_follows_the_angle_under_a_ramp():
+    """A signal locked to the angle, x = sin(z theta) + a pulse at theta = pi (mod 2 pi), sampled at
+    uniform times of a run-up 1200 -> 3600 rpm: the angle-domain TSA recovers the angle waveform
+    (cubic-spline order tracking, >= 40 samples per mesh period: error < 1e-3 of the amplitude),
+    while the samples-per-revolution average of a constant-speed record would smear it."""
+    from dynamics.diagnostics import time_synchronous_average
+
+    w0, T, fs, z = 2 * math.pi * 20.0, 0.25, 51200.0, 16
+    alpha = 2.0 * w0 / T
+    t = np.arange(int(T * fs)) / fs
+    th = w0 * t + 0.5 * alpha * t**2
+
+    def shape(a):
+        return np.sin(z * a) + np.exp(-(((np.mod(a, 2 * math.pi) - math.pi) / 0.05) ** 2))
+
+    tsa, revs = time_synchronous_average(shape(th), np.mod(th, 2 * math.pi))
+    assert revs == int(th[-1] // (2 * math.pi))
+    exact = shape(th[0] + 2 * math.pi * np.arange(tsa.size) / tsa.size)
+    err = np.max(np.abs(tsa - exact))
+    assert err < 1e-3, f"TSA under a ramp off the angle-locked waveform by {err:.2e}"
