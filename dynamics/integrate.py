@@ -706,7 +706,7 @@ def simulate(
         Run-up (or run-down): the nominal pinion speed rises linearly over the record from
         ``params.omega1`` to this value, rad/s (> 0), i.e. ``alpha1 = (ramp_end_omega1 - omega1) /
         duration_s`` from the end of the warm-up (run at ``params.omega1``) on; the drive supplies
-        the torque that accelerates the train (``docs/model/dynamics.md`` section 4.5). ``None``
+        the torque that accelerates the train (``docs/model/dynamics.md`` section 4.6). ``None``
         (default) or ``params.omega1``: constant speed. The ramp goes to ``result.info["ramp"]``.
 
     Returns

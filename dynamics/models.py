@@ -72,7 +72,7 @@ class Segment:
 
 @dataclass(frozen=True)
 class SpeedRamp:
-    """A linear run-up of the nominal motion (``docs/model/dynamics.md`` section 4.5).
+    """A linear run-up of the nominal motion (``docs/model/dynamics.md`` section 4.6).
 
     From ``t0`` on the nominal pinion speed is ``Omega1(t) = Omega1 + alpha1 (t - t0)`` (``Omega1``:
     ``params.omega1``), so the nominal angles are ``Omega_j t + alpha_j (t - t0)^2 / 2`` with every
@@ -162,7 +162,7 @@ class ModelSpec:
     drive: str = "phi1"
 
     def ramp_force(self, alpha1: float) -> np.ndarray:
-        """Extra generalised forces of a nominal pinion acceleration ``alpha1`` rad/s^2 (section 4.5).
+        """Extra generalised forces of a nominal pinion acceleration ``alpha1`` rad/s^2 (section 4.6).
 
         In the relative coordinates each inertia ``I_j`` sees ``-I_j rho_j alpha1`` (``rho_j``: its
         nominal speed per pinion speed, ``r_b1 x rigid_mode``); the drive supplies the torque

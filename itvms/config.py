@@ -324,7 +324,7 @@ class DynamicsConfig:
     #: shaft damping ratio (8dof)
     shaft_damping_ratio: float = 0.02
     #: run-up: pinion speed at the end of the record, rpm; the speed rises linearly over duration_s
-    #: from operating.speed_rpm (0 = constant speed; docs/model/dynamics.md section 4.5)
+    #: from operating.speed_rpm (0 = constant speed; docs/model/dynamics.md section 4.6)
     ramp_end_rpm: float = 0.0
 
     def validate(self) -> None:

@@ -1,4 +1,4 @@
-"""Run-up (linear speed ramp of the nominal motion), ``docs/model/dynamics.md`` section 4.5.
+"""Run-up (linear speed ramp of the nominal motion), ``docs/model/dynamics.md`` section 4.6.
 
 Independent sources: the closed-form kinematics of a constant angular acceleration
 (``theta = Omega0 t + alpha t^2 / 2``, so a full mesh period ``2 pi / z`` lasts ``dt`` with
@@ -43,7 +43,8 @@ def test_instantaneous_mesh_frequency_follows_the_ramp():
     """Up-crossings of k - k0 of a k0 (1 + r sin(z theta)) table lie at theta = 2 pi m / z; between two
     of them the mean speed of a uniformly accelerated rotation is the speed at the midpoint time, so
     1 / dt = z Omega(t_mid) / 2 pi. The relative rotation phi_a (~1e-6 rad vibratory) and the linear
-    interpolation of the crossing (40+ samples per mesh period) bound the error below 1e-4."""
+    interpolation of the crossing (40+ samples per mesh period) bound the error below 5e-5 (measured
+    7e-6)."""
     tab = sine_table(k0=3.6e8, z=16)
     p = dyn_params(tab, {"model": "1dof"})
     r = simulate(tab, p, duration_s=0.05, warmup_revs=1, ramp_end_omega1=3.0 * p.omega1)
@@ -57,7 +58,7 @@ def test_instantaneous_mesh_frequency_follows_the_ramp():
     f_exp = 16 * (p.omega1 + alpha * t_mid) / (2.0 * math.pi)
     assert f_exp[-1] > 2.5 * f_exp[0]  # the frequency really sweeps
     err = np.max(np.abs(f_meas / f_exp - 1.0))
-    assert err < 1e-4, f"instantaneous mesh frequency off z Omega(t)/2pi (closed form) by {err:.2e}"
+    assert err < 5e-5, f"instantaneous mesh frequency off z Omega(t)/2pi (closed form) by {err:.2e}"
     # the recorded pinion speed is the nominal ramp plus a small vibration
     w = p.omega1 + alpha * r.t
     assert np.max(np.abs(r["speed1"] / w - 1.0)) < 1e-2
@@ -87,8 +88,8 @@ def test_both_engines_agree_on_a_ramp(btable):
     for k in ("dte", "mesh_force", "ay1", "speed1"):
         scale = np.ptp(a[k]) or 1.0
         d = np.max(np.abs(a[k] - b[k])) / scale
-        # both at rtol 1e-8 (shared event locations): differences at the solver-tolerance level
-        assert d < 1e-5, f"{k}: dop853 and solve_ivp differ by {d:.2e} of the range on a ramp"
+        # both at rtol 1e-8 (same events): measured 2e-9..1e-8 of the range, the solver-tolerance level
+        assert d < 1e-7, f"{k}: dop853 and solve_ivp differ by {d:.2e} of the range on a ramp"
 
 
 def _peak_mesh_frequency(duration: float) -> tuple[float, float, float]:
