@@ -145,8 +145,8 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
     averaged as they are; otherwise the record is resampled to ``revs * n_per_rev`` points by
     Fourier (band-limited) interpolation. Both assume a constant speed within the record (the
     simulated speed fluctuation is ~1e-5); linear angle-domain interpolation is avoided because it
-    attenuates the mesh-mode ringing by several percent at typical rates. When the angle step varies
-    by more than 0.1 % over the record (a run-up), the signal is instead resampled in the angle
+    attenuates the mesh-mode ringing by several percent at typical rates. When the mean angle step of
+    the last tenth of the record differs from the first tenth's by more than 0.1 % (a run-up), the signal is instead resampled in the angle
     domain at ``n_per_rev`` equal angle steps per revolution (default: the power of two >= the
     samples per revolution at the slowest speed) by a cubic spline through ``(theta_k, x_k)``
     (order tracking, e.g. Fyfe & Munck 1997, *Mech. Syst. Signal Process.* 11(2), 187-205).
@@ -177,7 +177,8 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
     step = (th[-1] - th[0]) / (th.size - 1)
     spr = 2 * math.pi / step  # samples per revolution
     dth = np.diff(th)
-    if dth.size > 1 and float(np.max(np.abs(dth - step))) > 1e-3 * step:  # speed not constant
+    m = max(1, dth.size // 10)
+    if abs(float(np.mean(dth[-m:]) - np.mean(dth[:m]))) > 1e-3 * step:  # speed trend: a run-up
         if np.any(dth <= 0.0):
             raise ConfigError("angle must increase (forward rotation)")
         revs = int(math.floor((th[-1] - th[0]) / (2 * math.pi) * (1.0 + 1e-12)))
