@@ -34,6 +34,7 @@ __all__ = [
     "ModelConfig",
     "TableConfig",
     "DynamicsConfig",
+    "parse_speed_ramp",
     "load_config",
     "apply_overrides",
     "config_to_dict",
@@ -269,6 +270,26 @@ class TableConfig:
             _check_range(f"table.loads_N[{i}]", f, 0.0, None, lo_open=True)
 
 
+def parse_speed_ramp(text: Any, name: str = "ramp") -> tuple[float, float]:
+    """``"RPM0:RPM1"`` -> ``(rpm0, rpm1)``: start and end pinion speeds of a run-up, rpm, each in (0, 1e6].
+
+    ``name`` is the option named in the :class:`~itvms.errors.ConfigError` (e.g. ``"--ramp"``).
+    """
+    parts = text.split(":") if isinstance(text, str) else []
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        rpm = (float(parts[0]), float(parts[1]))
+    except ValueError:
+        raise ConfigError(
+            f"{name} must be RPM0:RPM1 (two pinion speeds in rpm, e.g. 600:3000); got {text!r}"
+        ) from None
+    for which, v in zip(("RPM0", "RPM1"), rpm, strict=True):
+        if not (math.isfinite(v) and 0.0 < v <= 1e6):
+            raise ConfigError(f"{name} {which} must be a pinion speed in (0, 1e6] rpm; got {v!r} in {text!r}")
+    return rpm
+
+
 @dataclass(frozen=True)
 class DynamicsConfig:
     """Lumped-parameter vibration model settings; the dynamics package reads these."""
@@ -302,6 +323,9 @@ class DynamicsConfig:
     shaft_length_mm: float = 100.0
     #: shaft damping ratio (8dof)
     shaft_damping_ratio: float = 0.02
+    #: run-up: pinion speed at the end of the record, rpm; the speed rises linearly over duration_s
+    #: from operating.speed_rpm (0 = constant speed; docs/model/dynamics.md section 4.6)
+    ramp_end_rpm: float = 0.0
 
     def validate(self) -> None:
         _check_range("dynamics.ste_amplitude_um", self.ste_amplitude_um, 0.0, 1e3)
@@ -327,6 +351,8 @@ class DynamicsConfig:
         _check_range("dynamics.bearing_stiffness_N_m", self.bearing_stiffness_N_m, 0.0, None, lo_open=True)
         _check_range("dynamics.bearing_damping_N_s_m", self.bearing_damping_N_s_m, 0.0, None)
         _check_range("dynamics.backlash_um", self.backlash_um, 0.0, 1e4)
+        if self.ramp_end_rpm != 0.0:
+            _check_range("dynamics.ramp_end_rpm (0 = no ramp)", self.ramp_end_rpm, 0.0, 1e6, lo_open=True)
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,7 @@ table; this module adds the simulate-specific options and runs::
 
     itvms simulate [--config FILE] [--table FILE] [--set dynamics.model=1dof ...]
                    [--duration S] [--rate HZ] [--json] [--mcap FILE] [--rrd FILE] [--plot FILE]
+                   [--ramp RPM0:RPM1] [--spectrogram FILE]
 
 Errors (:class:`itvms.errors.ItvmsError` subclasses) propagate to the caller, which prints them.
 """
@@ -23,10 +24,11 @@ from dynamics.integrate import simulate
 from dynamics.logs import write_mcap, write_rrd
 from dynamics.noise import NoiseModel, add_noise
 from dynamics.params import DynamicsParameters, parameters_from_table
-from dynamics.plots import save_overview
+from dynamics.plots import save_overview, save_spectrogram
 from dynamics.result import SimulationResult
 from itvms.assembly import Assembly, as_assembly
-from itvms.config import Config
+from itvms.config import Config, parse_speed_ramp
+from itvms.errors import ConfigError
 
 __all__ = ["add_arguments", "run", "summary", "params_for", "simulate_run", "log_metadata"]
 
@@ -63,6 +65,21 @@ NOISY_INDICATORS = ("rms", "kurtosis", "crest_factor", "fm0", "fm4", "na4")
 SENSOR_NOISE = NoiseModel(snr_db=30.0)
 
 
+class _RampAction(argparse.Action):
+    """``--ramp RPM0:RPM1`` sets ``operating.speed_rpm = RPM0`` and ``dynamics.ramp_end_rpm = RPM1``
+    (appended to the ``--set`` overrides, so the table and the run see the start speed)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            rpm0, rpm1 = parse_speed_ramp(values, "--ramp")
+        except ConfigError as exc:
+            raise argparse.ArgumentError(self, str(exc)) from None
+        setattr(namespace, self.dest, (rpm0, rpm1))
+        overrides = list(getattr(namespace, "overrides", None) or [])
+        overrides += [f"operating.speed_rpm={rpm0!r}", f"dynamics.ramp_end_rpm={rpm1!r}"]
+        namespace.overrides = overrides
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the ``simulate`` options to an (sub)parser."""
     parser.add_argument(
@@ -91,6 +108,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="FILE",
         default=None,
         help="save a figure (time signals, spectrum, per-revolution plot) to FILE",
+    )
+    parser.add_argument(
+        "--ramp",
+        action=_RampAction,
+        metavar="RPM0:RPM1",
+        default=None,
+        help="run-up: the pinion speed rises linearly from RPM0 to RPM1 over the recorded duration "
+        "(sets operating.speed_rpm and dynamics.ramp_end_rpm)",
+    )
+    parser.add_argument(
+        "--spectrogram",
+        metavar="FILE",
+        default=None,
+        help="save the spectrogram of the vibration signal (mesh orders, natural frequencies) to FILE",
     )
 
 
@@ -235,6 +266,8 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     label = "cracked" if table_healthy is not None else "simulate"
     result = simulate_run(table, cfg, progress=f"simulate {label}", **kw)
     out = summary(result, noise_key=label)
+    if "ramp" in result.info:
+        out["ramp"] = dict(result.info["ramp"])
     healthy = None
     if table_healthy is not None:
         healthy = simulate_run(table_healthy, cfg, progress="simulate healthy", **kw)
@@ -261,10 +294,16 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         )
     if getattr(args, "plot", None):
         save_overview(result, args.plot, healthy=healthy)
+    if getattr(args, "spectrogram", None):
+        save_spectrogram(result, args.spectrogram)
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(out, allow_nan=False, sort_keys=False) + "\n")
     else:
-        sys.stdout.write(_text(out, healthy is not None))
+        text = _text(out, healthy is not None)
+        if "ramp" in out:
+            r = out["ramp"]
+            text += f"run-up {r['start_rpm']:.6g} -> {r['end_rpm']:.6g} rpm over {r['duration_s']:g} s\n"
+        sys.stdout.write(text)
     return 0
 
 
