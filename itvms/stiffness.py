@@ -31,6 +31,8 @@ __all__ = [
     "contact_model_for",
     "mesh_model_for",
     "healthy_of",
+    "raw_table_curves",
+    "table_from_curves",
 ]
 
 
@@ -233,6 +235,83 @@ def healthy_of(cfg: Config | Assembly) -> Config | Assembly:
     return replace(cfg, crack=replace(cfg.crack, type="none"), record=record, is_baseline=False)
 
 
+def raw_table_curves(
+    cfg: Config | Assembly,
+    *,
+    healthy: bool = False,
+    loads_N=None,
+    result: StiffnessResult | None = None,
+):
+    """The unregularised curves of a stiffness table: ``(curve, k_raw, load_axis, pair)``.
+
+    ``curve`` is the curve at the operating torque (angle grid and discontinuities), ``k_raw`` its k
+    (shape (M,)) or, with a load axis ``loads_N`` (N; default ``cfg.table.loads_N``), one curve per
+    load (shape (n_loads, M)); ``load_axis`` is None without a load axis.
+    """
+    if healthy:
+        cfg = healthy_of(cfg)
+    a = as_assembly(cfg)
+    loads = tuple(a.table.loads if loads_N is None else loads_N)
+    if result is not None and result.cfg == cfg:
+        curve, pair = (result.healthy if healthy else result.cracked), result.model.pair
+    else:
+        curve, pair = _curve(a)
+    if loads:
+        k_raw = np.vstack([_curve(a, load=F)[0].k for F in loads])
+        return curve, k_raw, np.asarray(loads, dtype=float), pair
+    return curve, curve.k, None, pair
+
+
+def table_from_curves(
+    cfg: Config | Assembly,
+    k_raw,
+    *,
+    healthy: bool = False,
+    loads_N=None,
+    regularise_deg: float | None = None,
+    extra_metadata: dict | None = None,
+):
+    """Stiffness table of ``cfg``'s angle grid with the given raw k (e.g. an ensemble mean).
+
+    ``k_raw`` has the shape :func:`raw_table_curves` returns for the same ``loads_N``; the angle grid,
+    discontinuities and metadata are those of ``cfg`` (healthy if ``healthy``), ``extra_metadata``
+    is merged into the metadata.
+    """
+    if healthy:
+        cfg = healthy_of(cfg)
+    a = as_assembly(cfg)
+    loads = tuple(a.table.loads if loads_N is None else loads_N)
+    curve, pair = _curve(a)
+    k_raw = np.asarray(k_raw, dtype=float)
+    want = (len(loads), curve.k.size) if loads else curve.k.shape
+    if k_raw.shape != want:
+        raise ValueError(f"table_from_curves: k_raw must have shape {want}; got {k_raw.shape}")
+    return _make(
+        a,
+        curve,
+        k_raw,
+        np.asarray(loads, dtype=float) if loads else None,
+        pair,
+        regularise_deg,
+        extra_metadata,
+    )
+
+
+def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg, extra_metadata=None):
+    width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
+    meta = table_metadata(a, pair, a.model.label)
+    meta.update(extra_metadata or {})
+    return make_table(
+        curve.angle,
+        k_raw,
+        load_N=load_axis,
+        discontinuities=list(curve.discontinuities),
+        metadata=meta,
+        regularise_deg=width,
+        regularise_transitions=a.table.regularise_transitions,
+    )
+
+
 def build_table(
     cfg: Config | Assembly,
     *,
@@ -247,28 +326,6 @@ def build_table(
     values, N) adds a load axis; default ``cfg.table.loads_N``, empty = one curve at the operating
     torque. ``regularise_deg`` defaults to ``cfg.table.regularise_deg``.
     """
-    if healthy:
-        cfg = healthy_of(cfg)
-    a = as_assembly(cfg)
-    loads = tuple(a.table.loads if loads_N is None else loads_N)
-    width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
-    if result is not None and result.cfg == cfg:
-        curve, pair = (result.healthy if healthy else result.cracked), result.model.pair
-    else:
-        curve, pair = _curve(a)
-    meta = table_metadata(a, pair, a.model.label)
-    if loads:
-        k_raw = np.vstack([_curve(a, load=F)[0].k for F in loads])
-        load_axis = np.asarray(loads, dtype=float)
-    else:
-        k_raw = curve.k
-        load_axis = None
-    return make_table(
-        curve.angle,
-        k_raw,
-        load_N=load_axis,
-        discontinuities=list(curve.discontinuities),
-        metadata=meta,
-        regularise_deg=width,
-        regularise_transitions=a.table.regularise_transitions,
-    )
+    curve, k_raw, load_axis, pair = raw_table_curves(cfg, healthy=healthy, loads_N=loads_N, result=result)
+    a = as_assembly(healthy_of(cfg) if healthy else cfg)
+    return _make(a, curve, k_raw, load_axis, pair, regularise_deg)

@@ -53,6 +53,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--regularise", type=float, metavar="DEG", help="C1 blend width at jumps (deg of rotation)"
     )
     p.add_argument("--loads", metavar="F1,F2,...", help="load axis of the table: mesh forces in N")
+    p.add_argument(
+        "--ensemble",
+        type=int,
+        metavar="N",
+        help="N roughness realisations (seeds surface.seed ... +N-1): mean and 5-95 %% band",
+    )
+    p.add_argument("--workers", type=int, metavar="W", help="processes of --ensemble (default min(N, cores))")
 
     p = sub.add_parser("ehl", help="solve one line-contact EHL problem (default: baseline pitch point)")
     _common(p)

@@ -12,8 +12,9 @@ from itvms.app import ehl, fmu, mainjob, simulate, studies, sweep, validate
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt
 from itvms.config import Config
+from itvms.ensemble import ensemble_table, run_ensemble
 from itvms.errors import ConfigError
-from itvms.plots.stiffness import plot_healthy_cracked
+from itvms.plots.stiffness import plot_ensemble, plot_healthy_cracked
 from itvms.stiffness import build_table, compute_stiffness
 from itvms.table import StiffnessTable
 
@@ -65,20 +66,52 @@ def cmd_stiffness(args, cfg: Config) -> int:
         summary["dry"] = {
             k: dry[k] for k in ("healthy", "cracked", "max_reduction_single_pct", "max_reduction_double_pct")
         }
+    ens = None
+    if getattr(args, "ensemble", None) is not None:
+        loads = _parse_loads(args.loads) if args.out else None
+        ens = run_ensemble(cfg, args.ensemble, workers=args.workers, table=bool(args.out), loads_N=loads)
+        summary["ensemble"] = {**ens.summary(), "wall_s": ens.wall_s, "workers": ens.workers}
     if args.out:
         loads = _parse_loads(args.loads)
-        table = build_table(cfg, loads_N=loads, regularise_deg=args.regularise, result=res)
+        if ens is not None:
+            table = ensemble_table(ens, regularise_deg=args.regularise)
+        else:
+            table = build_table(cfg, loads_N=loads, regularise_deg=args.regularise, result=res)
         table.save(args.out)
         summary["table"] = {"path": str(args.out), "content_hash": table.content_hash}
     if args.csv:
         _write_curves_csv(args.csv, res)
     if args.plot:
-        plot_healthy_cracked(args.plot, res)
+        if ens is not None:
+            plot_ensemble(args.plot, res, ens)
+        else:
+            plot_healthy_cracked(args.plot, res)
     if args.json:
         _emit_json(summary)
     else:
         _print_summary(summary)
+        if ens is not None:
+            _print_ensemble(summary["ensemble"])
     return 0
+
+
+def _print_ensemble(e: dict) -> None:
+    print(
+        f"ensemble of {e['n']} roughness realisations (seeds {e['seeds'][0]}..{e['seeds'][-1]}), "
+        f"{e['wall_s']:.1f} s on {e['workers']} process(es): mean [p05, p95]"
+    )
+    for path, b in _band_leaves(e):
+        unit = "%" if path.endswith("_pct") else ""
+        print(f"  {path:42s} {b['mean']:.5g} [{b['p05']:.5g}, {b['p95']:.5g}] {unit}".rstrip())
+
+
+def _band_leaves(d: dict, prefix: str = ""):
+    """(dotted path, band) of every ``{"mean", "p05", "p95"}`` leaf of an ensemble summary."""
+    for k, v in d.items():
+        if isinstance(v, dict) and set(v) == {"mean", "p05", "p95"}:
+            yield prefix + k, v
+        elif isinstance(v, dict):
+            yield from _band_leaves(v, f"{prefix}{k}.")
 
 
 def _write_curves_csv(path, res) -> None:

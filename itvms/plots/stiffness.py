@@ -11,7 +11,13 @@ import numpy as np
 from itvms.plots import STIFFNESS_LABEL, legend_outside, save_figure, shade_contact, wrapped_deg
 from itvms.plots import pyplot as _plt
 
-__all__ = ["plot_curves", "plot_healthy_cracked", "plot_model_comparison", "plot_contact_modes"]
+__all__ = [
+    "plot_curves",
+    "plot_healthy_cracked",
+    "plot_ensemble",
+    "plot_model_comparison",
+    "plot_contact_modes",
+]
 
 _XLABEL = "rotation angle of the cracked gear (°)"
 
@@ -92,6 +98,58 @@ def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_fi
         meshing_interval_deg=_meshing_interval_deg(c),
         return_figure=return_figure,
     )
+
+
+def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return_figure: bool = False):
+    """Ensemble mean of the healthy and cracked curves with their shaded 5–95 % bands.
+
+    Top: the mean curves and the bands (N/m); bottom: the band relative to the mean (%), where a
+    narrow band is readable. ``result`` (a :class:`itvms.stiffness.StiffnessResult`, any realisation)
+    gives the mesh period and the meshing interval; ``ensemble`` is an
+    :class:`itvms.ensemble.EnsembleResult`. Returns the path (and the open figure when ``return_figure``).
+    """
+    plt = _plt()
+    c = result.cracked
+    T = math.degrees(c.mesh_period)
+    crack = result.cfg.crack
+    fig, (ax, ax2) = plt.subplots(
+        2, 1, figsize=(9.0, 6.0), dpi=130, sharex=True, height_ratios=(2, 1), layout="constrained"
+    )
+    for which, color, lab in (
+        ("healthy", "k", "healthy"),
+        ("cracked", "r", f"{crack.type} crack, depth {crack.depth_pct:g} %"),
+    ):
+        b = ensemble.curve_band(which)
+        a, m, lo, hi = wrapped_deg(ensemble.angle, b["mean"], b["p05"], b["p95"])
+        ax.fill_between(a, lo / 1e8, hi / 1e8, color=color, alpha=0.25, lw=0, label=f"{lab}: 5–95 % band")
+        ax.plot(a, m / 1e8, color=color, lw=1.2, label=f"{lab}: mean")
+        ax2.fill_between(
+            a,
+            (lo - m) / m * 100.0,
+            (hi - m) / m * 100.0,
+            color=color,
+            alpha=0.3,
+            lw=0,
+            label=f"{lab}: 5–95 % band",
+        )
+    window = (-1.0 * T, window_periods * T)
+    ax.set_xlim(*window)
+    E = _meshing_interval_deg(c)
+    shade_contact(ax, T, E, window)
+    shade_contact(ax2, T, E, window, labels=False)
+    ax2.axhline(0.0, color="0.3", lw=0.6)
+    ax2.set_xlabel(_XLABEL)
+    ax.set_ylabel(STIFFNESS_LABEL)
+    ax2.set_ylabel("band about the mean (%)")
+    ax.set_title(
+        f"Mesh stiffness over {ensemble.n} roughness realisations "
+        f"(seeds {ensemble.seeds[0]}–{ensemble.seeds[-1]}, {result.label} contact model)",
+        fontsize=10,
+    )
+    for x in (ax, ax2):
+        x.grid(alpha=0.3)
+    legend_outside(ax, fontsize=8)
+    return _finish(fig, path, return_figure)
 
 
 def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool = False):
