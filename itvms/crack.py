@@ -31,7 +31,6 @@ tooth is loaded like a healthy one (open-crack model), which produces the stiffn
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,7 +43,24 @@ __all__ = ["CrackGeometry", "CrackWarning", "build_crack"]
 
 
 class CrackWarning(UserWarning):
-    """The crack reaches where the section model cannot follow it (the part is ignored)."""
+    """Kept for callers that filter it; a crack leaving the tooth is now a :class:`CrackError`."""
+
+
+def _leaves_tooth_message(kind, depth, ups, loc, x_E, y_E, x_G, x_root) -> str:
+    """One-line refusal of a crack whose tip lies below the root circle, with the limits that hold.
+
+    The tip reaches the root circle (x_G = x_root) at depth ``(x_E - x_root) tan(ups) / y_E`` for the
+    given angle, or at angle ``atan(depth y_E / (x_E - x_root))`` for the given depth (Eq. 21).
+    """
+    run = x_E - x_root
+    depth_max = run * math.tan(ups) / y_E * 100.0 if run > 0.0 else 0.0
+    angle_min = math.degrees(math.atan2(depth * y_E, run)) if run > 0.0 else 90.0
+    return (
+        f"the {kind} crack leaves the tooth: its tip lies {(x_root - x_G) * 1e3:.3f} mm below the root circle "
+        f"(in the rim, outside the potential-energy tooth model); with crack.location_pct = {loc * 100.0:g} "
+        f"the limit is crack.depth_pct <= {depth_max:.4g} at crack.angle_deg = {math.degrees(ups):g}, or "
+        f"crack.angle_deg >= {angle_min:.4g} at crack.depth_pct = {depth * 100.0:g}"
+    )
 
 
 @dataclass(frozen=True)
@@ -153,12 +169,7 @@ def build_crack(gear: GearGeometry, spec) -> CrackGeometry | None:
             f"crack.angle_deg ({math.degrees(ups):g})"
         )
     if x_G < x_root:
-        warnings.warn(
-            f"the crack tip lies {(x_root - x_G) * 1e3:.3f} mm below the root circle, in the rim: that part of the "
-            "crack is outside the cantilever model and is ignored (docs/MODEL.md, Cracks)",
-            CrackWarning,
-            stacklevel=2,
-        )
+        raise CrackError(_leaves_tooth_message(kind, depth, ups, loc, x_E, y_E, x_G, x_root))
     if kind == "surface" and r_E >= gear.r_a:
         raise CrackError(f"crack.location_pct puts the surface crack at the tooth tip; got {loc * 100:g} %")
 

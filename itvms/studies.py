@@ -32,6 +32,7 @@ import math
 import os
 import sys
 import time
+import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
@@ -42,7 +43,8 @@ import numpy as np
 
 from itvms.assembly import assemble
 from itvms.config import Config, CrackConfig
-from itvms.errors import ConfigError
+from itvms.ensemble import QUANTILES, ensemble_seeds, realisation_config
+from itvms.errors import ConfigError, CrackError
 from itvms.mesh import build_mesh_model, mesh_stiffness
 from itvms.stiffness import contact_model_for
 
@@ -62,6 +64,8 @@ __all__ = [
     "relative_variation",
     "write_curves_csv",
     "REDUCTION_COLUMNS",
+    "BAND_COLUMNS",
+    "BAND_STATS",
     "SENSITIVITY_COLUMNS",
     "PATH_COLUMNS",
     "compute_case",
@@ -118,6 +122,8 @@ class StudyDef:
     values: Mapping[str, tuple[Any, ...]]
     fmt: Callable[[Any], str]
     sensitivity: bool = True
+    #: module study only: scale the bore radii with the module (False: keep the baseline bores)
+    scale_bores: bool = True
 
 
 def _both(*values: Any) -> dict[str, tuple[Any, ...]]:
@@ -201,11 +207,23 @@ STUDIES: dict[str, StudyDef] = {
             _both(2.0, 3.0, 4.5),
             lambda v: f"module={v:g}mm",
         ),
+        StudyDef(
+            # variant: the bores of the baseline kept at every module, so h_f = r_f/r_int changes and
+            # the Sainsot foundation fit is extrapolated (FoundationRangeWarning, in the table notes)
+            "module_fixed_bores",
+            "module (same torque, bores fixed)",
+            "Fig. 19 variant",
+            "module (mm)",
+            ("gear", "module_mm"),
+            _both(2.0, 3.0, 4.5),
+            lambda v: f"module={v:g}mm",
+            scale_bores=False,
+        ),
     )
 }
 
-#: valid study names, in the paper's order
-STUDY_NAMES: tuple[str, ...] = tuple(STUDIES)
+#: the paper's studies, in its order (``itvms study all``); :data:`STUDIES` also holds their variants
+STUDY_NAMES: tuple[str, ...] = tuple(n for n in STUDIES if n != "module_fixed_bores")
 
 
 @dataclass(frozen=True)
@@ -230,10 +248,13 @@ def case_config(base: Config, study: StudyDef, crack_type: str, value: Any) -> C
     The module study keeps the torque and scales the tooth with the module (the paper, section 3.7):
     ``gear.module_mm`` is set and both bore radii are scaled by ``module / base module``, so the whole
     gear body is geometrically similar. Face width, material and surface roughness stay as in ``base``.
+    The variant ``module_fixed_bores`` (``StudyDef.scale_bores = False``) keeps the bores of ``base``.
     """
     section, key = study.key
     changes: dict[str, dict[str, Any]] = {"crack": {"type": crack_type}}
-    if section == "gear" and key == "module_mm":
+    if section == "gear" and key == "module_mm" and not study.scale_bores:
+        changes["gear"] = {"module_mm": float(value)}
+    elif section == "gear" and key == "module_mm":
         scale = float(value) / base.gear.module_mm
         changes["gear"] = {
             "module_mm": float(value),
@@ -266,7 +287,7 @@ def get_study(name: str) -> StudyDef:
     try:
         return STUDIES[name]
     except KeyError:
-        raise ConfigError(f"unknown study {name!r}; valid names: {', '.join(STUDY_NAMES)} or 'all'") from None
+        raise ConfigError(f"unknown study {name!r}; valid names: {', '.join(STUDIES)} or 'all'") from None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -299,12 +320,26 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
         (bool masks over the cracked tooth's meshing interval), ``mesh_period`` (rad), ``model``,
         ``wall_s`` (wall time of the cracked curve: cracked-tooth compliance + load-shared mesh
         stiffness, s) and ``shared_s`` (contact model + healthy curve, shared by the group, s).
+        A case whose crack the tooth model refuses (:class:`~itvms.errors.CrackError`, e.g. a crack
+        leaving the tooth) gives ``{"label", "refused": message}`` instead.
     """
     if not jobs:
         return []
     key = contact_key(jobs[0][0])
     if any(contact_key(c) != key for c, _ in jobs):
         raise ValueError("compute_cases: the jobs of one group must share their contact key")
+    with warnings.catch_warnings(record=True) as shared_rec:
+        # model-range warnings (e.g. the foundation fit extrapolated) go into the study output
+        warnings.simplefilter("always")
+        return _compute_group(key, jobs, shared_rec)
+
+
+def _warning_texts(records) -> list[str]:
+    """``"<Category>: <message>"`` of recorded warnings, first occurrence order, without repeats."""
+    return list(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in records))
+
+
+def _compute_group(key: Config, jobs, shared_rec) -> list[dict[str, Any]]:
     ka = assemble(key)
     ppm = ka.model.points_per_mesh
     gear = ka.crack.gear
@@ -315,13 +350,21 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
         build_mesh_model(pair, ka.material, ka.crack, ka.operating.torque, contact), ppm, angle_gear=gear
     )
     shared = time.perf_counter() - t0
+    n_shared = len(shared_rec)
     out = []
     for cfg, label in jobs:
         t1 = time.perf_counter()
         a = assemble(cfg)
-        model = build_mesh_model(a.pair(), a.material, a.crack, a.operating.torque, contact)
+        start = len(shared_rec)
+        try:
+            model = build_mesh_model(a.pair(), a.material, a.crack, a.operating.torque, contact)
+        except CrackError as exc:
+            # a crack the tooth model does not cover (e.g. leaving the tooth): a refused row, not a crash
+            out.append({"label": label, "refused": str(exc)})
+            continue
         cracked = mesh_stiffness(model, ppm, angle_gear=gear)
         wall = time.perf_counter() - t1
+        notes = _warning_texts([*shared_rec[:n_shared], *shared_rec[start:]])
         single, double = cracked.region_masks()
         out.append(
             {
@@ -335,6 +378,7 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
                 "model": a.model.label,
                 "wall_s": wall,
                 "shared_s": shared,
+                "warnings": notes,
             }
         )
     return out
@@ -358,6 +402,7 @@ class CaseCurves:
     model: str
     wall_s: float  # cracked curve, s
     shared_s: float = 0.0  # contact model + healthy curve of the case's group, s
+    warnings: tuple[str, ...] = ()  # model-range warnings of the case ("<Category>: <message>")
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CaseCurves:
@@ -371,6 +416,7 @@ class CaseCurves:
             str(d["model"]),
             float(d["wall_s"]),
             float(d.get("shared_s", 0.0)),
+            tuple(d.get("warnings", ())),
         )
 
     @property
@@ -522,36 +568,87 @@ REDUCTION_COLUMNS = (
     "healthy_single_mean_N_m",
     "healthy_double_mean_N_m",
     "wall_s",
+    "notes",
+)
+
+#: region statistics that get a 5-95 % band in an ensemble study: (stat key, column)
+BAND_STATS: tuple[tuple[str, str], ...] = (
+    ("max_reduction_single_pct", "max_reduction_single_pct"),
+    ("max_reduction_double_pct", "max_reduction_double_pct"),
+    ("single_mean", "single_mean_N_m"),
+    ("double_mean", "double_mean_N_m"),
+)
+
+#: extra columns of an ensemble study's reduction table (after ``notes``)
+BAND_COLUMNS: tuple[str, ...] = ("n_realisations",) + tuple(
+    f"{col}_{q}" for _, col in BAND_STATS for q in ("p05", "p95")
+)
+
+_STAT_KEYS = (
+    "max_reduction_single_pct",
+    "max_reduction_double_pct",
+    "single_mean",
+    "single_peak",
+    "double_mean",
+    "double_peak",
+    "healthy_single_mean",
+    "healthy_double_mean",
 )
 
 
+def _notes(result_notes: Sequence[str]) -> str:
+    return "; ".join(result_notes)
+
+
 def reduction_table(
-    study: StudyDef, cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: str
+    study: StudyDef,
+    cases: Sequence[Case],
+    curves: Mapping[str, CaseCurves],
+    model: str,
+    *,
+    refused: Mapping[str, str] | None = None,
+    realisations: Mapping[str, Sequence[CaseCurves]] | None = None,
 ) -> Table:
-    """Tables 2-4: maximal reduction ratio per case in the single/double regions (+ region means/peaks)."""
+    """Tables 2-4: maximal reduction ratio per case in the single/double regions (+ region means/peaks).
+
+    ``notes`` holds the model-range warnings of the case, or ``refused: <reason>`` for a case the
+    tooth model refuses (its numbers are NaN). With ``realisations`` (an ensemble over roughness
+    seeds) the statistics are the means over the realisations and :data:`BAND_COLUMNS` add their
+    5 % / 95 % quantiles.
+    """
+    refused = refused or {}
     rows = []
     for c in cases:
-        st = curves[c.key].region_stats()
-        rows.append(
-            (
-                study.name,
-                c.crack_type,
-                c.label,
-                c.value if isinstance(c.value, str) else float(c.value),
-                st["max_reduction_single_pct"],
-                st["max_reduction_double_pct"],
-                st["single_mean"],
-                st["single_peak"],
-                st["double_mean"],
-                st["double_peak"],
-                st["healthy_single_mean"],
-                st["healthy_double_mean"],
-                curves[c.key].wall_s,
-            )
-        )
-    return Table(
-        f"{study.title} ({study.figure}) — reduction ratios, model: {model}", REDUCTION_COLUMNS, tuple(rows)
+        head = (study.name, c.crack_type, c.label, c.value if isinstance(c.value, str) else float(c.value))
+        if c.key in refused:
+            row = (*head, *([math.nan] * len(_STAT_KEYS)), math.nan, f"refused: {refused[c.key]}")
+            if realisations is not None:
+                row += (0, *([math.nan] * (len(BAND_COLUMNS) - 1)))
+            rows.append(row)
+            continue
+        cv = curves[c.key]
+        if realisations is None:
+            st = cv.region_stats()
+        else:
+            per = [r.region_stats() for r in realisations[c.key]]
+            st = {k: float(np.mean([p[k] for p in per])) for k in _STAT_KEYS}
+        row = (*head, *(st[k] for k in _STAT_KEYS), cv.wall_s, _notes(cv.warnings))
+        if realisations is not None:
+            bands = []
+            for k, _ in BAND_STATS:
+                lo, hi = np.percentile([p[k] for p in per], QUANTILES)
+                bands += [float(lo), float(hi)]
+            row += (len(per), *bands)
+        rows.append(row)
+    cols = REDUCTION_COLUMNS + (BAND_COLUMNS if realisations is not None else ())
+    ens = (
+        "" if realisations is None else f", mean [5-95 %] over {_n_real(realisations)} roughness realisations"
     )
+    return Table(f"{study.title} ({study.figure}) — reduction ratios, model: {model}{ens}", cols, tuple(rows))
+
+
+def _n_real(realisations: Mapping[str, Sequence[CaseCurves]]) -> int:
+    return max((len(v) for v in realisations.values()), default=0)
 
 
 SENSITIVITY_COLUMNS = (
@@ -572,15 +669,31 @@ def relative_variation(k_high: float, k_low: float) -> float:
 
 
 def sensitivity_table(
-    study: StudyDef, cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: str
+    study: StudyDef,
+    cases: Sequence[Case],
+    curves: Mapping[str, CaseCurves],
+    model: str,
+    *,
+    realisations: Mapping[str, Sequence[CaseCurves]] | None = None,
 ) -> Table:
-    """Tables 5-6: relative variation of the cracked region mean/peak between the two sweep ends."""
+    """Tables 5-6: relative variation of the cracked region mean/peak between the two sweep ends.
+
+    The ends are the first and last computed cases (refused cases are left out); in an ensemble the
+    region statistics are the means over the realisations.
+    """
+
+    def stats(key: str) -> dict[str, float]:
+        if realisations is None:
+            return curves[key].region_stats()
+        per = [r.region_stats() for r in realisations[key]]
+        return {k: float(np.mean([p[k] for p in per])) for k in _STAT_KEYS}
+
     rows = []
     for ct in CRACK_TYPES:
-        cs = [c for c in cases if c.crack_type == ct]
+        cs = [c for c in cases if c.crack_type == ct and c.key in curves]
         if len(cs) < 2:
             continue
-        lo, hi = curves[cs[0].key].region_stats(), curves[cs[-1].key].region_stats()
+        lo, hi = stats(cs[0].key), stats(cs[-1].key)
         rows.append(
             (
                 study.parameter,
@@ -654,6 +767,7 @@ class StudyResult:
     cases : tuple of Case
     curves : mapping of ``Case.key`` to CaseCurves
     tables : mapping of table name (``"reduction"``, ``"sensitivity"``, ``"path"``) to Table
+        (an ensemble study's ``curves`` are the mean curves over the realisations)
     model : str
         ``dry`` / ``lubricated`` / ``lubricated+rough``.
     files : tuple of Path
@@ -666,6 +780,12 @@ class StudyResult:
     tables: Mapping[str, Table]
     model: str = ""
     files: tuple[Path, ...] = field(default=())
+    #: ``Case.key`` -> reason, for cases the tooth model refuses (no curves)
+    refused: Mapping[str, str] = field(default_factory=dict)
+    #: roughness seeds of an ensemble study (empty: the single surface of ``surface.seed``)
+    seeds: tuple[int, ...] = ()
+    #: ``Case.key`` -> the curves of each realisation (ensemble studies; ``curves`` holds their mean)
+    realisations: Mapping[str, tuple[CaseCurves, ...]] = field(default_factory=dict)
 
     def case(self, crack_type: str, value: Any) -> CaseCurves:
         """Curves of the case with ``crack_type`` and swept ``value``."""
@@ -675,16 +795,63 @@ class StudyResult:
         raise KeyError(f"no case {crack_type}/{value!r} in study {self.name}")
 
 
-def _assemble(study: StudyDef, cases: Sequence[Case], outs: Sequence[Mapping[str, Any]]) -> StudyResult:
-    curves = {c.key: CaseCurves.from_dict(o) for c, o in zip(cases, outs, strict=True)}
+def _mean_curves(per: Sequence[CaseCurves]) -> CaseCurves:
+    """Pointwise mean of the realisations of one case (masks and grid of the first; wall times summed)."""
+    f = per[0]
+    return CaseCurves(
+        f.angle,
+        np.mean([p.k_healthy for p in per], axis=0),
+        np.mean([p.k_cracked for p in per], axis=0),
+        f.single,
+        f.double,
+        f.mesh_period,
+        f.model,
+        float(sum(p.wall_s for p in per)),
+        float(sum(p.shared_s for p in per)),
+        tuple(dict.fromkeys(w for p in per for w in p.warnings)),
+    )
+
+
+def _assemble(
+    study: StudyDef, cases: Sequence[Case], outs: Sequence[Mapping[str, Any]], seeds: Sequence[int] = ()
+) -> StudyResult:
+    """Build the result from the worker outputs (``len(seeds)`` per case, case-major, in an ensemble)."""
+    n = max(len(seeds), 1)
+    refused: dict[str, str] = {}
+    curves: dict[str, CaseCurves] = {}
+    real: dict[str, tuple[CaseCurves, ...]] = {}
+    for i, c in enumerate(cases):
+        mine = outs[i * n : (i + 1) * n]
+        bad = [o["refused"] for o in mine if "refused" in o]
+        if bad:
+            refused[c.key] = bad[0]
+            continue
+        per = tuple(CaseCurves.from_dict(o) for o in mine)
+        if seeds:
+            real[c.key] = per
+            curves[c.key] = _mean_curves(per)
+        else:
+            curves[c.key] = per[0]
+    if not curves:
+        raise CrackError(f"study {study.name}: every case is refused; first: {next(iter(refused.values()))}")
     models = sorted({cv.model for cv in curves.values()})
     model = "/".join(models)
-    tables = {"reduction": reduction_table(study, cases, curves, model)}
+    r = real if seeds else None
+    tables = {"reduction": reduction_table(study, cases, curves, model, refused=refused, realisations=r)}
     if study.sensitivity:
-        tables["sensitivity"] = sensitivity_table(study, cases, curves, model)
+        tables["sensitivity"] = sensitivity_table(study, cases, curves, model, realisations=r)
     if study.name == "path":
         tables["path"] = path_table(cases, curves, model)
-    return StudyResult(study.name, tuple(cases), curves, tables, model)
+    return StudyResult(study.name, tuple(cases), curves, tables, model, (), refused, tuple(seeds), real)
+
+
+def _jobs(cases: Sequence[Case], seeds: Sequence[int], prefix: str = "") -> tuple[list[Config], list[str]]:
+    """Configs and labels of the work: one per case, or one per case and seed (case-major)."""
+    if not seeds:
+        return [c.cfg for c in cases], [f"{prefix}{c.key}" for c in cases]
+    cfgs = [realisation_config(c.cfg, s) for c in cases for s in seeds]
+    labels = [f"{prefix}{c.key}:seed={s}" for c in cases for s in seeds]
+    return cfgs, labels
 
 
 def write_curves_csv(path: str | Path, result: StudyResult) -> Path:
@@ -692,6 +859,8 @@ def write_curves_csv(path: str | Path, result: StudyResult) -> Path:
     ref = next(iter(result.curves.values()))
     cols, data = ["angle_deg"], [np.degrees(ref.angle)]
     for c in result.cases:
+        if c.key not in result.curves:  # refused case
+            continue
         cv = result.curves[c.key]
         if cv.angle.shape != ref.angle.shape or not np.allclose(cv.angle, ref.angle, rtol=0, atol=1e-12):
             raise ValueError(f"case {c.key} has a different angle grid (module/points_per_mesh changed z?)")
@@ -713,13 +882,14 @@ def run_study(
     *,
     workers: int | None = None,
     chunk: int | None = None,
+    ensemble: int | None = None,
 ) -> StudyResult:
     """Run study ``name`` about the baseline ``cfg`` (computation only; :mod:`itvms.app.studies` writes the files).
 
     Parameters
     ----------
     name : str
-        One of :data:`STUDY_NAMES`.
+        One of :data:`STUDIES` (the paper's :data:`STUDY_NAMES` and their variants).
     cfg : Config
         Baseline configuration (model flags, gear pair, crack defaults ...).
     executor : concurrent.futures.Executor, optional
@@ -729,13 +899,16 @@ def run_study(
         Worker count of the default executor.
     chunk : int, optional
         Most cases per work item (default: whole groups sharing a contact model, see :func:`plan_groups`).
+    ensemble : int, optional
+        Number of roughness realisations per case (seeds ``surface.seed ... + ensemble - 1``, see
+        :mod:`itvms.ensemble`): the curves are their mean, the reduction table gets 5-95 % bands.
     """
     study = get_study(name)
     cases = build_cases(name, cfg)
-    outs = _run_jobs(
-        [c.cfg for c in cases], [c.key for c in cases], executor, workers, f"study {name}", chunk
-    )
-    return _assemble(study, cases, outs)
+    seeds = ensemble_seeds(cfg, ensemble) if ensemble else ()
+    cfgs, labels = _jobs(cases, seeds)
+    outs = _run_jobs(cfgs, labels, executor, workers, f"study {name}", chunk)
+    return _assemble(study, cases, outs, seeds)
 
 
 def run_all(
@@ -745,22 +918,29 @@ def run_all(
     workers: int | None = None,
     names: Sequence[str] = STUDY_NAMES,
     chunk: int | None = None,
+    ensemble: int | None = None,
 ) -> dict[str, StudyResult]:
     """Run the studies ``names`` (default all) on one executor, computing shared cases once.
 
-    Computation only; :func:`itvms.app.studies.run_all` also writes the files.
+    Computation only; :func:`itvms.app.studies.run_all` also writes the files. ``ensemble`` as in
+    :func:`run_study`.
     """
     studies = [get_study(n) for n in names]
     per = [build_cases(s.name, cfg) for s in studies]
-    flat = [c for cs in per for c in cs]
-    outs = _run_jobs(
-        [c.cfg for c in flat], [f"{c.study}:{c.key}" for c in flat], executor, workers, "studies", chunk
-    )
+    seeds = ensemble_seeds(cfg, ensemble) if ensemble else ()
+    cfgs: list[Config] = []
+    labels: list[str] = []
+    for s, cs in zip(studies, per, strict=True):
+        c_, l_ = _jobs(cs, seeds, f"{s.name}:")
+        cfgs += c_
+        labels += l_
+    outs = _run_jobs(cfgs, labels, executor, workers, "studies", chunk)
     results: dict[str, StudyResult] = {}
     i = 0
+    n = max(len(seeds), 1)
     for s, cs in zip(studies, per, strict=True):
-        results[s.name] = _assemble(s, cs, outs[i : i + len(cs)])
-        i += len(cs)
+        results[s.name] = _assemble(s, cs, outs[i : i + n * len(cs)], seeds)
+        i += n * len(cs)
     return results
 
 

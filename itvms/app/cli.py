@@ -81,6 +81,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", help="study name or 'all'")
     p.add_argument("--out", default="out/studies", metavar="DIR")
     p.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: cores)")
+    p.add_argument(
+        "--ensemble",
+        type=int,
+        metavar="N",
+        help="N roughness realisations per case (seeds surface.seed ... +N-1): mean and 5-95 %% band columns",
+    )
+    p.add_argument(
+        "--fixed-bores",
+        action="store_true",
+        help="module study: keep the bore radii fixed (runs the variant module_fixed_bores)",
+    )
 
     p = sub.add_parser(
         "sweep",

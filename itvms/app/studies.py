@@ -14,6 +14,8 @@ from pathlib import Path
 
 from itvms import studies
 from itvms.config import Config
+from itvms.ensemble import ensemble_seeds
+from itvms.errors import ConfigError
 from itvms.plots.studies import plot_study
 
 __all__ = ["write_study", "run_study", "run_all", "run_cli"]
@@ -29,6 +31,19 @@ def write_study(result: studies.StudyResult, out_dir: str | Path) -> tuple[Path,
         plot_study(out / f"{result.name}.png", result, title=f"{study.figure}: I-TVMS vs {study.title}")
     )
     md = [f"## Study `{result.name}`: {study.title} ({study.figure}), model {result.model}", ""]
+    if result.seeds:
+        md += [
+            f"Ensemble of {len(result.seeds)} roughness realisations (surface.seed {result.seeds[0]}"
+            f"..{result.seeds[-1]}): values are means over the realisations, `_p05`/`_p95` their 5 % / 95 % "
+            "quantiles; the curves and the figure are the mean curves.",
+            "",
+        ]
+    for key, why in result.refused.items():
+        md += [f"- case `{key}` refused: {why}"]
+    notes = dict.fromkeys(w for cv in result.curves.values() for w in cv.warnings)
+    md += [f"- warning: {w}" for w in notes]
+    if result.refused or notes:
+        md.append("")
     for tname, tab in result.tables.items():
         stem = "path_comparison" if tname == "path" else f"{result.name}_{tname}"
         files.append(tab.to_csv(out / f"{stem}.csv"))
@@ -76,9 +91,10 @@ def run_study(
     *,
     workers: int | None = None,
     chunk: int | None = None,
+    ensemble: int | None = None,
 ) -> studies.StudyResult:
     """:func:`itvms.studies.run_study`, then :func:`write_study` into ``out_dir`` if given."""
-    res = studies.run_study(name, cfg, executor, workers=workers, chunk=chunk)
+    res = studies.run_study(name, cfg, executor, workers=workers, chunk=chunk, ensemble=ensemble)
     if out_dir is not None:
         res = studies.with_files(res, write_study(res, out_dir))
     return res
@@ -92,11 +108,12 @@ def run_all(
     workers: int | None = None,
     names: Sequence[str] = studies.STUDY_NAMES,
     chunk: int | None = None,
+    ensemble: int | None = None,
 ) -> dict[str, studies.StudyResult]:
     """:func:`itvms.studies.run_all`; with ``out_dir`` also every study's files plus
     ``sensitivity.csv`` / ``tables.md`` (all studies together) and ``timing.json``."""
     t0 = time.perf_counter()
-    results = studies.run_all(cfg, executor, workers=workers, names=names, chunk=chunk)
+    results = studies.run_all(cfg, executor, workers=workers, names=names, chunk=chunk, ensemble=ensemble)
     wall = time.perf_counter() - t0
     if out_dir is not None:
         out = Path(out_dir)
@@ -108,7 +125,7 @@ def run_all(
 
 
 def run_cli(args, cfg: Config) -> int:
-    """``itvms study NAME|all [--out DIR] [--workers N]``; returns the exit code (0).
+    """``itvms study NAME|all [--out DIR] [--workers N] [--ensemble N] [--fixed-bores]``; returns 0.
 
     Raises
     ------
@@ -118,15 +135,26 @@ def run_cli(args, cfg: Config) -> int:
     name = args.name
     out = Path(getattr(args, "out", None) or "out/studies")
     workers = getattr(args, "workers", None)
+    ensemble = getattr(args, "ensemble", None)
+    if getattr(args, "fixed_bores", False):
+        if name not in ("module", "module_fixed_bores"):
+            raise ConfigError(f"--fixed-bores applies to the module study only; got study {name!r}")
+        name = "module_fixed_bores"
     if name != "all":
         studies.get_study(name)
+    if ensemble is not None:
+        ensemble_seeds(cfg, ensemble)  # fail fast on a bad count
     t0 = time.perf_counter()
     if name == "all":
-        results = run_all(cfg, out, workers=workers)
+        results = run_all(cfg, out, workers=workers, ensemble=ensemble)
     else:
-        results = {name: run_study(name, cfg, out, workers=workers)}
+        results = {name: run_study(name, cfg, out, workers=workers, ensemble=ensemble)}
     wall = time.perf_counter() - t0
     for n, r in results.items():
-        print(f"study {n}: {len(r.cases)} cases ({r.model}) -> {', '.join(p.name for p in r.files)}")
+        ens = f", {len(r.seeds)} realisations each" if r.seeds else ""
+        ref = f", {len(r.refused)} refused" if r.refused else ""
+        print(
+            f"study {n}: {len(r.cases)} cases ({r.model}{ens}{ref}) -> {', '.join(p.name for p in r.files)}"
+        )
     print(f"wrote {out} in {wall:.1f} s")
     return 0

@@ -48,7 +48,7 @@ def plot_study(
         len(CRACK_TYPES), 1, figsize=(10.5, 7.6), dpi=120, sharex=True, layout="constrained"
     )
     for ax, ct, tag in zip(axes, CRACK_TYPES, "abcdefgh", strict=False):
-        cases = [c for c in result.cases if c.crack_type == ct]
+        cases = [c for c in result.cases if c.crack_type == ct and c.key in result.curves]  # not refused
         curves = [result.curves[c.key] for c in cases]
         if not curves:
             continue

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,7 +12,7 @@ import pytest
 from itvms.assembly import assemble
 from itvms.config import load_config
 from itvms.crack import build_crack
-from itvms.errors import ConfigError
+from itvms.errors import ConfigError, CrackError
 from tests.conftest import dry_result
 
 
@@ -108,3 +110,21 @@ def test_parabolic_path_close_to_linear():
     par = dry_result("crack.type=root", "crack.path=parabolic").cracked.k
     rel = np.max(np.abs(par - lin) / lin)
     assert 0 < rel < 0.05  # the paper: the two paths "almost overlap"
+
+
+@pytest.mark.parametrize("angle", [15.0, 20.0, 25.0])
+def test_crack_leaving_the_tooth_is_refused_at_the_stated_limit(angle):
+    # the depth limit printed in the refusal puts the tip exactly on the root point (paper Eq. 21):
+    # x_G = x_E - q cos(ups) with q = depth y_E / sin(ups)
+    cfg = load_config(overrides=["crack.type=root", f"crack.angle_deg={angle}"])
+    a = assemble(cfg)
+    g = a.pair().pinion
+    with pytest.raises(CrackError, match=r"crack\.depth_pct <= ([0-9.]+)") as exc:
+        build_crack(g, a.crack)
+    limit = float(re.search(r"crack\.depth_pct <= ([0-9.]+)", str(exc.value)).group(1)) / 100.0
+    x_root = float(g.fillet(g.u_root)[0])
+    inside = build_crack(g, replace(a.crack, depth=limit * 0.999))
+    assert inside.x_G >= x_root
+    assert inside.x_E - inside.length * math.cos(inside.angle) == pytest.approx(x_root, rel=2e-4)
+    with pytest.raises(CrackError, match="leaves the tooth"):
+        build_crack(g, replace(a.crack, depth=limit * 1.001))

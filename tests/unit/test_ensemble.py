@@ -59,7 +59,9 @@ def test_each_realisation_is_the_single_run_of_its_seed(cfg, serial):
     assert s["n"] == 3 and s["seeds"] == [7, 8, 9]
     vals = [x["max_reduction_single_pct"] for x in serial.summaries]
     assert s["max_reduction_single_pct"]["mean"] == pytest.approx(np.mean(vals), rel=1e-15)
-    assert min(vals) <= s["max_reduction_single_pct"]["p05"] <= s["max_reduction_single_pct"]["p95"] <= max(vals)
+    assert (
+        min(vals) <= s["max_reduction_single_pct"]["p05"] <= s["max_reduction_single_pct"]["p95"] <= max(vals)
+    )
 
 
 def test_parallel_equals_serial(cfg, serial):

@@ -57,12 +57,17 @@ def test_pinion_tip_beyond_T2_is_interference():
         mesh_model_for(load_config(overrides=DRY + ["gear.z1=100", "gear.z2=12", "gear.bore_radius2_mm=5"]))
 
 
-def test_crack_tip_in_the_bore_is_rejected_and_below_root_warns():
+def test_crack_tip_in_the_bore_or_below_the_root_circle_is_rejected():
     with pytest.raises(CrackError, match="hub bore"):
         mesh_model_for(
             load_config(overrides=DRY + ["crack.angle_deg=5", "crack.depth_pct=90", "crack.location_pct=100"])
         )
-    with warnings.catch_warnings(record=True) as rec:
-        warnings.simplefilter("always")
-        mesh_model_for(load_config(overrides=DRY + ["crack.angle_deg=10", "crack.location_pct=80"]))
-    assert any(issubclass(w.category, CrackWarning) for w in rec)
+    # a crack leaving the tooth (tip below the root circle, in the rim) is refused, never saturated
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CrackWarning)
+        with pytest.raises(
+            CrackError,
+            match=r"leaves the tooth.*crack\.location_pct = 80.*crack\.depth_pct <= .*"
+            r"crack\.angle_deg = 10.*crack\.angle_deg >= ",
+        ):
+            mesh_model_for(load_config(overrides=DRY + ["crack.angle_deg=10", "crack.location_pct=80"]))

@@ -30,11 +30,12 @@ def _spec(grid, **sweep):
 
 @pytest.fixture(scope="module")
 def error_sweep(tmp_path_factory):
-    """Two cases: a crack so deep and steep that it reaches the bore (CrackError), and a valid one."""
+    """Two cases: a crack so deep and steep that it reaches the bore (CrackError), and a valid one
+    (at 100 % depth a root crack stays in the tooth from about 55 deg up)."""
     out = tmp_path_factory.mktemp("sweep_err")
     spec = {
         "sweep": SWEEP,
-        "grid": {"crack.angle_deg": [5.0, 45.0]},
+        "grid": {"crack.angle_deg": [5.0, 60.0]},
         "set": {**FAST, "crack.depth_pct": 100.0},
     }
     return out, spec, run_sweep(spec, out, workers=1, progress=False)
@@ -44,7 +45,7 @@ def test_error_case_recorded_and_sweep_goes_on(error_sweep):
     out, _, res = error_sweep
     assert (res.n_cases, res.n_run, res.n_errors) == (2, 2, 1)
     t = pq.read_table(out / "results.parquet").to_pylist()
-    assert [r["crack.angle_deg"] for r in t] == [5.0, 45.0]
+    assert [r["crack.angle_deg"] for r in t] == [5.0, 60.0]
     assert t[0]["status"] == "error" and t[0]["error"].startswith(
         "CrackError: the crack tip would lie inside"
     )
@@ -84,7 +85,7 @@ def test_results_schema_and_metadata(error_sweep):
     assert s.field("dte_pp").metadata[b"unit"] == b"m"
     assert s.field("crack.angle_deg").metadata[b"unit"] == b"deg"
     assert s.metadata[b"itvms.sweep.spec_sha256"].decode() == res.spec_sha256
-    assert json.loads(s.metadata[b"itvms.sweep.spec"])["grid"] == {"crack.angle_deg": [5.0, 45.0]}
+    assert json.loads(s.metadata[b"itvms.sweep.spec"])["grid"] == {"crack.angle_deg": [5.0, 60.0]}
     row = pf.to_pylist()[1]
     assert (out / row["table_file"]).exists()
 
