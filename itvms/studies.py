@@ -31,6 +31,7 @@ import csv
 import math
 import os
 import sys
+import threading
 import time
 import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -328,10 +329,14 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
     key = contact_key(jobs[0][0])
     if any(contact_key(c) != key for c, _ in jobs):
         raise ValueError("compute_cases: the jobs of one group must share their contact key")
-    with warnings.catch_warnings(record=True) as shared_rec:
-        # model-range warnings (e.g. the foundation fit extrapolated) go into the study output
+    # model-range warnings (e.g. the foundation fit extrapolated) go into the study output; the
+    # warnings filters are process-global, so threads of one process record one group at a time
+    with _RECORD_LOCK, warnings.catch_warnings(record=True) as shared_rec:
         warnings.simplefilter("always")
         return _compute_group(key, jobs, shared_rec)
+
+
+_RECORD_LOCK = threading.Lock()
 
 
 def _warning_texts(records) -> list[str]:
