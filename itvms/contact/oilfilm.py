@@ -77,9 +77,12 @@ def bulk_modulus(p: float, B0: float, B0_prime: float) -> float:
     v = tait_relative_volume(p, B0, B0_prime)
     if v * (1.0 + B0_prime) < 1.0:
         p_lim = B0 * math.expm1(B0_prime) / (1.0 + B0_prime)
+        p_zero = B0 * math.expm1(1.0 + B0_prime) / (1.0 + B0_prime)
+        # the keys are named so that the configuration can be fixed (the pressure follows from the load)
         raise ConfigError(
             f"p (mean film pressure) must be in [0, {p_lim:.4g}] Pa for the Tait bulk modulus with "
-            f"B0 = {B0!r} Pa, B0' = {B0_prime!r} (dB/dp < 0 beyond); got {p!r}"
+            f"B0 = {B0!r} Pa, B0' = {B0_prime!r} (lubricant.B0_GPa, lubricant.B0_prime; dB/dp < 0 beyond, "
+            f"V -> 0 at {p_zero:.4g} Pa); got {p!r}: raise lubricant.B0_prime (liquids: about 11) or lower the load"
         )
     return v * (B0 + (1.0 + B0_prime) * p)
 

@@ -6,6 +6,7 @@ import math
 
 import pytest
 
+from itvms.config import load_config
 from itvms.contact.oilfilm import (
     bulk_modulus,
     oil_film_stiffness,
@@ -14,6 +15,7 @@ from itvms.contact.oilfilm import (
 )
 from itvms.ehl import pan_hamrock
 from itvms.errors import ConfigError
+from itvms.stiffness import compute_stiffness
 
 B0, B0P = 1.5e9, 1.1
 
@@ -38,8 +40,10 @@ def test_bulk_modulus_increases_with_pressure_and_limit():
     bs = [bulk_modulus(p, B0, B0P) for p in ps]
     assert all(b2 > b1 for b1, b2 in zip(bs, bs[1:], strict=False))
     p_lim = B0 * math.expm1(B0P) / (1 + B0P)  # dB/dp = 0 there
-    with pytest.raises(ConfigError, match="p \\(mean film pressure\\) must be in"):
+    with pytest.raises(ConfigError, match="p \\(mean film pressure\\) must be in") as exc:
         bulk_modulus(1.01 * p_lim, B0, B0P)
+    # the message names the config keys to change
+    assert "lubricant.B0_prime" in str(exc.value) and "lubricant.B0_GPa" in str(exc.value)
     with pytest.raises(ConfigError, match="B0"):
         bulk_modulus(0.0, 0.0, B0P)
     with pytest.raises(ConfigError, match="p \\(mean"):
@@ -65,3 +69,21 @@ def test_pan_hamrock_scalings():
     assert hm == pytest.approx(h) and pm == pytest.approx(1.5e5 / (2 * b))
     with pytest.raises(ConfigError, match="u must be"):
         pan_hamrock_film(R, -1.0, eta, a)(1.5e5, E)
+
+
+def test_configuration_beyond_the_tait_range_is_a_clear_error():
+    # B0' = 1.1 (the value printed in the paper): the Tait form turns over at
+    # p = B0 (e^B0' - 1)/(1 + B0') = 1.43 GPa, below the mean film pressure at 500 N m (~1.8 GPa)
+    cfg = load_config(
+        overrides=[
+            "model.roughness=false",
+            "lubricant.B0_prime=1.1",
+            "operating.torque_Nm=500",
+            "model.points_per_mesh=8",
+            "ehl.nodes=65",
+        ]
+    )
+    with pytest.raises(
+        ConfigError, match=r"\[0, 1\.432e\+09\] Pa.*lubricant\.B0_prime.*raise lubricant\.B0_prime"
+    ):
+        compute_stiffness(cfg)
