@@ -23,6 +23,7 @@ CHAPTERS = [
     "fmu.md",
     "logs.md",
     "validation.md",
+    "deviations.md",
 ]
 HEADER = """# itvms — model reference
 

@@ -24,6 +24,10 @@ Effective height ``h = y + min(y, y_lim)``, area ``A = h b``, second moment ``I 
 the section's own centroid; the neutral-axis shift of the cracked section is ignored, as in the
 paper). The fillet-foundation and axial terms keep the healthy section (paper section 2.5).
 
+Limit: a crack whose tip lies below the root circle leaves the tooth (into the rim or the bore), which
+the cantilever model does not cover; it is refused with a :class:`~itvms.errors.CrackError` naming the
+keys and the limit (docs/MODEL.md, Cracks), never silently truncated.
+
 A surface crack only acts when the contact point is above it (closer to the tip than E): below it the
 tooth is loaded like a healthy one (open-crack model), which produces the stiffness jump.
 """
