@@ -86,6 +86,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--regularise", type=float, metavar="DEG", help="C1 blend width at jumps (deg of rotation)"
     )
     p.add_argument("--loads", metavar="F1,F2,...", help="load axis of the table: mesh forces in N")
+    p.add_argument(
+        "--ensemble",
+        type=int,
+        metavar="N",
+        help="N roughness realisations (seeds surface.seed ... +N-1): mean and 5-95 %% band",
+    )
+    p.add_argument("--workers", type=int, metavar="W", help="processes of --ensemble (default min(N, cores))")
 
     p = add(
         "ehl",
@@ -135,6 +142,17 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", default="out/studies", metavar="DIR", help="output directory (default out/studies)"
     )
     p.add_argument("--workers", type=int, default=None, help="parallel worker processes (default: cores)")
+    p.add_argument(
+        "--ensemble",
+        type=int,
+        metavar="N",
+        help="N roughness realisations per case (seeds surface.seed ... +N-1): mean and 5-95 %% band columns",
+    )
+    p.add_argument(
+        "--fixed-bores",
+        action="store_true",
+        help="module study: keep the bore radii fixed (runs the variant module_fixed_bores)",
+    )
 
     p = add(
         "sweep",
