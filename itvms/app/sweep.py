@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from itvms.app.sweep_case import build_case_table, run_case
+from itvms.app.sweep_plots import sweep_figures
 from itvms.app.sweep_spec import Case, SweepSpec, load_spec, stiffness_config
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict
@@ -337,8 +338,6 @@ def _run_cases(sp, store: SweepDir, engine, pending, tables, t_errors, t_warns, 
 
 
 def _figures(sp: SweepSpec, store: SweepDir) -> list[Path]:
-    from itvms.app.sweep_plots import sweep_figures
-
     return sweep_figures(sp, store)
 
 

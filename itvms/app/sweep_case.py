@@ -24,6 +24,7 @@ from itvms.app.simulate import params_for
 from itvms.assembly import assemble
 from itvms.config import Config, apply_dict, config_to_dict
 from itvms.errors import ItvmsError
+from itvms.stiffness import build_table
 
 __all__ = ["build_case_table", "run_case", "INDICATORS", "indicator_columns"]
 
@@ -56,7 +57,6 @@ def build_case_table(stiffness_config: dict[str, Any]):
     Returns ``(table, None, warnings)`` or ``(None, "ErrorType: message", warnings)`` when the
     physics refuses the configuration (an :class:`~itvms.errors.ItvmsError`).
     """
-    from itvms.stiffness import build_table
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -32,6 +32,7 @@ from itvms.app.sweep_case import INDICATORS, indicator_columns
 from itvms.app.sweep_spec import Case, SweepSpec, SweepSpecError, canonical_json
 from itvms.atomic import atomic_write_bytes, atomic_write_text
 from itvms.errors import ItvmsError, TableError
+from itvms.table import StiffnessTable
 
 __all__ = ["SweepDir", "SweepBusyError", "column_metadata", "UNIT_SUFFIXES"]
 
@@ -242,7 +243,6 @@ class SweepDir:
 
     def load_table(self, key: str):
         """The cached table of ``key``, or None (missing or failing its content-hash check)."""
-        from itvms.table import StiffnessTable
 
         p = self.table_path(key)
         if not p.exists():

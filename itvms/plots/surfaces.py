@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from itvms.assembly import G_CONFIG_UNIT_M
+from itvms.plots import pyplot
 from itvms.surface import wm_surface
 
 __all__ = ["plot_surfaces"]
@@ -65,7 +66,6 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
     L : float
         Sampling length, m.
     """
-    from itvms.plots import pyplot
 
     plt = pyplot()
 

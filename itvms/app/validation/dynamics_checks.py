@@ -7,12 +7,14 @@ import shutil
 import tempfile
 from pathlib import Path
 
+import fmpy
 import numpy as np
 from scipy.integrate import cumulative_simpson
 
 from dynamics.integrate import simulate
 from dynamics.params import parameters_from_table
 from dynamics.synthetic import baseline_like_table, constant_table, sine_table, square_wave_table
+from fmu.build import build_fmu
 from itvms.app.validation.check import Check, Group, bound_check, skipped_check
 from itvms.app.validation.references import damped_step_response, energy_terms_6dof
 from itvms.assembly import assemble
@@ -128,9 +130,6 @@ def fmu_group(cfg: Config, *, quick: bool = False) -> Group:
             for v in versions
         )
         return Group("fmu", "FMU vs the scipy model", checks)
-    import fmpy  # optional at run time: only needed when an FMU is built
-
-    from fmu.build import build_fmu
 
     rate = 51200.0
     duration = 0.02 if quick else 0.1
