@@ -272,26 +272,19 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     if table_healthy is not None:
         healthy = simulate_run(table_healthy, cfg, progress="simulate healthy", **kw)
         out["healthy"] = summary(healthy, noise_key="healthy")
-    if getattr(args, "mcap", None):
-        write_mcap(
-            args.mcap,
-            result.t,
-            result.signals(),
-            log_metadata(result, cfg),
-            table=table,
-            case=Path(args.mcap).stem,
-            groups=result.signal_groups(),
-        )
-    if getattr(args, "rrd", None):
-        write_rrd(
-            args.rrd,
-            result.t,
-            result.signals(),
-            log_metadata(result, cfg),
-            table=table,
-            case=Path(args.rrd).stem,
-            groups=result.signal_groups(),
-        )
+    for option, writer in (("mcap", write_mcap), ("rrd", write_rrd)):
+        path = getattr(args, option, None)
+        if path:
+            md = log_metadata(result, cfg)
+            writer(
+                path,
+                result.t,
+                result.signals(),
+                md,
+                table=table,
+                case=Path(path).stem,
+                groups=result.signal_groups(),
+            )
     if getattr(args, "plot", None):
         save_overview(result, args.plot, healthy=healthy)
     if getattr(args, "spectrogram", None):

@@ -36,11 +36,14 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path) -> Path:
-    """Save ``fig`` to ``path`` (creating the directory) and close it."""
+def save_figure(fig, path, *, return_figure: bool = False):
+    """Save ``fig`` to ``path`` (creating the directory); close it and return the path, or with
+    ``return_figure`` leave it open and return ``(path, fig)``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
+    if return_figure:
+        return path, fig
     pyplot().close(fig)
     return path
 

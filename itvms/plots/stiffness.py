@@ -22,16 +22,6 @@ __all__ = [
 _XLABEL = "rotation angle of the cracked gear (°)"
 
 
-def _finish(fig, path, return_figure: bool):
-    """Save ``fig`` to ``path``; return the path, or ``(path, fig)`` left open when ``return_figure``."""
-    if return_figure:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path)
-        return path, fig
-    return save_figure(fig, path)
-
-
 def plot_curves(
     path: str | Path,
     curves: Mapping[str, tuple[np.ndarray, np.ndarray]],
@@ -70,7 +60,7 @@ def plot_curves(
     ax.set_title(title or "mesh stiffness", fontsize=10)
     ax.grid(alpha=0.3)
     legend_outside(ax, fontsize=8)
-    return _finish(fig, path, return_figure)
+    return save_figure(fig, path, return_figure=return_figure)
 
 
 def _meshing_interval_deg(curve) -> float:
@@ -149,7 +139,7 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
     for x in (ax, ax2):
         x.grid(alpha=0.3)
     legend_outside(ax, fontsize=8)
-    return _finish(fig, path, return_figure)
+    return save_figure(fig, path, return_figure=return_figure)
 
 
 def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool = False):
@@ -196,7 +186,7 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
         f"(cf. Zhou et al. 2026, Machines 14, 759, Fig. {'6' if crack_type == 'root' else '7'})",
         fontsize=11,
     )
-    return _finish(fig, path, return_figure)
+    return save_figure(fig, path, return_figure=return_figure)
 
 
 def plot_contact_modes(path, results: Mapping[str, object], *, title: str | None = None) -> Path:

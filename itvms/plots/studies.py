@@ -75,9 +75,4 @@ def plot_study(
     axes[-1].set_xlabel("rotation angle of the cracked gear (°)")
     head = title or f"I-TVMS vs {parameter}"
     fig.suptitle(f"{head} — contact model: {result.model}", fontsize=11)
-    if return_figure:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path)
-        return path, fig
-    return save_figure(fig, path)
+    return save_figure(fig, path, return_figure=return_figure)

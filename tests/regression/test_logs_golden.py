@@ -94,26 +94,23 @@ def test_writer_output_matches_golden_messages(tmp_path):
     assert (tmp_path / "now.layout.json").read_text() == LAYOUT_FILE.read_text()
 
 
-def test_format_1_file_still_reads_back():
-    t_ref, sig_ref = history()
-    t, sig, meta = read_mcap(V1_FILE)
+def _assert_reads_back(path, history_fn):
+    t_ref, sig_ref = history_fn()
+    t, sig, meta = read_mcap(path)
     assert t.tobytes() == t_ref.tobytes()
     assert list(sig) == list(sig_ref)
     for k, (unit, v) in sig_ref.items():
         assert sig[k][0] == unit
         np.testing.assert_array_equal(sig[k][1], v)
     assert meta == META
+
+
+def test_format_1_file_still_reads_back():
+    _assert_reads_back(V1_FILE, history)
 
 
 def test_golden_file_reads_back():
-    t_ref, sig_ref = history_v2()
-    t, sig, meta = read_mcap(MCAP_FILE)
-    assert t.tobytes() == t_ref.tobytes()
-    assert list(sig) == list(sig_ref)
-    for k, (unit, v) in sig_ref.items():
-        assert sig[k][0] == unit
-        np.testing.assert_array_equal(sig[k][1], v)
-    assert meta == META
+    _assert_reads_back(MCAP_FILE, history_v2)
     assert read_mcap_records(MCAP_FILE)["itvms.status"]["status"] == "complete"
 
 

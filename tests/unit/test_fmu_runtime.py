@@ -211,6 +211,11 @@ def test_corrupt_resource_table_is_an_error(unzipped, tmp_path):
     y = _run(fmu, vr, n=20, setup=lambda f: f.setBoolean([vr["use_resource_table"]], [False]), pre=True)
     fmu.terminate()
     fmu.freeInstance()
+    _assert_matches_resource_table(y, unzipped, vr)
+
+
+def _assert_matches_resource_table(y, unzipped, vr):
+    """``y`` (20 steps) equals the run of the unmodified FMU (which reads its resource table)."""
     md, ref, _ = _slave(unzipped[2])
     np.testing.assert_array_equal(
         y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table"
@@ -232,12 +237,7 @@ def test_missing_resource_table_falls_back_to_the_embedded_one(unzipped, tmp_pat
     assert "not found: using the stiffness table compiled into the FMU" in log.text(), log.text()
     fmu.terminate()
     fmu.freeInstance()
-    md, ref, _ = _slave(unzipped[2])
-    np.testing.assert_array_equal(
-        y, _run(ref, vr, n=20), err_msg="embedded table differs from the resource table"
-    )
-    ref.terminate()
-    ref.freeInstance()
+    _assert_matches_resource_table(y, unzipped, vr)
 
 
 def test_no_resource_location_uses_embedded_table(unzipped, tmp_path):
