@@ -12,6 +12,7 @@ import numpy as np
 
 from dynamics.diagnostics import spectral_markers, spectrum
 from dynamics.models import linear_natural_frequencies
+from itvms.atomic import atomic_savefig
 
 __all__ = [
     "plot_signals",
@@ -490,7 +491,7 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
         ad = fig.add_subplot(gs[3, :])
         plot_difference(healthy, result, "dte", ax=ad)
         ad.set_title("(d) " + ad.get_title(loc="left"), fontsize=9, loc="left")
-    fig.savefig(path, dpi=110)
+    atomic_savefig(fig, path, dpi=110)
     if return_figure:
         return fig
     plt.close(fig)

@@ -23,6 +23,7 @@ __all__ = [
     "unique_temp_path",
     "commit_temp",
     "atomic_path",
+    "atomic_savefig",
 ]
 
 
@@ -122,3 +123,16 @@ def atomic_path(path, *, error: type[Exception] = ItvmsError) -> Iterator[Path]:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def atomic_savefig(fig, path, *, error: type[Exception] = ItvmsError, **savefig_kwargs) -> Path:
+    """``fig.savefig`` to a unique temporary file beside ``path``, then move it into place.
+
+    The image format follows the suffix of ``path`` (``.png`` when it has none), since the temporary
+    name ends in ``.partial``. Returns ``path``; the figure is left open.
+    """
+    path = Path(path)
+    fmt = savefig_kwargs.pop("format", None) or (path.suffix[1:].lower() or "png")
+    with atomic_path(path, error=error) as tmp:
+        fig.savefig(tmp, format=fmt, **savefig_kwargs)
+    return path

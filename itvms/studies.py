@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from itvms.assembly import assemble
+from itvms.atomic import atomic_write
 from itvms.config import Config, CrackConfig
 from itvms.errors import ConfigError
 from itvms.mesh import build_mesh_model, mesh_stiffness
@@ -476,11 +477,14 @@ class Table:
 
     def to_csv(self, path: str | Path) -> Path:
         path = Path(path)
-        with path.open("w", newline="", encoding="utf-8") as fh:
+
+        def write(fh):
             w = csv.writer(fh)
             w.writerow(self.columns)
             for r in self.rows:
                 w.writerow([_fmt_csv(v) for v in r])
+
+        atomic_write(path, write, binary=False)
         return path
 
     def to_markdown(self) -> str:

@@ -13,6 +13,7 @@ import numpy as np
 
 from itvms.app.sweep_spec import SweepSpec
 from itvms.app.sweep_store import SweepDir
+from itvms.atomic import atomic_savefig
 
 __all__ = ["sweep_figures", "indicator_figures", "spectra_maps"]
 
@@ -135,7 +136,7 @@ def indicator_figures(sp: SweepSpec, recs: list[dict], out: Path) -> list[Path]:
             fontsize=10,
         )
         p = out / f"indicators_{_slug(gkey)}.png"
-        fig.savefig(p, dpi=110)
+        atomic_savefig(fig, p, dpi=110)
         plt.close(fig)
         paths.append(p)
     return paths
@@ -225,7 +226,7 @@ def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]
             f"Vibration spectra ({keep[0][0].get('signal', '')}) against speed: {title}", fontsize=10
         )
         p = store.figures_dir / f"spectra_map_{_slug(gkey)}.png"
-        fig.savefig(p, dpi=110)
+        atomic_savefig(fig, p, dpi=110)
         plt.close(fig)
         paths.append(p)
     return paths

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.atomic import atomic_savefig
+
 __all__ = [
     "pyplot",
     "save_figure",
@@ -40,7 +42,7 @@ def save_figure(fig, path) -> Path:
     """Save ``fig`` to ``path`` (creating the directory) and close it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
+    atomic_savefig(fig, path)
     pyplot().close(fig)
     return path
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.atomic import atomic_savefig
 from itvms.plots import STIFFNESS_LABEL, legend_outside, save_figure, shade_contact, wrapped_deg
 from itvms.plots import pyplot as _plt
 
@@ -21,7 +22,7 @@ def _finish(fig, path, return_figure: bool):
     if return_figure:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path)
+        atomic_savefig(fig, path)
         return path, fig
     return save_figure(fig, path)
 

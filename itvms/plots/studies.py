@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.atomic import atomic_savefig
 from itvms.errors import ConfigError
 from itvms.plots import (
     STIFFNESS_LABEL,
@@ -78,6 +79,6 @@ def plot_study(
     if return_figure:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path)
+        atomic_savefig(fig, path)
         return path, fig
     return save_figure(fig, path)

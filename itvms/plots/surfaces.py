@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from itvms.assembly import G_CONFIG_UNIT_M
+from itvms.atomic import atomic_savefig
 from itvms.surface import wm_surface
 
 __all__ = ["plot_surfaces"]
@@ -82,7 +83,7 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
     _colorbar(fig, surf, fig.axes)
     fig.suptitle("Weierstrass–Mandelbrot tooth surface (cf. Zhou et al. 2026, Fig. 3d)", fontsize=11)
     paths.append(out / "wm_fig3d_D2.8_G1e-4.png")
-    fig.savefig(paths[-1], dpi=110, bbox_inches="tight")
+    atomic_savefig(fig, paths[-1], dpi=110, bbox_inches="tight")
     plt.close(fig)
 
     for name, cases, head in (
@@ -108,6 +109,6 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
         _colorbar(fig, surf, fig.axes)
         fig.suptitle(head + "; same height scale in every panel", fontsize=11)
         paths.append(out / name)
-        fig.savefig(paths[-1], dpi=100, bbox_inches="tight")
+        atomic_savefig(fig, paths[-1], dpi=100, bbox_inches="tight")
         plt.close(fig)
     return paths

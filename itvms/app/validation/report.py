@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from itvms.app.validation.check import Check, Group
-from itvms.atomic import atomic_write_text
+from itvms.atomic import atomic_savefig, atomic_write_text
 
 __all__ = ["summary_line", "to_json", "write_markdown", "write_json", "write_figures", "counts"]
 
@@ -157,7 +157,7 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
 
     def save(fig, stem):
         p = out_dir / f"{stem}.png"
-        fig.savefig(p, dpi=110, bbox_inches="tight")
+        atomic_savefig(fig, p, dpi=110, bbox_inches="tight")
         plt.close(fig)
         written.append(p)
 
