@@ -348,6 +348,13 @@ class Config:
     def validate(self) -> Config:
         for f in fields(self):
             getattr(self, f.name).validate()
+        z = self.gear.z1 if self.crack.gear == "pinion" else self.gear.z2
+        if self.crack.type != "none" and not 0 <= self.crack.tooth < z:
+            key = "gear.z1" if self.crack.gear == "pinion" else "gear.z2"
+            raise ConfigError(
+                f"crack.tooth must be in [0, {z - 1}] (the {self.crack.gear} has {key} = {z} teeth); "
+                f"got {self.crack.tooth!r}"
+            )
         return self
 
     def with_(self, **sections: Mapping[str, Any]) -> Config:
@@ -457,10 +464,18 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
     cfg = Config()
     if path is not None:
         p = Path(path)
+        if p.is_dir():
+            raise ConfigError(f"--config expects a TOML file; got {str(p)!r}, which is a directory")
         try:
             data = tomllib.loads(p.read_text(encoding="utf-8"))
         except FileNotFoundError:
             raise ConfigError(f"config file not found: {p}") from None
+        except UnicodeDecodeError as exc:
+            raise ConfigError(
+                f"--config expects a UTF-8 TOML file; {p} is not UTF-8 (byte {exc.start}: {exc.reason})"
+            ) from None
+        except OSError as exc:
+            raise ConfigError(f"--config: cannot read {p}: {exc.strerror or exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"config file {p} is not valid TOML: {exc}") from None
         cfg = apply_dict(cfg, data, source=str(p))

@@ -2,7 +2,16 @@
 
 from __future__ import annotations
 
-__all__ = ["ItvmsError", "ConfigError", "GeometryError", "CrackError", "ConvergenceError", "TableError"]
+__all__ = [
+    "ItvmsError",
+    "ConfigError",
+    "GeometryError",
+    "CrackError",
+    "ConvergenceError",
+    "TableError",
+    "PlausibilityError",
+    "WorkLimitError",
+]
 
 
 class ItvmsError(Exception):
@@ -27,3 +36,11 @@ class ConvergenceError(ItvmsError, RuntimeError):
 
 class TableError(ItvmsError, ValueError):
     """A stiffness table file is corrupt, incompatible or misused."""
+
+
+class PlausibilityError(ItvmsError, ValueError):
+    """Accepted inputs give a physically implausible result (the model is extrapolated too far)."""
+
+
+class WorkLimitError(ItvmsError, ValueError):
+    """The requested problem exceeds the memory or work bound checked before it starts."""

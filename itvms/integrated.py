@@ -59,6 +59,8 @@ class ContactMap:
     label: str
     #: EHL grid nodes where the solver did not converge and the Pan-Hamrock film was used instead
     fallbacks: tuple = ()
+    #: number of EHL line-contact solves of the map (n_ehl x n_loads)
+    n_ehl_solves: int = 0
     load_dependent: bool = True
     _spl: tuple = field(init=False, repr=False, compare=False, default=())
 
@@ -237,5 +239,12 @@ def build_contact_map(
             Fa[i, j] = st.asperity_load_fraction
     label = "lubricated+rough" if rough else "lubricated"
     return ContactMap(
-        s=s_c, loads=loads, k_c=K, h_mean=Hc, asperity_fraction=Fa, label=label, fallbacks=tuple(fallbacks)
+        s=s_c,
+        loads=loads,
+        k_c=K,
+        h_mean=Hc,
+        asperity_fraction=Fa,
+        label=label,
+        fallbacks=tuple(fallbacks),
+        n_ehl_solves=int(H.size),
     )

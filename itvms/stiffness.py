@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from itvms import plausibility
 from itvms.assembly import Assembly, as_assembly
 from itvms.config import Config
 from itvms.contact.conjunction import SeriesContact
@@ -135,6 +136,7 @@ def compute_stiffness(
     a = as_assembly(cfg)
     ppm = a.model.points_per_mesh if points_per_mesh is None else int(points_per_mesh)
     pair = a.pair()
+    plausibility.check_ehl_work(a.ehl.nodes, a.model.lubrication)
     contact = contact_model_for(a, pair, load)
     model = mesh_model_for(a, contact, pair)
     healthy_model = replace(model, cracked=None)
@@ -148,7 +150,34 @@ def compute_stiffness(
             "film_thickness_range_healthy_m": list(contact.film_range(healthy)),
             **partner_effect(healthy, cracked, contact),
         }
+    extras.setdefault("summary", {})["warnings"] = _plausibility(a, pair, healthy, contact)
     return StiffnessResult(cfg, healthy, cracked, model, a.model.label, extras)
+
+
+def _plausibility(a: Assembly, pair, healthy: MeshCurve, contact) -> list[str]:
+    """The guards of :mod:`itvms.plausibility` on one result; returns the warning texts (also issued)."""
+    g = a.gear
+    out = [
+        plausibility.check_mesh_stiffness(float(np.mean(healthy.k)), g, healthy.contact_ratio, a.material.E),
+        plausibility.check_contact_pressure(
+            plausibility.pitch_point_pressure(
+                a.operating.torque,
+                pair.pinion.r_b,
+                pair.wheel.r_b,
+                pair.alpha_w,
+                g.face_width,
+                a.material.E,
+                a.material.nu,
+            ),
+            a.operating.torque,
+        ),
+    ]
+    interface = getattr(contact, "interface", contact)
+    fallbacks = getattr(interface, "fallbacks", ())
+    if fallbacks:
+        n_solves = getattr(interface, "n_ehl_solves", 0) or len(fallbacks)
+        out.append(plausibility.check_ehl_fallbacks(fallbacks, n_solves, a.ehl.max_iter, a.ehl.tolerance))
+    return [m for m in out if m]
 
 
 def _curve(a: Assembly, *, load: float | None = None) -> tuple[MeshCurve, object]:

@@ -455,6 +455,22 @@ class StiffnessTable:
                 f"{p}: written with table format_version {ver!r}; this itvms ({_version()}) reads "
                 f"format_version {TABLE_FORMAT_VERSION} only: regenerate the table"
             )
+        if "format_version" in data:
+            try:
+                file_ver = int(data["format_version"][()])
+            except (TypeError, ValueError):
+                file_ver = data["format_version"][()]
+            if file_ver != TABLE_FORMAT_VERSION:
+                raise TableError(
+                    f"{p}: format_version must be {TABLE_FORMAT_VERSION} (this itvms, {_version()}); got "
+                    f"{file_ver!r}: regenerate the table"
+                )
+        for key in (*_ARRAY_KEYS, "load_N"):
+            if key in data and data[key].dtype.kind not in "fiu":
+                raise TableError(
+                    f"{p}: {key} must be stored as numbers (float64); got dtype {data[key].dtype} "
+                    f"({'strings' if data[key].dtype.kind in 'US' else data[key].dtype.kind})"
+                )
         stored = meta.get("content_hash")
         try:
             table = cls(

@@ -8,10 +8,13 @@ Each command's work lives in :mod:`itvms.app.commands` and the face modules it c
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import warnings
 
 from itvms import __version__
-from itvms.app import commands, ehl, fmu, simulate, sweep, validate
+from itvms.app import commands, ehl, fmu, messages, simulate, sweep, validate
+from itvms.app.outputs import check_outputs
 from itvms.config import load_config
 from itvms.errors import ItvmsError
 
@@ -90,18 +93,58 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: exit code after a closed output pipe (``itvms stiffness --json | head``): 128 + SIGPIPE, what a shell
+#: reports for a process ended by SIGPIPE
+EXIT_BROKEN_PIPE = 141
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit code.
+
+    0 success; 2 an error (one line on stderr: ``itvms: error: ...``, naming the option, the expected
+    value and the value got; also for argparse usage errors); 130 interrupted (Ctrl-C);
+    :data:`EXIT_BROKEN_PIPE` when stdout was closed by the reader. Python warnings are printed as one
+    line ``itvms: warning: <Category>: message`` and collected (:mod:`itvms.app.messages`) for the JSON
+    summaries.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")  # every warning of this run is reported (and collected), once
+        messages.start()
+        warnings.showwarning = messages.show_warning
+        try:
+            check_outputs(args)
+            cfg = load_config(args.config, args.overrides) if hasattr(args, "overrides") else None
+            return int(commands.dispatch(args, cfg) or 0)
+        except ItvmsError as exc:
+            print(f"itvms: error: {exc}", file=sys.stderr)
+            return 2
+        except MemoryError:
+            print(
+                "itvms: error: out of memory: the problem is too large for this machine (reduce "
+                "dynamics.duration_s, dynamics.rate_hz, ehl.nodes or model.points_per_mesh)",
+                file=sys.stderr,
+            )
+            return 2
+        except BrokenPipeError:
+            _silence_stdout()
+            return EXIT_BROKEN_PIPE
+        except KeyboardInterrupt:
+            print("itvms: interrupted", file=sys.stderr)
+            return 130
+        finally:
+            messages.stop()
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush does not fail again."""
     try:
-        cfg = load_config(args.config, args.overrides) if hasattr(args, "overrides") else None
-        return int(commands.dispatch(args, cfg) or 0)
-    except ItvmsError as exc:
-        print(f"itvms: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:  # pragma: no cover - interactive
-        print("itvms: interrupted", file=sys.stderr)
-        return 130
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # pragma: no cover - stdout without a file descriptor (tests)
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

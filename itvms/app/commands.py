@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.app import ehl, fmu, mainjob, simulate, studies, sweep, validate
+from itvms.app import ehl, fmu, mainjob, messages, simulate, studies, sweep, validate
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt
 from itvms.config import Config
@@ -74,6 +74,7 @@ def cmd_stiffness(args, cfg: Config) -> int:
         _write_curves_csv(args.csv, res)
     if args.plot:
         plot_healthy_cracked(args.plot, res)
+    summary["warnings"] = messages.merged(summary.get("warnings"))
     if args.json:
         _emit_json(summary)
     else:

@@ -24,6 +24,7 @@ from dynamics.logs import write_mcap, write_rrd
 from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.plots import save_overview
 from dynamics.result import SimulationResult
+from itvms.app import guards, messages
 from itvms.assembly import Assembly, as_assembly
 from itvms.config import Config
 
@@ -120,7 +121,10 @@ def simulate_run(table, cfg: Config | Assembly, **options: Any) -> SimulationRes
     """:func:`dynamics.integrate.simulate` with every setting of ``cfg``; ``options`` override
     single solver / record settings (e.g. ``duration_s``)."""
     a = as_assembly(cfg)
-    return simulate(table, params_for(table, a), **{**a.dynamics.simulate_options(), **options})
+    params = params_for(table, a)
+    opts = {**a.dynamics.simulate_options(), **options}
+    guards.check_simulation(table, params, opts)  # memory / work bounds and plausibility, before the work
+    return simulate(table, params, **opts)
 
 
 def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
@@ -171,6 +175,7 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         )
     if getattr(args, "plot", None):
         save_overview(result, args.plot, healthy=healthy)
+    out["warnings"] = messages.collected()
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(out, allow_nan=False, sort_keys=False) + "\n")
     else:

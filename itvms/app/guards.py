@@ -1,0 +1,171 @@
+"""Bounds and plausibility guards of a vibration simulation, checked before it starts.
+
+The simulation's cost is estimated up front and refused with a :class:`~itvms.errors.WorkLimitError`
+that says how to get a smaller problem:
+
+* memory of the record: samples (``duration_s x rate_hz``) x (signals + states) doubles against
+  :data:`RECORD_MEMORY_LIMIT_BYTES`;
+* right-hand-side evaluations of the explicit integrator: an explicit Runge-Kutta method resolves the
+  highest natural frequency f_max of the model (``dynamics.models.model_spec(params)
+  .natural_frequencies(k_max)``), so the evaluations are about
+  ``NFEV_PER_PERIOD x (1e-6 / rtol)^(1/6) x f_max x (warm-up + duration)`` (constant measured on the
+  baseline with DOP853: 120-190 evaluations per period of f_max at rtol 1e-6), against
+  :data:`NFEV_BUDGET` (the ``max_nfev`` default of :func:`dynamics.integrate.simulate`).
+
+Plausibility (each a warning that also goes into the JSON summaries, or an error):
+
+* the table's mean stiffness against ISO 6336-1 (:func:`itvms.plausibility.check_mesh_stiffness`);
+* ``dynamics.atol`` against the static mesh deflection F/k (error above :data:`ATOL_ERROR_FRACTION`,
+  warning above :data:`ATOL_WARN_FRACTION` of it);
+* the mesh frequency against the Nyquist frequency of the output rate (warning: the signals alias).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+
+from dynamics.models import model_spec
+from itvms import plausibility
+from itvms.errors import ConfigError, WorkLimitError
+from itvms.plausibility import PlausibilityWarning
+
+__all__ = [
+    "RECORD_MEMORY_LIMIT_BYTES",
+    "NFEV_BUDGET",
+    "NFEV_PER_PERIOD",
+    "ATOL_ERROR_FRACTION",
+    "ATOL_WARN_FRACTION",
+    "estimate_nfev",
+    "check_simulation",
+    "check_table_stiffness",
+]
+
+#: memory allowed for the recorded samples (signals and states), bytes
+RECORD_MEMORY_LIMIT_BYTES = 2 * 1024**3
+#: right-hand-side evaluations allowed for one simulation (= dynamics.integrate.simulate's max_nfev)
+NFEV_BUDGET = 50_000_000
+#: RHS evaluations per period of the highest natural frequency at rtol = 1e-6 (DOP853, measured)
+NFEV_PER_PERIOD = 200.0
+#: measured cost of one RHS evaluation of the compiled DOP853 engine, s (for the time estimate only)
+_SECONDS_PER_NFEV = 3e-6
+ATOL_ERROR_FRACTION = 1e-2
+ATOL_WARN_FRACTION = 1e-4
+
+
+def _gear_of(table) -> SimpleNamespace | None:
+    """Gear inputs for the ISO comparison from a table's metadata (None when it lacks them)."""
+    meta = table.metadata
+    geo = meta.get("geometry") or {}
+    gear_cfg = (meta.get("config") or {}).get("gear") or {}
+    try:
+        return SimpleNamespace(
+            z1=int(geo["z1"]),
+            z2=int(geo["z2"]),
+            x1=float(gear_cfg.get("x1", 0.0)),
+            x2=float(gear_cfg.get("x2", 0.0)),
+            face_width=float(geo["face_width_m"]),
+            module=float(geo["module_m"]),
+            contact_ratio=float(geo["contact_ratio"]),
+            E=float(geo.get("youngs_modulus_Pa", plausibility.E_STEEL_ISO_PA)),
+        )
+    except (KeyError, TypeError, ValueError):
+        return None
+
+
+def check_table_stiffness(table) -> list[str]:
+    """The table's revolution-mean stiffness against ISO 6336-1; returns the warning texts."""
+    g = _gear_of(table)
+    if g is None:
+        return []
+    k_mean = float(np.mean(table.k if table.load_N is None else table.k[0]))
+    msg = plausibility.check_mesh_stiffness(k_mean, g, g.contact_ratio, g.E)
+    return [msg] if msg else []
+
+
+def estimate_nfev(
+    params, table, *, rtol: float, duration_s: float, warmup_revs: float
+) -> tuple[float, float]:
+    """Estimated RHS evaluations of one simulation and the highest natural frequency f_max (Hz)."""
+    k_max = float(np.max(table.k))
+    f_max = float(np.max(model_spec(params).natural_frequencies(k_max)))
+    t_total = warmup_revs * params.revolution_period + duration_s
+    nfev = NFEV_PER_PERIOD * (1e-6 / rtol) ** (1.0 / 6.0) * max(f_max, params.mesh_frequency) * t_total
+    return nfev, f_max
+
+
+def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
+    """Refuse a simulation too large for memory or the RHS budget; warn on implausible settings.
+
+    ``options``: the keyword arguments of :func:`dynamics.integrate.simulate` (``duration_s``,
+    ``rate_hz``, ``warmup_revs``, ``rtol``, ``atol``). Returns the warning texts (also issued as
+    :class:`~itvms.plausibility.PlausibilityWarning`).
+
+    Raises
+    ------
+    WorkLimitError
+        The record or the integration would exceed its bound (the message says what to reduce).
+    ConfigError
+        ``dynamics.atol`` cannot resolve the static mesh deflection.
+    """
+    duration = float(options.get("duration_s", 0.25))
+    rate = float(options.get("rate_hz", 51200.0))
+    warmup = float(options.get("warmup_revs", 3.0))
+    rtol = float(options.get("rtol", 1e-6))
+    atol = float(options.get("atol", 1e-12))
+    values = (duration, rate, warmup, rtol, atol)
+    if not all(math.isfinite(v) for v in values) or duration <= 0 or rate < 1 or warmup < 0 or rtol <= 0:
+        return []  # out of range: dynamics.integrate.simulate refuses it with the parameter's range
+    out = check_table_stiffness(table)
+
+    spec = model_spec(params)
+    n_samples = max(1, math.floor(duration * rate + 1e-9))
+    per_sample = len(spec.signals) + 2 * len(spec.dof_names) + 1
+    need = 8.0 * n_samples * per_sample
+    if need > RECORD_MEMORY_LIMIT_BYTES:
+        n_max = RECORD_MEMORY_LIMIT_BYTES // (8 * per_sample)
+        raise WorkLimitError(
+            f"the record of {duration:g} s at {rate:g} Hz has {n_samples:.3g} samples x {per_sample} signals "
+            f"and states = {need / 1024**3:.1f} GiB (limit {RECORD_MEMORY_LIMIT_BYTES / 1024**3:g} GiB): "
+            f"keep dynamics.duration_s x dynamics.rate_hz (--duration x --rate) <= {n_max:.3g} samples"
+        )
+
+    nfev, f_max = estimate_nfev(params, table, rtol=rtol, duration_s=duration, warmup_revs=warmup)
+    if nfev > NFEV_BUDGET:
+        t_total = warmup * params.revolution_period + duration
+        raise WorkLimitError(
+            f"the simulation needs about {nfev:.2g} right-hand-side evaluations (~{nfev * _SECONDS_PER_NFEV:.2g} s; "
+            f"budget {NFEV_BUDGET:.2g}): highest natural frequency {f_max:.4g} Hz over {t_total:.4g} s "
+            f"(dynamics.warmup_revs = {warmup:g} revolutions of {params.revolution_period:.4g} s + "
+            f"dynamics.duration_s = {duration:g} s). Get a smaller problem with a shorter "
+            "dynamics.duration_s or dynamics.warmup_revs, a larger dynamics.rtol, or a softer "
+            "dynamics.bearing_stiffness_N_m / stiffness table (f_max grows as sqrt(k))"
+        )
+
+    d0 = params.nominal_force / params.k_mean
+    if atol > ATOL_ERROR_FRACTION * d0:
+        raise ConfigError(
+            f"dynamics.atol must be well below the static mesh deflection F/k = {d0:.3g} m to resolve the "
+            f"response (<= {ATOL_ERROR_FRACTION * d0:.2g}); got {atol!r}"
+        )
+    if atol > ATOL_WARN_FRACTION * d0:
+        msg = (
+            f"dynamics.atol = {atol:g} is more than {ATOL_WARN_FRACTION:g} x the static mesh deflection "
+            f"F/k = {d0:.3g} m: the vibration is resolved coarsely"
+        )
+        warnings.warn(msg, PlausibilityWarning, stacklevel=2)
+        out.append(msg)
+
+    f_mesh = params.mesh_frequency
+    if f_mesh > rate / 2.0:
+        msg = (
+            f"mesh frequency {f_mesh:.6g} Hz is above the Nyquist frequency {rate / 2:.6g} Hz of the output "
+            f"rate dynamics.rate_hz = {rate:g} Hz: the recorded signals alias (use a rate > {2 * f_mesh:.3g} Hz)"
+        )
+        warnings.warn(msg, PlausibilityWarning, stacklevel=2)
+        out.append(msg)
+    return out
