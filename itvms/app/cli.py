@@ -110,7 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     with warnings.catch_warnings():
-        warnings.simplefilter("always")  # every warning of this run is reported (and collected), once
+        # every warning of the package in this run is reported (and collected) once, also when main()
+        # runs again in one process; other categories keep Python's default filters
+        warnings.filterwarnings("always", category=UserWarning)
         messages.start()
         warnings.showwarning = messages.show_warning
         try:

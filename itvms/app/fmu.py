@@ -56,7 +56,7 @@ def run(args: argparse.Namespace, cfg: Config | Assembly | None, table: Any) -> 
         if args.table:
             table = StiffnessTable.load(args.table)
         if table is None:
-            print("itvms fmu build: no stiffness table (pass --table FILE)", file=sys.stderr)
+            print("itvms: error: fmu build: no stiffness table (pass --table FILE)", file=sys.stderr)
             return 2
         if cfg is None:
             cfg = Config()
@@ -68,6 +68,6 @@ def run(args: argparse.Namespace, cfg: Config | Assembly | None, table: Any) -> 
         for path in build_fmu(table, params, args.out, fmi, name=getattr(args, "name", DEFAULT_NAME)):
             print(path)
     except ItvmsError as exc:
-        print(f"itvms fmu build: {exc}", file=sys.stderr)
+        print(f"itvms: error: fmu build: {exc}", file=sys.stderr)
         return 2
     return 0
