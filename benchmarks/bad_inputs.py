@@ -48,6 +48,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         d = make_bad_files(Path(tmp))
         for cid, argv, frag in CASES:
+            frag = frag.replace("{d}", "")
             if args.k not in cid:
                 continue
             argv = [a.replace("{d}", str(d)) for a in argv]
@@ -65,6 +66,8 @@ def main() -> int:
             except subprocess.TimeoutExpired:
                 rc, err = None, ""
             verdict = classify(rc, err)
+            if verdict == "clear" and frag not in err:
+                verdict = "clear*"  # clear, but not the expected message
             counts[verdict] += 1
             last = err.strip().splitlines()[-1][:150] if err.strip() else ""
             print(f"{verdict:9s} {time.perf_counter() - t0:6.1f}s {cid:26s} {last}", flush=True)

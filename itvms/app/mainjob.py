@@ -26,6 +26,8 @@ import numpy as np
 from dynamics.logs import write_mcap, write_rrd
 from dynamics.plots import save_overview
 from fmu.build import build_fmu
+from itvms.app import messages
+from itvms.app.outdir import staged_output
 from itvms.app.simulate import log_metadata, params_for, simulate_run, summary
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt, atomic_write_text
@@ -151,9 +153,22 @@ def _fmt(v) -> str:
 
 
 def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
-    """Run the main job into ``out``; returns the exit code."""
+    """Run the main job into ``out``; returns the exit code.
+
+    The files are written into a fresh staging directory beside ``out`` that replaces ``out`` only
+    when everything succeeded; a second run into the same ``out`` meanwhile is refused
+    (:mod:`itvms.app.outdir`, ``docs/INTERFACES.md``).
+    """
     t0 = time.perf_counter()
     out = Path(out)
+    with staged_output(out) as stage:
+        _run_into(cfg, stage, out, quick=quick, t0=t0)
+    print(f"itvms run: wrote {out}/ in {time.perf_counter() - t0:.1f} s (summary: {out / 'summary.md'})")
+    return 0
+
+
+def _run_into(cfg: Config, out: Path, final: Path, *, quick: bool, t0: float) -> None:
+    """The main job's files, written into ``out`` (the staging directory of ``final``)."""
     dirs = {k: out / k for k in ("stiffness", "tables", "figures", "sim", "fmu")}
     for d in dirs.values():
         d.mkdir(parents=True, exist_ok=True)
@@ -179,7 +194,7 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         prog.step("simulations")
 
         for path in build_fmu(table, params_for(table, cfg), dirs["fmu"], "both"):
-            print(path)
+            print(final / path.relative_to(out))
         prog.step("FMU")
 
         c = cfg.crack
@@ -192,6 +207,7 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
             "tables": {"cracked": table.content_hash, "healthy": table_h.content_hash},
             "dynamics": dyn,
             "wall_s": time.perf_counter() - t0,
+            "warnings": messages.collected(),
         }
         summary["files"] = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
         summary["files"] += ["summary.json", "summary.md"]
@@ -200,8 +216,6 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         prog.step("summary")
     finally:
         prog.close()
-    print(f"itvms run: wrote {out}/ in {time.perf_counter() - t0:.1f} s (summary: {out / 'summary.md'})")
-    return 0
 
 
 def _finite(obj):

@@ -7,7 +7,14 @@ that each case takes well under a second.
 
 from __future__ import annotations
 
-DRY = ["--set", "model.lubrication=false", "--set", "model.roughness=false", "--set", "model.points_per_mesh=16"]
+DRY = [
+    "--set",
+    "model.lubrication=false",
+    "--set",
+    "model.roughness=false",
+    "--set",
+    "model.points_per_mesh=16",
+]
 
 
 def _s(*kv: str) -> list[str]:
@@ -33,7 +40,11 @@ CASES: list[tuple[str, list[str], str]] = [
     ("config-nonutf8", ["stiffness", "--config", "{d}/nonutf8.toml"], "not UTF-8"),
     ("config-missing", ["stiffness", "--config", "{d}/missing.toml"], "config file not found"),
     ("config-badtoml", ["stiffness", "--config", "{d}/badtoml.toml"], "not valid TOML"),
-    ("config-unknown-section", ["stiffness", "--config", "{d}/unknown_section.toml"], "unknown config section"),
+    (
+        "config-unknown-section",
+        ["stiffness", "--config", "{d}/unknown_section.toml"],
+        "unknown config section",
+    ),
     ("config-badtype", ["stiffness", "--config", "{d}/badtype.toml"], "gear.z1 must be an integer"),
     # --- --set syntax and values
     ("set-no-eq", ["stiffness", "--set", "gear.z1"], "--set expects section.key=value"),
@@ -114,10 +125,18 @@ CASES: list[tuple[str, list[str], str]] = [
     ("table-k-x1e-11", ["simulate", "--table", "{d}/k_x1e-11.npz"], "ISO 6336-1"),
     ("table-dir", ["simulate", "--table", "{d}/adir"], "file not found"),
     # --- fmu, run, study
-    ("fmu-out-file", ["fmu", "build", "--table", "{d}/good.npz", "--out", "{d}/afile"], "--out expects a directory"),
+    (
+        "fmu-out-file",
+        ["fmu", "build", "--table", "{d}/good.npz", "--out", "{d}/afile"],
+        "--out expects a directory",
+    ),
     ("fmu-nogeom", ["fmu", "build", "--table", "{d}/nogeom.npz", "--out", "{d}/fmu"], '"geometry"'),
     ("fmu-table-missing", ["fmu", "build", "--table", "{d}/missing.npz", "--out", "{d}/fmu"], "not found"),
-    ("fmu-name", ["fmu", "build", "--table", "{d}/good.npz", "--out", "{d}/fmu", "--name", "1bad-id"], "name"),
+    (
+        "fmu-name",
+        ["fmu", "build", "--table", "{d}/good.npz", "--out", "{d}/fmu", "--name", "1bad-id"],
+        "name",
+    ),
     ("run-out-file", ["run", "--out", "{d}/afile", "--quick"], "--out expects a directory"),
     ("run-out-under-file", ["run", "--out", "{d}/afile/sub", "--quick"], "is a file"),
     ("study-name", ["study", "nosuchstudy", *DRY, "--out", "{d}/st"], "nosuchstudy"),
