@@ -22,9 +22,13 @@ uniform resampling of the record from the solver's dense output.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import signal
+import threading
 import time
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -79,6 +83,28 @@ def _check_settings(method: str, rtol: float, atol: float) -> None:
 
 class _BudgetExceeded(Exception):
     pass
+
+
+@contextlib.contextmanager
+def _sigint_held() -> Iterator[list]:
+    """Hold SIGINT while scipy's compiled DOP853 calls back into Python; yields a list that is
+    non-empty when one arrived.
+
+    A KeyboardInterrupt raised inside the Fortran callback crashes ``scipy.integrate.ode`` (a hang, a
+    segmentation fault or a wrong ``ValueError``); the caller raises it after the call returns (one
+    output-sample interval later). Only Python's default handler is replaced (main thread).
+    """
+    got: list = []
+    if threading.current_thread() is not threading.main_thread() or (
+        signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield got
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    try:
+        yield got
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 class Integrator:
@@ -311,7 +337,10 @@ class Integrator:
                         # refuses steps below ~10 eps |t|; the state moves by < 1e-14 s x speed)
                         yk, code = r.y, 1
                     else:
-                        yk = r.integrate(target)
+                        with _sigint_held() as interrupted:
+                            yk = r.integrate(target)
+                        if interrupted:
+                            raise KeyboardInterrupt
                         self.nfev += int(r._integrator.iwork[16])  # Hairer's NFCN of this call
                         code = r.get_return_code()
                     if code == -2 or self.nfev > self.max_nfev:
