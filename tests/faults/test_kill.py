@@ -91,6 +91,8 @@ def test_kill_simulate_logs(trial, tmp_path):
     assert "Traceback" not in err, err
     if sig == signal.SIGINT:
         assert rc in (0, 130), (rc, err)
+    left = sorted(x.name for x in d.iterdir() if x.name.startswith((".x.", "x.")))
+    print(f"simulate {signal.Signals(sig).name} after {delay:.2f} s: exit {rc}, files {left}")
     for name, reader in (("x.mcap", read_mcap), ("x.rrd", read_rrd)):
         p = d / name
         if p.exists():  # under its final name a log is complete
@@ -110,6 +112,9 @@ def test_kill_run_leaves_old_or_new_result(sig, complete_run, tmp_path):
     p = _itvms(["run", "--quick", "--out", "S", *RUN_FAST, "--set", "crack.depth_pct=60"], tmp_path)
     rc, err = _kill_after(p, delay, sig)
     assert "Traceback" not in err, err
+    print(
+        f"run {signal.Signals(sig).name} after {delay:.2f} s: exit {rc}, beside S: {sorted(x.name for x in tmp_path.iterdir())}"
+    )
     if rc == 0:
         check_run_dir(d, 60)
     else:
@@ -126,6 +131,7 @@ def test_two_concurrent_runs(tmp_path):
     procs.append(_itvms(["run", "--quick", "--out", "C", *RUN_FAST], tmp_path))
     results = [(p.wait(timeout=300), p.communicate()[1]) for p in procs]
     codes = sorted(rc for rc, _ in results)
+    print("concurrent runs:", [(rc, err.strip().splitlines()[-1][:120]) for rc, err in results])
     assert codes in ([0, 0], [0, 2]), results
     for rc, err in results:
         assert "Traceback" not in err, err
