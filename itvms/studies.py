@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from itvms.assembly import assemble
+from itvms.atomic import atomic_write
 from itvms.config import Config, CrackConfig
 from itvms.ensemble import QUANTILES, ensemble_seeds, realisation_config
 from itvms.errors import ConfigError, CrackError
@@ -527,11 +528,14 @@ class Table:
 
     def to_csv(self, path: str | Path) -> Path:
         path = Path(path)
-        with path.open("w", newline="", encoding="utf-8") as fh:
+
+        def write(fh):
             w = csv.writer(fh)
             w.writerow(self.columns)
             for r in self.rows:
                 w.writerow([_fmt_csv(v) for v in r])
+
+        atomic_write(path, write, binary=False)
         return path
 
     def to_markdown(self) -> str:

@@ -28,6 +28,8 @@ from dynamics.logs import write_mcap, write_rrd
 from dynamics.plots import save_overview
 from fmu.build import build_fmu
 from fmu.compile import host_target
+from itvms.app import messages
+from itvms.app.outdir import staged_output
 from itvms.app.simulate import log_metadata, params_for, simulate_run, summary
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt, atomic_write_text
@@ -252,8 +254,9 @@ def c_compiler() -> str | None:
     return shutil.which(host_target().cc)
 
 
-def _build_fmus(table, cfg: Config, out: Path) -> dict:
-    """The FMU step: built FMUs, or skipped with the reason when there is no C compiler."""
+def _build_fmus(table, cfg: Config, out: Path, final: Path) -> dict:
+    """The FMU step into ``out`` (staging directory of ``final``): built FMUs, or skipped with the
+    reason when there is no C compiler."""
     if c_compiler() is None:
         reason = (
             f"no C compiler found ({host_target().cc} is not on PATH); the FMU compiles its model "
@@ -263,14 +266,27 @@ def _build_fmus(table, cfg: Config, out: Path) -> dict:
         return {"status": "skipped", "reason": reason}
     paths = build_fmu(table, params_for(table, cfg), out, "both")
     for p in paths:
-        print(p)
+        print(final / Path(p).name)
     return {"status": "built", "files": [str(Path(p).name) for p in paths]}
 
 
 def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
-    """Run the main job into ``out``; returns the exit code."""
+    """Run the main job into ``out``; returns the exit code.
+
+    The files are written into a fresh staging directory beside ``out`` that replaces ``out`` only
+    when everything succeeded; a second run into the same ``out`` meanwhile is refused
+    (:mod:`itvms.app.outdir`, ``docs/INTERFACES.md``).
+    """
     t0 = time.perf_counter()
     out = Path(out)
+    with staged_output(out) as stage:
+        _run_into(cfg, stage, out, quick=quick, t0=t0)
+    print(f"itvms run: wrote {out}/ in {time.perf_counter() - t0:.1f} s (summary: {out / 'summary.md'})")
+    return 0
+
+
+def _run_into(cfg: Config, out: Path, final: Path, *, quick: bool, t0: float) -> None:
+    """The main job's files, written into ``out`` (the staging directory of ``final``)."""
     dirs = {k: out / k for k in ("stiffness", "tables", "figures", "sim", "fmu")}
     for d in dirs.values():
         d.mkdir(parents=True, exist_ok=True)
@@ -295,7 +311,7 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         dyn = _simulate(cfg, table, table_h, dirs["sim"], dirs["figures"], quick)
         prog.step("simulations")
 
-        fmu_step = _build_fmus(table, cfg, dirs["fmu"])
+        fmu_step = _build_fmus(table, cfg, dirs["fmu"], final / "fmu")
         prog.step("FMU" if fmu_step["status"] == "built" else "FMU skipped")
 
         c = cfg.crack
@@ -309,6 +325,7 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
             "dynamics": dyn,
             "fmu": fmu_step,
             "wall_s": time.perf_counter() - t0,
+            "warnings": messages.collected(),
         }
         summary["files"] = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
         summary["files"] += ["summary.json", "summary.md"]
@@ -317,8 +334,6 @@ def run_main_job(cfg: Config, out: Path, *, quick: bool = False) -> int:
         prog.step("summary")
     finally:
         prog.close()
-    print(f"itvms run: wrote {out}/ in {time.perf_counter() - t0:.1f} s (summary: {out / 'summary.md'})")
-    return 0
 
 
 def _finite(obj):

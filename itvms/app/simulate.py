@@ -26,6 +26,7 @@ from dynamics.noise import NoiseModel, add_noise
 from dynamics.params import DynamicsParameters, parameters_from_table
 from dynamics.plots import save_overview, save_spectrogram
 from dynamics.result import SimulationResult
+from itvms.app import guards, messages
 from itvms.assembly import Assembly, as_assembly
 from itvms.config import Config, parse_speed_ramp
 from itvms.errors import ConfigError
@@ -233,12 +234,14 @@ def simulate_run(
     single solver / record settings (e.g. ``duration_s``). ``progress``: label of a progress bar on
     stderr (None: no bar)."""
     a = as_assembly(cfg)
+    params = params_for(table, a)
     kw = {**a.dynamics.simulate_options(), **options}
+    guards.check_simulation(table, params, kw)  # memory / work bounds and plausibility, before the work
     if progress is None:
-        return simulate(table, params_for(table, a), **kw)
+        return simulate(table, params, **kw)
     bar = SimulationProgress(progress)
     try:
-        return simulate(table, params_for(table, a), progress=bar, **kw)
+        return simulate(table, params, progress=bar, **kw)
     finally:
         bar.close()
 
@@ -289,6 +292,7 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
         save_overview(result, args.plot, healthy=healthy)
     if getattr(args, "spectrogram", None):
         save_spectrogram(result, args.spectrogram)
+    out["warnings"] = messages.collected()
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(out, allow_nan=False, sort_keys=False) + "\n")
     else:

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from itvms.atomic import atomic_savefig
+
 __all__ = [
     "pyplot",
     "save_figure",
@@ -41,7 +43,7 @@ def save_figure(fig, path, *, return_figure: bool = False):
     ``return_figure`` leave it open and return ``(path, fig)``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
+    atomic_savefig(fig, path)
     if return_figure:
         return path, fig
     pyplot().close(fig)
