@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
 from dynamics.logs import write_mcap, write_rrd
 from dynamics.plots import save_overview
@@ -34,7 +35,7 @@ from itvms.app.simulate import log_metadata, params_for, simulate_run, summary
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt, atomic_write_text
 from itvms.config import Config
-from itvms.plots.stiffness import plot_healthy_cracked, plot_model_comparison
+from itvms.plots.stiffness import plot_contact_modes, plot_healthy_cracked, plot_model_comparison
 from itvms.plots.surfaces import plot_surfaces
 from itvms.stiffness import build_table, compute_stiffness
 
@@ -65,8 +66,6 @@ class _Progress:
     """Step counter on stderr (tqdm when available and on a terminal)."""
 
     def __init__(self, total: int):
-        from tqdm import tqdm  # lazy: optional progress bar, only for the main job
-
         self.bar = tqdm(total=total, file=sys.stderr, desc="itvms run", unit="step", leave=True)
 
     def step(self, what: str) -> None:
@@ -98,9 +97,6 @@ def _stiffness_models(cfg: Config, out: Path, figs: Path) -> dict:
 
 def _contact_modes_figure(cfg: Config, path: Path) -> Path:
     """Dry / paper / series I-TVMS of the configured crack (the two modes share one contact map)."""
-    from itvms.plots.stiffness import plot_contact_modes
-    from itvms.stiffness import compute_stiffness
-
     results = {"dry (Hertz)": compute_stiffness(cfg.with_(model=MODELS["dry"]))}
     lub = {"lubrication": True, "roughness": cfg.model.roughness}
     results["paper: k_r + k_o"] = compute_stiffness(cfg.with_(model={**lub, "contact": "paper"}))

@@ -19,6 +19,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from tqdm import tqdm
+
 from dynamics.diagnostics import compare, indicators
 from dynamics.integrate import simulate
 from dynamics.logs import write_mcap, write_rrd
@@ -203,8 +205,6 @@ class SimulationProgress:
     ``simulate(progress=...)``."""
 
     def __init__(self, desc: str):
-        from tqdm import tqdm  # lazy: the bar is only needed when a command runs a simulation
-
         self.bar = tqdm(
             total=100, file=sys.stderr, desc=desc, unit="%", leave=False, bar_format=_BAR, disable=None
         )

@@ -72,7 +72,7 @@ class SweepResult:
 
     def read(self):
         """The results as a :class:`pyarrow.Table`."""
-        import pyarrow.parquet as pq
+        import pyarrow.parquet as pq  # heavy (Arrow runtime): only when results are read
 
         return pq.read_table(self.results_path)
 
