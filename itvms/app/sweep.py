@@ -35,9 +35,9 @@ from itvms.app.sweep_plots import sweep_figures
 from itvms.app.sweep_spec import Case, SweepSpec, load_spec, stiffness_config
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict
-from itvms.errors import ConfigError, ItvmsError
+from itvms.errors import ConfigError
 
-__all__ = ["SweepResult", "run_sweep", "add_arguments", "run", "main"]
+__all__ = ["SweepResult", "run_sweep", "add_arguments", "run"]
 
 
 @dataclass(frozen=True)
@@ -374,19 +374,3 @@ def run(args: argparse.Namespace) -> int:
         f"{res.results_path}\n"
     )
     return 0
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m itvms.app.sweep SPEC.toml --out DIR`` (the same as ``itvms sweep``)."""
-    parser = argparse.ArgumentParser(prog="itvms sweep", description=__doc__.split("\n\n")[0])
-    add_arguments(parser)
-    args = parser.parse_args(argv)
-    try:
-        return run(args)
-    except ItvmsError as exc:
-        print(f"itvms: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -29,7 +29,7 @@ from itvms.app.validation.stiffness_checks import iso_group, quadrature_group
 from itvms.app.validation.trend_checks import trends_group
 from itvms.config import Config, load_config
 
-__all__ = ["GROUPS", "run_validation", "run_groups", "add_arguments", "run", "main"]
+__all__ = ["GROUPS", "run_validation", "run_groups", "add_arguments", "run"]
 
 #: the check groups, in report order: (key, function(cfg, quick=...) -> Group)
 GROUPS: tuple[tuple[str, Callable[..., Group]], ...] = (
@@ -116,23 +116,3 @@ def run(args: argparse.Namespace, cfg: Config | None = None) -> int:
         if args.out:
             print(f"report: {Path(args.out) / 'validation.md'}")
     return 0 if all(c.passed for c in checks) else 1
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m itvms.app.validate`` (the ``itvms validate`` command until the main CLI wires it)."""
-    parser = argparse.ArgumentParser(prog="itvms validate", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--config", metavar="FILE", help="TOML configuration (default: built-in baseline)")
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="SECTION.KEY=VALUE",
-        help="override one configuration value (repeatable)",
-    )
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    sys.exit(main())

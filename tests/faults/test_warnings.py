@@ -9,15 +9,7 @@ import warnings
 
 from itvms.app import messages
 from itvms.app.cli import main
-
-DRY = [
-    "--set",
-    "model.lubrication=false",
-    "--set",
-    "model.roughness=false",
-    "--set",
-    "model.points_per_mesh=16",
-]
+from tests.faults.cases import DRY
 
 
 def _json_out(capsys, argv):

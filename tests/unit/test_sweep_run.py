@@ -136,7 +136,8 @@ def test_resume_after_sigkill(tmp_path):
         [
             sys.executable,
             "-m",
-            "itvms.app.sweep",
+            "itvms.app",
+            "sweep",
             str(spec_path),
             "--out",
             str(out),

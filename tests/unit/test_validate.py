@@ -8,6 +8,7 @@ import json
 import pytest
 
 from itvms.app import validate
+from itvms.app.cli import main as cli_main
 from itvms.app.validation import stiffness_checks
 from itvms.app.validation.references import iso6336_stiffness
 
@@ -22,7 +23,7 @@ def quick_run(tmp_path_factory):
 
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
-        rc = validate.main(["--quick", "--json", "--out", str(out)])
+        rc = cli_main(["validate", "--quick", "--json", "--out", str(out)])
     return rc, json.loads(buf.getvalue()), out
 
 
@@ -63,7 +64,7 @@ def test_a_failing_check_makes_the_exit_status_non_zero(monkeypatch, tmp_path, c
 
     monkeypatch.setattr(stiffness_checks, "iso6336_stiffness", wrong)
     monkeypatch.setattr(validate, "GROUPS", tuple(g for g in validate.GROUPS if g[0] == "iso"))
-    rc = validate.main(["--quick", "--out", str(tmp_path)])
+    rc = cli_main(["validate", "--quick", "--out", str(tmp_path)])
     assert rc == 1
     assert capsys.readouterr().out.startswith("FAIL — 6 checks: 0 pass, 6 fail")
     assert "**FAIL**" in (tmp_path / "validation.md").read_text(encoding="utf-8")
