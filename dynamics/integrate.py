@@ -334,32 +334,33 @@ class Integrator:
                 self.n_calls += 1
                 seg_t: list[float] = []
                 seg_y: list[np.ndarray] = []
-                while True:
-                    target = ts_list[i_s] if i_s < len(ts_list) and ts_list[i_s] <= t1 else t1
-                    if target - r.t <= _TINY * max(1.0, abs(target)):
-                        # a sample at the start of the segment (or within round-off of it: DOP853
-                        # refuses steps below ~10 eps |t|; the state moves by < 1e-14 s x speed)
-                        yk, code = r.y, 1
-                    else:
-                        with _sigint_held() as interrupted:
+                # SIGINT held for the segment (not per call: installing a handler costs ~1 us)
+                with _sigint_held() as interrupted:
+                    while True:
+                        target = ts_list[i_s] if i_s < len(ts_list) and ts_list[i_s] <= t1 else t1
+                        if target - r.t <= _TINY * max(1.0, abs(target)):
+                            # a sample at the start of the segment (or within round-off of it: DOP853
+                            # refuses steps below ~10 eps |t|; the state moves by < 1e-14 s x speed)
+                            yk, code = r.y, 1
+                        else:
                             yk = r.integrate(target)
-                        if interrupted:
-                            raise KeyboardInterrupt
-                        self.nfev += int(r._integrator.iwork[16])  # Hairer's NFCN of this call
-                        code = r.get_return_code()
-                    if code == -2 or self.nfev > self.max_nfev:
-                        raise self._budget_error(r.t, t1)
-                    if code < 0:
-                        raise self._dop853_error(r, code, regime)
-                    if hit:
-                        break
-                    if i_s < len(ts_list) and target == ts_list[i_s]:
-                        yk = np.array(yk)
-                        seg_t.append(target)
-                        seg_y.append(yk)
-                        i_s += 1
-                    if target >= t1:
-                        break
+                            if interrupted:
+                                raise KeyboardInterrupt
+                            self.nfev += int(r._integrator.iwork[16])  # Hairer's NFCN of this call
+                            code = r.get_return_code()
+                        if code == -2 or self.nfev > self.max_nfev:
+                            raise self._budget_error(r.t, t1)
+                        if code < 0:
+                            raise self._dop853_error(r, code, regime)
+                        if hit:
+                            break
+                        if i_s < len(ts_list) and target == ts_list[i_s]:
+                            yk = np.array(yk)
+                            seg_t.append(target)
+                            seg_y.append(yk)
+                            i_s += 1
+                        if target >= t1:
+                            break
                 if seg_t:
                     Y = np.array(seg_y).T
                     chunks.append(m.outputs(seg, np.array(seg_t), Y))
@@ -369,7 +370,10 @@ class Integrator:
                     y = np.array(r.y)
                     break
                 ta, ya, tb, yb = stop
-                cand = [self._locate(rhs, evs[i][2], evs[i][3], ta, ya, tb, yb) for i in hit]
+                with _sigint_held() as interrupted:
+                    cand = [self._locate(rhs, evs[i][2], evs[i][3], ta, ya, tb, yb) for i in hit]
+                if interrupted:
+                    raise KeyboardInterrupt
                 # earliest event (ties: the breakpoint, listed first)
                 j = min(range(len(cand)), key=lambda k: (cand[k][0], hit[k]))
                 i_ev = hit[j]
