@@ -150,8 +150,11 @@ def _edges(v: np.ndarray) -> np.ndarray:
 
 
 def _maxpool(f: np.ndarray, a: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Max of ``a`` over the bins of ``f`` in each cell of ``edges``; a cell narrower than the
+    spectrum's resolution (no bin inside: short records) takes the spectrum interpolated at its centre."""
     idx = np.searchsorted(f, edges)
-    return np.array([a[i:j].max() if j > i else np.nan for i, j in zip(idx[:-1], idx[1:], strict=True)])
+    centre = np.interp(0.5 * (edges[1:] + edges[:-1]), f, a)
+    return np.array([a[i:j].max() if j > i else c for i, j, c in zip(idx[:-1], idx[1:], centre, strict=True)])
 
 
 def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]:

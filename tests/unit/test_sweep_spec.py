@@ -182,3 +182,20 @@ def test_ramp_string_is_a_true_run_up_of_every_case():
 def test_ramp_string_errors(sweep, grid, match):
     with pytest.raises(SweepSpecError, match=match):
         load_spec(spec(grid, sweep=sweep))
+
+
+def test_spectrum_maxpool_has_no_holes_for_short_records():
+    """Cells finer than the spectrum's resolution (a 0.05 s record: 20 Hz bins on ~11 Hz cells) take
+    the interpolated spectrum, so the log colour scale of the spectra map stays finite."""
+    import numpy as np
+
+    from itvms.app.sweep_plots import _maxpool
+
+    f = np.arange(0.0, 1000.0, 20.0)
+    a = 1.0 + f  # any positive spectrum
+    edges = np.linspace(0.0, 900.0, 82)
+    pooled = _maxpool(f, a, edges)
+    assert np.all(np.isfinite(pooled)) and np.all(pooled > 0)
+    # a cell holding bins keeps their maximum (the largest bin below its upper edge)
+    i = np.searchsorted(edges, 100.0)
+    assert pooled[i - 1] == a[np.searchsorted(f, edges[i]) - 1]
