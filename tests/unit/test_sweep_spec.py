@@ -196,6 +196,5 @@ def test_spectrum_maxpool_has_no_holes_for_short_records():
     edges = np.linspace(0.0, 900.0, 82)
     pooled = _maxpool(f, a, edges)
     assert np.all(np.isfinite(pooled)) and np.all(pooled > 0)
-    # a cell holding bins keeps their maximum (the largest bin below its upper edge)
-    i = np.searchsorted(edges, 100.0)
-    assert pooled[i - 1] == a[np.searchsorted(f, edges[i]) - 1]
+    # a cell holding bins keeps their maximum: [0, 50) holds f = 0, 20, 40 and [50, 100) f = 60, 80
+    np.testing.assert_array_equal(_maxpool(f, a, np.array([0.0, 50.0, 100.0])), [41.0, 81.0])
