@@ -314,7 +314,13 @@ class Integrator:
                     if pv is not None:
                         for i, d in enumerate(dirs):
                             a, b = pv[i], vals[i]
-                            if (a < 0.0 <= b) if d > 0 else (a > 0.0 >= b):
+                            # a segment may start exactly on an event surface (a == 0: the event just
+                            # located); leaving it to the event's side is a crossing too
+                            if (
+                                (a < 0.0 <= b or (a == 0.0 < b))
+                                if d > 0
+                                else (a > 0.0 >= b or (a == 0.0 > b))
+                            ):
                                 hit.append(i)
                         if hit:
                             stop.extend((prev[0], prev[2], tt, np.array(yy)))

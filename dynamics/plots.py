@@ -532,8 +532,9 @@ def plot_spectrogram(
     highest natural frequency). Dashed lines: the mesh orders ``k z1 Omega1(t) / 2 pi``,
     ``k = 1..orders`` (default: every order that starts below ``fmax``, at most 40); dotted lines: the natural frequencies of the linearised model at the mean mesh
     stiffness (default :func:`natural_frequencies_hz`). Where an order line crosses a mode the
-    response of a run-up peaks (resonance passage). ``nperseg`` defaults to a power of two near
-    1/32 of the record (256..8192 samples); ``dynamic_range_db`` clips the colour scale below the
+    response of a run-up peaks (resonance passage). ``nperseg`` defaults to the power of two
+    that resolves a quarter of the lowest mesh frequency (at least 8 windows per record, 256..16384
+    samples); ``dynamic_range_db`` clips the colour scale below the
     maximum. Returns the figure.
     """
     fig, ax = _axes(ax)
@@ -543,7 +544,13 @@ def plot_spectrogram(
     x = np.asarray(result[sig], dtype=float) * fac
     fs = result.rate_hz
     if nperseg is None:
-        nperseg = int(min(8192, max(256, 2 ** round(math.log2(max(x.size / 32, 1.0))))))
+        # resolve the mesh orders: frequency resolution fs/nperseg <= a quarter of the lowest mesh
+        # frequency of the record, but at least 8 windows over the record (256..16384 samples)
+        ramp = result.info.get("ramp") or {}
+        f_mesh = p.mesh_frequency * min(1.0, ramp.get("end_rpm", 1.0) / ramp.get("start_rpm", 1.0))
+        need = 4.0 * fs / max(f_mesh, 1e-9)
+        cap = max(256, x.size // 8)
+        nperseg = int(min(16384, cap, max(256, 2 ** math.ceil(math.log2(need)))))
     nperseg = int(min(nperseg, x.size))
     f, t, S = spectrogram(x - x.mean(), fs=fs, window="hann", nperseg=nperseg, noverlap=3 * nperseg // 4)
     nat = natural_frequencies_hz(p) if natural_hz is None else np.asarray(natural_hz, dtype=float)
@@ -588,6 +595,7 @@ def plot_spectrogram(
             fontsize=7,
             xytext=(-14, 3),
             textcoords="offset points",
+            bbox={"facecolor": "black", "alpha": 0.5, "lw": 0, "pad": 0.8},
         )
     for i, fn in enumerate(nat[nat <= fmax]):
         ax.axhline(fn, color="cyan", ls=":", lw=1.3, label="natural frequencies" if i == 0 else None)
@@ -599,6 +607,7 @@ def plot_spectrogram(
             fontsize=7,
             xytext=(3, 2),
             textcoords="offset points",
+            bbox={"facecolor": "black", "alpha": 0.6, "lw": 0, "pad": 1.0},  # legible on any colour
         )
     ax.set_ylim(0.0, fmax)
     ax.set_xlim(t[0] if t.size else 0.0, t[-1] if t.size else 1.0)

@@ -24,7 +24,8 @@ Effective height ``h = y + min(y, y_lim)``, area ``A = h b``, second moment ``I 
 the section's own centroid; the neutral-axis shift of the cracked section is ignored, as in the
 paper). The fillet-foundation and axial terms keep the healthy section (paper section 2.5).
 
-Limit: a crack whose tip lies below the root circle leaves the tooth (into the rim or the bore), which
+Limit: a crack whose tip lies below the tooth's base (the centre-line level x_root of the fillet's
+root point D, where the potential-energy tooth is clamped) leaves the tooth (into the rim or the bore), which
 the cantilever model does not cover; it is refused with a :class:`~itvms.errors.CrackError` naming the
 keys and the limit (docs/MODEL.md, Cracks), never silently truncated.
 
@@ -60,8 +61,9 @@ def _leaves_tooth_message(kind, depth, ups, loc, x_E, y_E, x_G, x_root) -> str:
     depth_max = run * math.tan(ups) / y_E * 100.0 if run > 0.0 else 0.0
     angle_min = math.degrees(math.atan2(depth * y_E, run)) if run > 0.0 else 90.0
     return (
-        f"the {kind} crack leaves the tooth: its tip lies {(x_root - x_G) * 1e3:.3f} mm below the root circle "
-        f"(in the rim, outside the potential-energy tooth model); with crack.location_pct = {loc * 100.0:g} "
+        f"the {kind} crack leaves the tooth: its tip lies {(x_root - x_G) * 1e3:.3f} mm below the tooth's base "
+        "(the centre-line level of the fillet's root point D: in the rim, outside the potential-energy tooth "
+        f"model); with crack.location_pct = {loc * 100.0:g} "
         f"the limit is crack.depth_pct <= {depth_max:.4g} at crack.angle_deg = {math.degrees(ups):g}, or "
         f"crack.angle_deg >= {angle_min:.4g} at crack.depth_pct = {depth * 100.0:g}"
     )

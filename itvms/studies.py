@@ -570,12 +570,12 @@ REDUCTION_COLUMNS = (
     "value",
     "max_reduction_single_pct",
     "max_reduction_double_pct",
-    "single_mean_N_m",
-    "single_peak_N_m",
-    "double_mean_N_m",
-    "double_peak_N_m",
-    "healthy_single_mean_N_m",
-    "healthy_double_mean_N_m",
+    "single_mean_N_per_m",
+    "single_peak_N_per_m",
+    "double_mean_N_per_m",
+    "double_peak_N_per_m",
+    "healthy_single_mean_N_per_m",
+    "healthy_double_mean_N_per_m",
     "wall_s",
     "notes",
 )
@@ -584,8 +584,8 @@ REDUCTION_COLUMNS = (
 BAND_STATS: tuple[tuple[str, str], ...] = (
     ("max_reduction_single_pct", "max_reduction_single_pct"),
     ("max_reduction_double_pct", "max_reduction_double_pct"),
-    ("single_mean", "single_mean_N_m"),
-    ("double_mean", "double_mean_N_m"),
+    ("single_mean", "single_mean_N_per_m"),
+    ("double_mean", "double_mean_N_per_m"),
 )
 
 #: extra columns of an ensemble study's reduction table (after ``notes``)
@@ -724,7 +724,7 @@ def sensitivity_table(
 
 PATH_COLUMNS = (
     "crack_type",
-    "max_abs_diff_N_m",
+    "max_abs_diff_N_per_m",
     "max_rel_diff_pct",
     "angle_of_max_deg",
     "wall_linear_s",

@@ -140,7 +140,9 @@ def build_parser() -> argparse.ArgumentParser:
         "Studies:" + _study_list() + "\n  all       every study (shared cases computed once)",
     )
     _common(p)
-    p.add_argument("name", metavar="NAME", help=f"study name: {', '.join(STUDY_NAMES)} or all")
+    p.add_argument(
+        "name", metavar="NAME", help=f"study name: {', '.join(STUDY_NAMES)}, module_fixed_bores or all"
+    )
     p.add_argument(
         "--out", default="out/studies", metavar="DIR", help="output directory (default out/studies)"
     )

@@ -24,7 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--table",
         metavar="FILE",
         default=None,
-        help="stiffness table (.npz from `itvms table`); default: the table passed by the caller",
+        help="stiffness table (.npz from `itvms stiffness --out T.npz`); default: computed from the config",
     )
     parser.add_argument(
         "--fmi", choices=["2", "3", "both"], default="both", help="FMI version(s) (default both)"

@@ -169,3 +169,37 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
         warnings.warn(msg, PlausibilityWarning, stacklevel=2)
         out.append(msg)
     return out
+
+
+#: revolutions of the cracked gear below which time-synchronous-average indicators are not reported
+#: without a warning (FM0/FM4/NA4 and sidebands average too few revolutions to reject noise)
+MIN_TSA_REVOLUTIONS = 3
+
+
+def check_record(result, revolutions: int | None) -> list[str]:
+    """Warnings about what the diagnostics of a finished simulation can say (also into the JSON).
+
+    * fewer than :data:`MIN_TSA_REVOLUTIONS` revolutions of the cracked gear in the record: the
+      time-synchronous average is dominated by noise and transients (FM0, FM4, NA4, sidebands);
+    * a speed run-up: the TSA-based indicators are not comparable with constant-speed thresholds
+      (healthy FM4 ~3), and the mesh frequency reported is the start value.
+    """
+    msgs = []
+    p = result.params
+    if revolutions is not None and revolutions < MIN_TSA_REVOLUTIONS:
+        need = MIN_TSA_REVOLUTIONS * p.revolution_period
+        msgs.append(
+            f"the record holds {revolutions} revolution(s) of the cracked gear: FM0/FM4/NA4 and the sideband "
+            f"amplitudes average fewer than {MIN_TSA_REVOLUTIONS} revolutions and are dominated by noise and "
+            f"transients; record at least {need:.3g} s (dynamics.duration_s / --duration)"
+        )
+    ramp = result.info.get("ramp")
+    if ramp:
+        msgs.append(
+            f"speed run-up {ramp['start_rpm']:.0f} -> {ramp['end_rpm']:.0f} rpm: the TSA-based indicators "
+            "(FM0, FM4, NA4) are not comparable with constant-speed thresholds (healthy FM4 ~3), and "
+            "mesh_frequency_hz is the start value"
+        )
+    for msg in msgs:
+        warnings.warn(msg, PlausibilityWarning, stacklevel=2)
+    return msgs

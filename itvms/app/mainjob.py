@@ -228,7 +228,8 @@ def _write_md(path: Path, s: dict) -> None:
             )
         sn = c_all.get("sensor_noise")
         noise = f" Sensor noise: white Gaussian, SNR {sn['snr_db']:g} dB." if sn else ""
-        lines.append(f"\nMesh frequency {c_all['mesh_frequency_hz']:.6g} Hz.{noise}")
+        rec = f" Record: {c_all['duration_s']:g} s = {c_all['revolutions']} revolutions of the cracked gear (the TSA-based indicators depend on it)."
+        lines.append(f"\nMesh frequency {c_all['mesh_frequency_hz']:.6g} Hz.{rec}{noise}")
     f = s.get("fmu", {})
     lines += ["", "## FMU", ""]
     if f.get("status") == "skipped":

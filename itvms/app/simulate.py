@@ -154,6 +154,7 @@ def summary(result, *, noise_key: str = "simulate") -> dict[str, Any]:
     """
     d = result.diagnostics()
     info = result.info
+    guards.check_record(result, d["revolutions"])
     name = d["signal"]
     unit = result.unit(name)
     inds = {}

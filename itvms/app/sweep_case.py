@@ -20,6 +20,7 @@ from dynamics.integrate import simulate
 from dynamics.logs import write_mcap, write_rrd
 from dynamics.models import make_model
 from dynamics.noise import NoiseModel, add_noise
+from itvms.app.guards import check_record
 from itvms.app.simulate import params_for
 from itvms.assembly import assemble
 from itvms.config import Config, apply_dict, config_to_dict
@@ -136,6 +137,7 @@ def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
             H, J = s["harmonics"], s["sidebands"]
             clean = indicators(x, angle, params.z_a) | _order_amplitudes(x, angle, params.z_a, H, J)
             noisy = indicators(xn, angle, params.z_a) | _order_amplitudes(xn, angle, params.z_a, H, J)
+            check_record(result, int(clean["revolutions"]) if clean.get("revolutions") is not None else None)
             dte = result["dte"]
             row.update(
                 signal=name,
@@ -145,7 +147,10 @@ def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
                 dte_pp=float(np.ptp(dte)),
                 dte_mean=float(np.mean(dte)),
                 nfev=int(result.info["nfev"]),
-                natural_frequencies_hz=[float(f) for f in make_model(params, table).natural_frequencies()],
+                # elastic modes only: the rigid-body rotation (0 Hz up to round-off) is no natural frequency
+                natural_frequencies_hz=[
+                    float(f) for f in make_model(params, table).natural_frequencies() if f > 1.0
+                ],
             )
             for c in indicator_columns(H, J):
                 row[c] = _finite(noisy[c])

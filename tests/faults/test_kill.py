@@ -89,9 +89,11 @@ def test_kill_simulate_logs(trial, tmp_path):
     args = ["simulate", "--table", "good.npz", "--duration", "0.5", "--mcap", "x.mcap", "--rrd", "x.rrd"]
     rc, err = _kill_after(_itvms(args, d), delay, sig)
     assert "Traceback" not in err, err
-    if sig == signal.SIGINT:
-        assert rc in (0, 130), (rc, err)
     left = sorted(x.name for x in d.iterdir() if x.name.startswith((".x.", "x.")))
+    if sig == signal.SIGINT:
+        # 130: Python's KeyboardInterrupt path; -SIGINT: the signal arrived while the interpreter was
+        # still starting (before Python installs its handler, e.g. on a loaded machine), nothing written
+        assert rc in (0, 130) or (rc == -signal.SIGINT and not left), (rc, err, left)
     print(f"simulate {signal.Signals(sig).name} after {delay:.2f} s: exit {rc}, files {left}")
     for name, reader in (("x.mcap", read_mcap), ("x.rrd", read_rrd)):
         p = d / name

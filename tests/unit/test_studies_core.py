@@ -172,8 +172,8 @@ def test_reduction_and_sensitivity_tables_on_synthetic_curves():
     r = red.select(crack_type="root", value=50.0)[0]
     assert r["max_reduction_single_pct"] == pytest.approx(20.0)
     assert r["max_reduction_double_pct"] == pytest.approx(25.0)
-    assert r["single_mean_N_m"] == pytest.approx(1.6)
-    assert r["double_peak_N_m"] == pytest.approx(3.2)
+    assert r["single_mean_N_per_m"] == pytest.approx(1.6)
+    assert r["double_peak_N_per_m"] == pytest.approx(3.2)
     sens = studies.sensitivity_table(study, cases, curves, "dry")
     r = sens.select(crack_type="surface")[0]
     assert (r["low"], r["high"]) == (30.0, 50.0)
@@ -191,6 +191,6 @@ def test_path_table_on_synthetic_curves():
             curves[c.key] = _curves([4.0, 2.0, 4.0, 3.0], kc, [0, 1, 0, 0], [1, 0, 1, 0])
     tab = studies.path_table(cases, curves, "dry")
     r = tab.select(crack_type="root")[0]
-    assert r["max_abs_diff_N_m"] == pytest.approx(0.1)
+    assert r["max_abs_diff_N_per_m"] == pytest.approx(0.1)
     assert r["max_rel_diff_pct"] == pytest.approx(5.0)
     assert r["angle_of_max_deg"] == pytest.approx(90.0)

@@ -51,7 +51,7 @@ def test_module_study_is_scale_invariant_and_the_fixed_bore_variant_is_not(cfg):
         fixed = studies.run_study("module_fixed_bores", cfg, ex)
     # geometrically similar gears under the same torque: same stiffness (dry model, exact similarity)
     for ct in studies.CRACK_TYPES:
-        k = [r["single_mean_N_m"] for r in scaled.tables["reduction"].select(crack_type=ct)]
+        k = [r["single_mean_N_per_m"] for r in scaled.tables["reduction"].select(crack_type=ct)]
         assert np.ptp(k) / k[0] < 1e-12, k
     for c in studies.build_cases("module_fixed_bores", cfg):
         assert (c.cfg.gear.bore_radius_mm, c.cfg.gear.bore_radius2_mm) == (
@@ -59,7 +59,7 @@ def test_module_study_is_scale_invariant_and_the_fixed_bore_variant_is_not(cfg):
             cfg.gear.bore_radius2_mm,
         )
     rows = fixed.tables["reduction"].select(crack_type="root")
-    assert rows[0]["single_mean_N_m"] > rows[-1]["single_mean_N_m"] * 1.2
+    assert rows[0]["single_mean_N_per_m"] > rows[-1]["single_mean_N_per_m"] * 1.2
     # h_f = r_f / r_int = 1.35 at m = 2 mm is outside the foundation fit: recorded, not hidden
     assert "FoundationRangeWarning" in rows[0]["notes"] and "h_f = r_f/r_int = 1.350" in rows[0]["notes"]
     assert all("FoundationRangeWarning" not in r["notes"] for r in scaled.tables["reduction"].records())

@@ -60,7 +60,7 @@ def test_deeper_crack_lowers_stiffness_and_increases_reduction(dry, crack_type):
     assert _col(rows, "value").tolist() == [30.0, 40.0, 50.0]
     for reg in REGIONS:
         assert _increasing(_col(rows, f"max_reduction_{reg}_pct")), reg
-        assert _decreasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _decreasing(_col(rows, f"{reg}_mean_N_per_m")), reg
     sens = dry["depth"].tables["sensitivity"].select(crack_type=crack_type)[0]
     assert sens["single_mean_pct"] < 0.0 and sens["double_mean_pct"] < 0.0
 
@@ -73,7 +73,7 @@ def test_surface_crack_moving_to_the_tip_weakens_the_attenuation(dry):
     assert _col(rows, "value").tolist() == [15.0, 20.0, 40.0, 60.0]
     for reg in REGIONS:
         assert _decreasing(_col(rows, f"max_reduction_{reg}_pct")), reg
-        assert _increasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _increasing(_col(rows, f"{reg}_mean_N_per_m")), reg
     sens = dry["location"].tables["sensitivity"].select(crack_type="surface")[0]
     assert sens["single_mean_pct"] > 0.0 and sens["double_mean_pct"] > 0.0
 
@@ -86,7 +86,7 @@ def test_root_crack_nearer_the_involute_attenuates_less(dry):
     assert _col(rows, "value").tolist() == [20.0, 25.0, 40.0]
     for reg in REGIONS:
         assert _increasing(_col(rows, f"max_reduction_{reg}_pct")), reg
-        assert _decreasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _decreasing(_col(rows, f"{reg}_mean_N_per_m")), reg
 
 
 @pytest.mark.parametrize("crack_type", studies.CRACK_TYPES)
@@ -97,7 +97,7 @@ def test_larger_crack_angle_raises_stiffness(dry, crack_type):
     rows = _rows(dry["angle"], crack_type)
     assert _col(rows, "value").tolist() == [30.0, 45.0, 60.0, 90.0]
     for reg in REGIONS:
-        assert _increasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _increasing(_col(rows, f"{reg}_mean_N_per_m")), reg
         assert _decreasing(_col(rows, f"max_reduction_{reg}_pct")), reg
 
 
@@ -109,7 +109,7 @@ def test_root_crack_attenuates_more_than_surface_crack(dry, study):
     assert [r["value"] for r in root] == [r["value"] for r in surf]
     for reg in REGIONS:
         assert np.all(_col(root, f"max_reduction_{reg}_pct") > _col(surf, f"max_reduction_{reg}_pct")), reg
-        assert np.all(_col(root, f"{reg}_mean_N_m") < _col(surf, f"{reg}_mean_N_m")), reg
+        assert np.all(_col(root, f"{reg}_mean_N_per_m") < _col(surf, f"{reg}_mean_N_per_m")), reg
 
 
 @pytest.mark.parametrize("crack_type", studies.CRACK_TYPES)
@@ -123,9 +123,9 @@ def test_linear_and_parabolic_paths_almost_overlap(dry, crack_type):
     lin = res.case(crack_type, "linear")
     crack_effect = float(np.max(lin.k_healthy - lin.k_cracked))
     assert crack_effect > 0.0
-    assert row["max_abs_diff_N_m"] < 0.25 * crack_effect
+    assert row["max_abs_diff_N_per_m"] < 0.25 * crack_effect
     assert row["max_rel_diff_pct"] < 2.0
-    assert row["max_abs_diff_N_m"] > 0.0  # the two paths are different models
+    assert row["max_abs_diff_N_per_m"] > 0.0  # the two paths are different models
 
 
 def test_dry_module_sweep_is_scale_invariant(dry):
@@ -185,7 +185,7 @@ def test_larger_G_lowers_the_itvms(integrated, crack_type):
     single-tooth meshing region"."""
     rows = _rows(integrated["G"], crack_type)
     for reg in REGIONS:
-        assert _decreasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _decreasing(_col(rows, f"{reg}_mean_N_per_m")), reg
     sens = integrated["G"].tables["sensitivity"].select(crack_type=crack_type)[0]
     assert sens["double_mean_pct"] < sens["single_mean_pct"] < 0.0
 
@@ -205,7 +205,7 @@ def test_torque_raises_the_itvms_most_in_the_double_region(integrated, crack_typ
     rows = _rows(integrated["torque"], crack_type)
     assert _col(rows, "value").tolist() == [50.0, 60.0, 70.0, 80.0, 90.0, 100.0]
     for reg in REGIONS:
-        assert _increasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _increasing(_col(rows, f"{reg}_mean_N_per_m")), reg
     sens = integrated["torque"].tables["sensitivity"].select(crack_type=crack_type)[0]
     assert sens["double_mean_pct"] > sens["single_mean_pct"] > 0.0
 
@@ -225,4 +225,4 @@ def test_larger_module_lowers_the_itvms_under_the_same_torque(integrated, crack_
     rows = _rows(integrated["module"], crack_type)
     assert _col(rows, "value").tolist() == [2.0, 3.0, 4.5]
     for reg in REGIONS:
-        assert _decreasing(_col(rows, f"{reg}_mean_N_m")), reg
+        assert _decreasing(_col(rows, f"{reg}_mean_N_per_m")), reg
