@@ -168,3 +168,21 @@ def test_plot_helpers_smoke(tmp_path):
         fig.savefig(tmp_path / "f.png")
         plt.close(fig)
     assert (tmp_path / "f.png").stat().st_size > 5000
+
+
+def test_short_record_warning_reaches_the_json(capsys, tmp_path):
+    """A record of fewer than 3 revolutions (0.05 s at 1200 rpm: 1 of the 16-tooth pinion) warns that the
+    TSA-based indicators are noise-dominated, on stderr and in the JSON ``warnings``."""
+    from dynamics.synthetic import baseline_like_table
+    from itvms.app.cli import main
+
+    tfile = tmp_path / "t.npz"
+    baseline_like_table().save(tfile)
+    argv = ["simulate", "--table", str(tfile), "--duration", "0.05", "--json"]
+    argv += ["--set", "dynamics.model=1dof", "--set", "dynamics.warmup_revs=0.5"]
+    assert main(argv) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert out["revolutions"] == 1
+    assert any("1 revolution(s)" in w and "fewer than 3" in w for w in out["warnings"]), out["warnings"]
+    assert "itvms: warning: PlausibilityWarning: the record holds 1 revolution(s)" in cap.err
