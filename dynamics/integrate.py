@@ -400,12 +400,7 @@ class Integrator:
                     regime = _EVENT_KINDS[kind]
                 if not np.all(np.isfinite(y)):
                     raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
-        samples = None
-        if t_samples is not None:
-            if i_s != ts.size:  # pragma: no cover - defensive
-                raise ConvergenceError(f"recorded {i_s} of {ts.size} samples")
-            samples = _concat(chunks, state_chunks, m)
-        return y, samples
+        return y, _samples(t_samples, i_s, chunks, state_chunks, m)
 
     def _dop853_error(self, r, code: int, regime: int | None) -> ConvergenceError:
         where = f" in the {REGIMES[regime]} regime" if regime is not None else " (event location)"
@@ -544,23 +539,22 @@ class Integrator:
                     self.n_breakpoints += 1
                 else:
                     self.n_contact_events += 1
-                    regime = {
-                        "leave_drive": GAP,
-                        "enter_drive": DRIVE,
-                        "enter_back": BACK,
-                        "leave_back": GAP,
-                    }[kind]
+                    regime = _EVENT_KINDS[kind]
             else:
                 t = t_end
                 y = np.array(sol.y[:, n_got - 1], dtype=float)
             if not np.all(np.isfinite(y)):
                 raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
-        samples = None
-        if t_samples is not None:
-            if i_s != ts.size:  # pragma: no cover - defensive
-                raise ConvergenceError(f"recorded {i_s} of {ts.size} samples")
-            samples = _concat(chunks, state_chunks, m)
-        return y, samples
+        return y, _samples(t_samples, i_s, chunks, state_chunks, m)
+
+
+def _samples(t_samples, n_recorded: int, chunks: list[dict], state_chunks: list[np.ndarray], m: GearModel):
+    """The recorded samples of a run (None without sample times), checked complete."""
+    if t_samples is None:
+        return None
+    if n_recorded != np.size(t_samples):  # pragma: no cover - defensive
+        raise ConvergenceError(f"recorded {n_recorded} of {np.size(t_samples)} samples")
+    return _concat(chunks, state_chunks, m)
 
 
 def _angle_rate(m: GearModel):
