@@ -92,8 +92,9 @@ def test_kill_simulate_logs(trial, tmp_path):
     left = sorted(x.name for x in d.iterdir() if x.name.startswith((".x.", "x.")))
     if sig == signal.SIGINT:
         # 130: Python's KeyboardInterrupt path; -SIGINT: the signal arrived while the interpreter was
-        # still starting (before Python installs its handler, e.g. on a loaded machine), nothing written
-        assert rc in (0, 130) or (rc == -signal.SIGINT and not left), (rc, err, left)
+        # starting or finalising (no Python handler installed then, e.g. on a loaded machine): killed
+        # like SIGKILL, so whatever stands under a final name must still be complete (checked below)
+        assert rc in (0, 130, -signal.SIGINT), (rc, err, left)
     print(f"simulate {signal.Signals(sig).name} after {delay:.2f} s: exit {rc}, files {left}")
     for name, reader in (("x.mcap", read_mcap), ("x.rrd", read_rrd)):
         p = d / name
@@ -119,6 +120,12 @@ def test_kill_run_leaves_old_or_new_result(sig, complete_run, tmp_path):
     )
     if rc == 0:
         check_run_dir(d, 60)
+    elif rc == -signal.SIGINT:
+        # the signal landed while the interpreter was finalising (no Python handler then): the run may
+        # have swapped its result in already; either way S is one consistent result
+        s = json.loads((d / "summary.json").read_text())
+        check_run_dir(d, 60 if "depth 60 %" in s["crack"] else 40)
+        return
     else:
         check_run_dir(d, 40)  # the previous result, untouched
     if sig == signal.SIGINT:
