@@ -384,23 +384,28 @@ class Integrator:
                 j = min(range(len(cand)), key=lambda k: (cand[k][0], hit[k]))
                 i_ev = hit[j]
                 t_new, y = cand[j]
-                same_time_events = same_time_events + 1 if t_new <= t else 0
-                if same_time_events > 50:
-                    raise ConvergenceError(
-                        f"event chattering at t = {t_new:.9g} s (contact regime {REGIMES[regime]}): "
-                        "50 events without progress"
-                    )
+                same_time_events, g, regime = self._after_event(
+                    evs[i_ev][0], t_new, t, same_time_events, g, regime
+                )
                 t = t_new
-                kind = evs[i_ev][0]
-                if kind == "breakpoint":
-                    g += 1
-                    self.n_breakpoints += 1
-                else:
-                    self.n_contact_events += 1
-                    regime = _EVENT_KINDS[kind]
                 if not np.all(np.isfinite(y)):
                     raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
         return y, _samples(t_samples, i_s, chunks, state_chunks, m)
+
+    def _after_event(self, kind: str, t_new: float, t: float, same_time: int, g: int, regime: int):
+        """Count the event ``kind`` found at ``t_new`` (after ``t``); return the updated
+        (events-without-progress count, breakpoint segment index, contact regime). Both engines."""
+        same_time = same_time + 1 if t_new <= t else 0
+        if same_time > 50:
+            raise ConvergenceError(
+                f"event chattering at t = {t_new:.9g} s (contact regime {REGIMES[regime]}): "
+                "50 events without progress"
+            )
+        if kind == "breakpoint":
+            self.n_breakpoints += 1
+            return same_time, g + 1, regime
+        self.n_contact_events += 1
+        return same_time, g, _EVENT_KINDS[kind]
 
     def _dop853_error(self, r, code: int, regime: int | None) -> ConvergenceError:
         where = f" in the {REGIMES[regime]} regime" if regime is not None else " (event location)"
@@ -526,20 +531,10 @@ class Integrator:
                 i_ev = min(hit, key=lambda i: (sol.t_events[i][0], i))
                 t_new = float(sol.t_events[i_ev][0])
                 y = np.array(sol.y_events[i_ev][0], dtype=float)
-                same_time_events = same_time_events + 1 if t_new <= t else 0
-                if same_time_events > 50:
-                    raise ConvergenceError(
-                        f"event chattering at t = {t_new:.9g} s (contact regime {REGIMES[regime]}): "
-                        "50 events without progress"
-                    )
+                same_time_events, g, regime = self._after_event(
+                    kinds[i_ev], t_new, t, same_time_events, g, regime
+                )
                 t = t_new
-                kind = kinds[i_ev]
-                if kind == "breakpoint":
-                    g += 1
-                    self.n_breakpoints += 1
-                else:
-                    self.n_contact_events += 1
-                    regime = _EVENT_KINDS[kind]
             else:
                 t = t_end
                 y = np.array(sol.y[:, n_got - 1], dtype=float)
