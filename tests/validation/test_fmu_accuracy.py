@@ -13,6 +13,7 @@ import fmpy
 import numpy as np
 import pytest
 
+from itvms.app.validation.references import rms_error_of_peak_to_peak
 from tests.fmu_support import built_fmus, reference_table
 from tests.support import dyn_params
 
@@ -25,10 +26,6 @@ def reference():
 
     table = reference_table()
     return simulate(table, dyn_params(table), warmup_revs=0.0, duration_s=0.1, rate_hz=RATE)
-
-
-def _rms_rel(t_ref, ref, t, y):
-    return float(np.sqrt(np.mean((np.interp(t_ref, t, y) - ref) ** 2)) / np.ptp(ref))
 
 
 @pytest.mark.parametrize("version", [2, 3])
@@ -45,7 +42,7 @@ def test_dte_matches_scipy_model(reference, version, fmi_type):
     )
     t = np.asarray(r["time"])
     for name in ("dte", "mesh_force"):
-        err = _rms_rel(t_ref, reference[name], t, np.asarray(r[name]))
+        err = rms_error_of_peak_to_peak(t_ref, reference[name], t, np.asarray(r[name]))
         assert err < 0.01, (
             f"FMI {version} {fmi_type}: {name} RMS error {err:.2e} of the peak-to-peak vs "
             f"dynamics.integrate.simulate (criterion 1 %)"

@@ -1,6 +1,6 @@
 """The FMU built by `itvms fmu build` for the real baseline cracked pair reproduces `itvms simulate`.
 
-Issue 6: fmpy.simulate_fmu in CS and ME reproduces the scipy model's DTE for the baseline cracked pair
+fmpy.simulate_fmu in CS and ME reproduces the scipy model's DTE for the baseline cracked pair
 (integrated I-TVMS table of the configured root crack) within 1 % RMS of its peak-to-peak, with the
 FMU's default parameters taken from the same configuration (no start values passed). Both runs start
 from the same state (no warm-up), 40 ms at 51.2 kHz. See tests/validation/test_fmu_accuracy.py for
@@ -12,9 +12,10 @@ from __future__ import annotations
 import argparse
 
 import fmpy
-import numpy as np
 import pytest
 
+from itvms.app.validation.dynamics_checks import fmu_dte_error
+from itvms.app.validation.references import rms_error_of_peak_to_peak
 from itvms.config import load_config
 
 pytestmark = pytest.mark.slow
@@ -39,16 +40,7 @@ def baseline(tmp_path_factory):
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
 def test_baseline_fmu_matches_itvms_simulate(baseline, version, fmi_type):
     ref, fmus = baseline
-    r = fmpy.simulate_fmu(
-        str(fmus[version]),
-        fmi_type=fmi_type,
-        stop_time=float(ref.t[-1]),
-        output_interval=1.0 / RATE,
-        output=["dte"],
-        relative_tolerance=1e-9,
-    )
-    dte = np.interp(ref.t, np.asarray(r["time"]), np.asarray(r["dte"]))
-    err = float(np.sqrt(np.mean((dte - ref["dte"]) ** 2)) / np.ptp(ref["dte"]))
+    err = fmu_dte_error(fmus[version], fmi_type, ref, RATE)
     assert err < 0.01, (
         f"FMI {version} {fmi_type}: DTE RMS error {err:.2e} of p-p vs itvms simulate (criterion 1 %)"
     )
@@ -73,8 +65,7 @@ def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
         output_interval=1.0 / RATE,
         output=["dte"],
     )
-    dte = np.interp(t_w + ref.t, np.asarray(r["time"]), np.asarray(r["dte"]))
-    err = float(np.sqrt(np.mean((dte - ref["dte"]) ** 2)) / np.ptp(ref["dte"]))
+    err = rms_error_of_peak_to_peak(t_w + ref.t, ref["dte"], r["time"], r["dte"])
     assert err < 0.01, (
         f"FMU (no start values) vs default itvms simulate: DTE RMS error {err:.2e} of p-p (criterion 1 %)"
     )

@@ -16,11 +16,11 @@ from dynamics.params import parameters_from_table
 from dynamics.synthetic import baseline_like_table, constant_table, sine_table, square_wave_table
 from fmu.build import build_fmu
 from itvms.app.validation.check import Check, Group, bound_check, skipped_check
-from itvms.app.validation.references import damped_step_response, energy_terms_6dof
+from itvms.app.validation.references import damped_step_response, energy_terms_6dof, rms_error_of_peak_to_peak
 from itvms.assembly import assemble
 from itvms.config import Config
 
-__all__ = ["dynamics_group", "fmu_group", "c_compiler"]
+__all__ = ["dynamics_group", "fmu_group", "fmu_dte_error", "c_compiler"]
 
 K_CONST = 3.6e8
 
@@ -119,6 +119,20 @@ def c_compiler() -> str | None:
 FMU_SRC = "dynamics.integrate.simulate (scipy DOP853, rtol 1e-6, stops at every breakpoint), same table and parameters"
 
 
+def fmu_dte_error(path, fmi_type: str, ref, rate: float) -> float:
+    """DTE RMS error of the FMU at ``path`` (fmpy, ``fmi_type``, no start values, CVode rtol 1e-9 for
+    ME) against the scipy result ``ref`` over its record, in units of the DTE peak-to-peak."""
+    res = fmpy.simulate_fmu(
+        str(path),
+        fmi_type=fmi_type,
+        stop_time=float(ref.t[-1]),
+        output_interval=1.0 / rate,
+        output=["dte"],
+        relative_tolerance=1e-9,
+    )
+    return rms_error_of_peak_to_peak(ref.t, ref["dte"], res["time"], res["dte"])
+
+
 def fmu_group(cfg: Config, *, quick: bool = False) -> Group:
     """The FMU (C) against the scipy model: DTE RMS error of its peak-to-peak, CS and ME."""
     versions = (2,) if quick else (2, 3)
@@ -141,16 +155,7 @@ def fmu_group(cfg: Config, *, quick: bool = False) -> Group:
         paths = build_fmu(table, params, Path(tmp), versions[0] if len(versions) == 1 else "both")
         for v, path in zip(versions, paths, strict=True):
             for fmi_type in ("CoSimulation", "ModelExchange"):
-                res = fmpy.simulate_fmu(
-                    str(path),
-                    fmi_type=fmi_type,
-                    stop_time=float(ref.t[-1]),
-                    output_interval=1.0 / rate,
-                    output=["dte"],
-                    relative_tolerance=1e-9,
-                )
-                y = np.interp(ref.t, np.asarray(res["time"]), np.asarray(res["dte"]))
-                err = float(np.sqrt(np.mean((y - ref["dte"]) ** 2)) / np.ptp(ref["dte"]))
+                err = fmu_dte_error(path, fmi_type, ref, rate)
                 checks.append(
                     bound_check(
                         f"FMI {v} {fmi_type}: DTE RMS error / peak-to-peak ({duration:g} s, baseline-like table)",

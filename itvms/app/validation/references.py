@@ -178,3 +178,14 @@ def energy_terms_6dof(r: Any, p: Any, dk_dtheta) -> tuple[np.ndarray, np.ndarray
     )
     p_par = 0.5 * dk_dtheta(r["angle"]) * (p.omega1 + w1) * delta**2
     return kin + pot, p_ext, p_diss, p_par
+
+
+def rms_error_of_peak_to_peak(t_ref: np.ndarray, ref: np.ndarray, t: np.ndarray, y: np.ndarray) -> float:
+    """RMS of ``y`` (sampled at ``t``, linearly interpolated onto ``t_ref``) minus ``ref``, divided by the
+    peak-to-peak of ``ref``: the FMU-vs-scipy accuracy measure."""
+    y_ref = np.asarray(ref, dtype=float)
+    err = (
+        np.interp(np.asarray(t_ref, dtype=float), np.asarray(t, dtype=float), np.asarray(y, dtype=float))
+        - y_ref
+    )
+    return float(np.sqrt(np.mean(err**2)) / np.ptp(y_ref))
