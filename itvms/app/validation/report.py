@@ -166,34 +166,15 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
         x = np.arange(len(rows))
         fig, ax = plt.subplots(figsize=(8, 4.2))
         wdt = 0.2
-        ax.bar(
-            x - 1.5 * wdt,
-            [r["iso_single"] / 1e8 for r in rows],
-            wdt,
-            label="ISO 6336-1 c′·b",
-            color="#9ecae1",
+        bars = (
+            ("iso_single", "ISO 6336-1 c′·b", "#9ecae1"),
+            ("ours_single", "ours: max single-pair k", "#3182bd"),
+            ("iso_mesh", "ISO 6336-1 c_γα·b", "#fdae6b"),
+            ("ours_mean", "ours: mean mesh k", "#e6550d"),
         )
-        ax.bar(
-            x - 0.5 * wdt,
-            [r["ours_single"] / 1e8 for r in rows],
-            wdt,
-            label="ours: max single-pair k",
-            color="#3182bd",
-        )
-        ax.bar(
-            x + 0.5 * wdt,
-            [r["iso_mesh"] / 1e8 for r in rows],
-            wdt,
-            label="ISO 6336-1 c_γα·b",
-            color="#fdae6b",
-        )
-        ax.bar(
-            x + 1.5 * wdt,
-            [r["ours_mean"] / 1e8 for r in rows],
-            wdt,
-            label="ours: mean mesh k",
-            color="#e6550d",
-        )
+        for i, (key, label, color) in enumerate(bars):
+            offset = (i - 0.5 * (len(bars) - 1)) * wdt
+            ax.bar(x + offset, [r[key] / 1e8 for r in rows], wdt, label=label, color=color)
         ax.set_xticks(x, [r["case"].replace(", ", "\n") for r in rows])
         ax.set_ylabel("stiffness (10⁸ N/m)")
         ax.set_xlabel("gear pair (tooth numbers z1/z2, profile shifts x1/x2)")
