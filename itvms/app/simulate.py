@@ -276,10 +276,10 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     if table_healthy is not None:
         healthy = simulate_run(table_healthy, cfg, progress="simulate healthy", **kw)
         out["healthy"] = summary(healthy, noise_key="healthy")
+    md = log_metadata(result, cfg) if getattr(args, "mcap", None) or getattr(args, "rrd", None) else None
     for option, writer in (("mcap", write_mcap), ("rrd", write_rrd)):
         path = getattr(args, option, None)
         if path:
-            md = log_metadata(result, cfg)
             writer(
                 path,
                 result.t,

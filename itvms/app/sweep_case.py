@@ -6,7 +6,6 @@ any engine, and both are deterministic: the same input gives bitwise the same ou
 
 from __future__ import annotations
 
-import json
 import math
 import time
 import warnings
@@ -21,9 +20,9 @@ from dynamics.logs import write_mcap, write_rrd
 from dynamics.models import make_model
 from dynamics.noise import NoiseModel, add_noise
 from itvms.app.guards import check_record
-from itvms.app.simulate import params_for
+from itvms.app.simulate import log_metadata, params_for
 from itvms.assembly import assemble
-from itvms.config import Config, apply_dict, config_to_dict
+from itvms.config import Config, apply_dict
 from itvms.errors import ItvmsError
 from itvms.stiffness import build_table
 
@@ -172,9 +171,7 @@ def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
 
 
 def _write_logs(directory: Path, case_id: str, result, table, cfg: Config) -> None:
-    md = result.metadata()
-    md["config"] = config_to_dict(cfg)
-    md = json.loads(json.dumps(md, allow_nan=False, default=lambda o: o.tolist()))
+    md = log_metadata(result, cfg)
     directory.mkdir(parents=True, exist_ok=True)
     groups = result.signal_groups()
     write_mcap(
