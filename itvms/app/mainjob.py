@@ -16,7 +16,6 @@ Part of the face (:mod:`itvms.app`): it calls library functions of the core, the
 from __future__ import annotations
 
 import json
-import math
 import shutil
 import sys
 import time
@@ -31,7 +30,7 @@ from fmu.build import build_fmu
 from fmu.compile import host_target
 from itvms.app import messages
 from itvms.app.outdir import staged_output
-from itvms.app.simulate import log_metadata, params_for, simulate_run, summary
+from itvms.app.simulate import finite_or_none, log_metadata, params_for, simulate_run, summary
 from itvms.assembly import assemble
 from itvms.atomic import atomic_savetxt, atomic_write_text
 from itvms.config import Config
@@ -326,18 +325,10 @@ def _run_into(cfg: Config, out: Path, final: Path, *, quick: bool, t0: float) ->
         }
         summary["files"] = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
         summary["files"] += ["summary.json", "summary.md"]
-        atomic_write_text(out / "summary.json", json.dumps(_finite(summary), indent=1, allow_nan=False))
+        atomic_write_text(
+            out / "summary.json", json.dumps(finite_or_none(summary), indent=1, allow_nan=False)
+        )
         _write_md(out / "summary.md", summary)
         prog.step("summary")
     finally:
         prog.close()
-
-
-def _finite(obj):
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_finite(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj

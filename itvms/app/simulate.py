@@ -128,14 +128,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _finite(v: Any) -> Any:
-    if isinstance(v, float) and not math.isfinite(v):
+def finite_or_none(obj: Any) -> Any:
+    """``obj`` with every non-finite float (also inside dicts, lists, tuples) replaced by None: what
+    the JSON summaries and the sweep rows write (``allow_nan=False``)."""
+    if isinstance(obj, dict):
+        return {k: finite_or_none(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [finite_or_none(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
         return None
-    return v
+    return obj
 
 
 def _indicator(value: Any, unit: str, signal: str) -> dict[str, Any]:
-    return {"value": _finite(value), "unit": unit, "signal": signal}
+    return {"value": finite_or_none(value), "unit": unit, "signal": signal}
 
 
 def indicator_values(indicators: dict[str, dict[str, Any]]) -> dict[str, Any]:

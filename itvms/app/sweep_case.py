@@ -6,7 +6,6 @@ any engine, and both are deterministic: the same input gives bitwise the same ou
 
 from __future__ import annotations
 
-import math
 import time
 import warnings
 from pathlib import Path
@@ -20,7 +19,7 @@ from dynamics.logs import write_mcap, write_rrd
 from dynamics.models import make_model
 from dynamics.noise import NoiseModel, add_noise
 from itvms.app.guards import check_record
-from itvms.app.simulate import log_metadata, params_for
+from itvms.app.simulate import finite_or_none, log_metadata, params_for
 from itvms.assembly import assemble
 from itvms.config import Config, apply_dict
 from itvms.errors import ItvmsError
@@ -88,12 +87,6 @@ def _order_amplitudes(x, angle, z: int, harmonics: int, sidebands: int) -> dict[
     return out
 
 
-def _finite(v: Any) -> Any:
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    return v
-
-
 def _noise_model(settings: dict[str, Any]) -> NoiseModel | None:
     n = settings.get("noise")
     return None if n is None else NoiseModel(**n)
@@ -152,8 +145,8 @@ def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
                 ],
             )
             for c in indicator_columns(H, J):
-                row[c] = _finite(noisy[c])
-                row[f"{c}_noiseless"] = _finite(clean[c])
+                row[c] = finite_or_none(noisy[c])
+                row[f"{c}_noiseless"] = finite_or_none(clean[c])
             f, A = spectrum(xn, fs)
             _, A0 = spectrum(x, fs)
             spec_out = {
