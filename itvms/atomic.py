@@ -37,15 +37,21 @@ def _file_mode(path: Path) -> int:
         return 0o666 & ~mask
 
 
+def _target(path, error: type[Exception]) -> tuple[Path, Path]:
+    """``path`` and its directory, which must exist (else ``error`` naming it)."""
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    if not directory.is_dir():
+        raise error(f"cannot write {path}: directory {directory} does not exist")
+    return path, directory
+
+
 def atomic_write(path, write: Callable, *, binary: bool, error: type[Exception] = ItvmsError) -> None:
     """Call ``write(fh)`` on a temporary file beside ``path`` and move it into place.
 
     ``error`` is raised (naming the directory) when the target directory does not exist.
     """
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise error(f"cannot write {path}: directory {directory} does not exist")
+    path, directory = _target(path, error)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
     try:
         kwargs = {} if binary else {"encoding": "utf-8", "newline": "\n"}
@@ -91,10 +97,7 @@ def unique_temp_path(path, *, error: type[Exception] = ItvmsError) -> Path:
     atomic), never shared by two writers, and recognisably unfinished if its writer dies.
     ``error`` is raised (naming the directory) when the target directory does not exist.
     """
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise error(f"cannot write {path}: directory {directory} does not exist")
+    path, directory = _target(path, error)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".partial", dir=directory)
     os.close(fd)
     return Path(tmp)
