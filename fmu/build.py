@@ -22,6 +22,7 @@ from pathlib import Path
 
 from dynamics.models import make_model
 from dynamics.params import DynamicsParameters
+from dynamics.run import RunSettings
 from fmu.codegen import ENTRY, generate_sources
 from fmu.compile import Target, compile_shared, host_target, windows_target
 from fmu.errors import FMUBuildError
@@ -34,7 +35,14 @@ from itvms.config import KEYS
 from itvms.errors import ConfigError
 from itvms.table import StiffnessTable
 
-__all__ = ["DEFAULT_NAME", "FMUBuildError", "build_fmu", "start_values"]
+__all__ = [
+    "DEFAULT_NAME",
+    "FMPY_MAX_POINTS",
+    "FMUBuildError",
+    "build_fmu",
+    "default_experiment",
+    "start_values",
+]
 
 DEFAULT_NAME = "itvms_gear"
 #: 2 us: ~60 RK4 steps per period of the highest 6dof mode (8.4 kHz); DTE error ~1e-3 of p-p
@@ -44,14 +52,19 @@ _ID = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
 
 
 def start_values(
-    table: StiffnessTable, params: DynamicsParameters, overrides: Mapping[str, float] | None = None
+    table: StiffnessTable,
+    params: DynamicsParameters,
+    overrides: Mapping[str, float] | None = None,
+    run: RunSettings | None = None,
 ) -> dict[str, float]:
     """Start values (SI) of every parameter, input and state of the FMU of ``params.model``.
 
     The numbers are those of the dynamics layer: the fields and derived properties of ``params``
-    (``mesh_damping``, ``load_torque``, ``nominal_force``, ``shaft_damping1/2``) and the initial
-    state of :func:`dynamics.models.make_model` (static equilibrium at t = 0). ``overrides`` replaces
-    values by FMU variable name.
+    (``mesh_damping``, ``load_torque``, ``nominal_force``, ``shaft_damping1/2``), the run settings
+    ``run`` for a variable carrying a ``[dynamics]`` run key (``dynamics.warmup_revs``; default
+    :class:`~dynamics.run.RunSettings`, the keys' defaults) and the initial state of
+    :func:`dynamics.models.make_model` (static equilibrium at t = 0). ``overrides`` replaces values by
+    FMU variable name.
 
     Raises
     ------
@@ -59,8 +72,15 @@ def start_values(
         Unknown variable name, a non-number, or a value outside its range.
     """
     p = params
-    # a variable that carries a config key holds the DynamicsParameters field of the key's SI name
-    values: dict[str, float] = {name: getattr(p, KEYS[key].si_name) for name, key in KEYED_VARIABLES.items()}
+    run = RunSettings() if run is None else run
+    # a variable that carries a config key holds the DynamicsParameters field (or, for a run key, the
+    # RunSettings field) of the key's SI name
+    values: dict[str, float] = {
+        name: getattr(p, KEYS[key].si_name)
+        if hasattr(p, KEYS[key].si_name)
+        else getattr(run, KEYS[key].si_name)
+        for name, key in KEYED_VARIABLES.items()
+    }
     values.update(
         mass_pinion=p.m1,
         mass_wheel=p.m2,
@@ -93,6 +113,38 @@ def start_values(
                 f"FMU parameter {v.name} must be in [{v.lo:g}, {v.hi:g}] {v.unit}; got {v.start!r}"
             )
     return out
+
+
+#: fmpy's ``simulate_fmu`` doubles the Co-Simulation output interval (``DefaultExperiment.stepSize``
+#: when unset) while the experiment has more than this many of them
+FMPY_MAX_POINTS = 1000
+
+
+def default_experiment(run: RunSettings | None = None) -> Experiment:
+    """The ``DefaultExperiment`` that makes a plain ``fmpy.simulate_fmu(path)`` record the scipy path's
+    samples (``docs/FMU.md``).
+
+    ``stepSize`` is the record's sample interval ``1 / run.rate_hz``; ``stopTime`` the time of the last of
+    ``n = min(FMPY_MAX_POINTS, floor(run.duration_s run.rate_hz))`` samples, ``(n - 1) stepSize`` (at
+    least one step), so fmpy keeps that interval and records the first ``n`` samples of the scipy
+    record of the same run (``dynamics.integrate.simulate``; with ``dynamics.warmup_revs`` run inside
+    the FMU's initialisation); ``tolerance`` is ``run.rtol`` (used by Model Exchange solvers).
+
+    Parameters
+    ----------
+    run : RunSettings, optional
+        Default: the keys' defaults.
+
+    Returns
+    -------
+    Experiment
+        Start 0 s, stop and step in s.
+    """
+    run = RunSettings() if run is None else run
+    step = 1.0 / float(run.rate_hz)
+    n = max(2, min(FMPY_MAX_POINTS, int(math.floor(run.duration_s * run.rate_hz + 1e-9))))
+    stop = (n - 1) * step
+    return Experiment(0.0, stop, step, float(run.rtol))
 
 
 def _version() -> str:
@@ -132,9 +184,10 @@ def build_fmu(
     model: str | None = None,
     start: Mapping[str, float] | None = None,
     stop_time: float | None = None,
-    step_size: float = 1.0 / 51200.0,
-    tolerance: float = 1e-6,
+    step_size: float | None = None,
+    tolerance: float | None = None,
     windows: bool = True,
+    run: RunSettings | None = None,
 ) -> list[Path]:
     """Compile, pack and validate the vibration-model FMU(s).
 
@@ -155,11 +208,17 @@ def build_fmu(
         Model to build, a key of :data:`dynamics.models.MODELS` (default ``params.model``).
     start : mapping, optional
         Start values by FMU variable name (SI), e.g. ``{"internal_step": 5e-7}``.
-    stop_time, step_size, tolerance : float
-        ``DefaultExperiment`` (stop default: one revolution of the angle gear), s, s, 1.
+    stop_time, step_size, tolerance : float, optional
+        ``DefaultExperiment``, s, s, 1; defaults from ``run`` (:func:`default_experiment`): the
+        step is the scipy record's sample interval ``1 / run.rate_hz``, the stop time the last of at
+        most :data:`FMPY_MAX_POINTS` samples of it (fmpy's ``simulate_fmu`` keeps that interval then),
+        the tolerance ``run.rtol``.
     windows : bool
         Also build the 64-bit Windows binaries when ``x86_64-w64-mingw32-gcc`` is installed (else
         skipped with a log message).
+    run : RunSettings, optional
+        The scipy path's run settings the FMU reproduces (default: the keys' defaults): the
+        ``DefaultExperiment`` above and the start value of ``dynamics.warmup_revs``.
 
     Returns
     -------
@@ -180,14 +239,21 @@ def build_fmu(
         raise ConfigError(f"model must be one of {', '.join(map(repr, MODELS))}; got {model!r}")
     if model != params.model:
         params = params.with_(model=model)
+    run = RunSettings() if run is None else run
     arrays = table_arrays(table)
-    values = start_values(table, params, start)
+    values = start_values(table, params, start, run)
     vars_ = variables(model, values)
-    stop = float(stop_time) if stop_time is not None else params.revolution_period
-    for label, x in (("stop_time", stop), ("step_size", step_size), ("tolerance", tolerance)):
-        if not (math.isfinite(x) and x > 0.0):
+    d = default_experiment(run)
+    exp = Experiment(
+        0.0,
+        d.stop if stop_time is None else stop_time,
+        d.step if step_size is None else step_size,
+        d.tolerance if tolerance is None else tolerance,
+    )
+    for label, x in (("stop_time", exp.stop), ("step_size", exp.step), ("tolerance", exp.tolerance)):
+        if not (isinstance(x, int | float) and math.isfinite(x) and x > 0.0):
             raise ConfigError(f"{label} must be finite and > 0; got {x!r}")
-    exp = Experiment(0.0, stop, float(step_size), float(tolerance))
+    exp = Experiment(0.0, float(exp.stop), float(exp.step), float(exp.tolerance))
     targets = [host_target()]
     win = windows_target() if windows else None
     if windows and win is None:

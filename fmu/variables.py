@@ -167,6 +167,15 @@ _PARAMETERS: list[tuple[str, str, str, float, float, str]] = [
     ),
     ("shaft_damping_load", "N.m.s/rad", "torsional damping c_s2 of the wheel-load shaft", 0.0, _INF, "phiL"),
     ("internal_step", "s", "Co-Simulation: largest internal RK4 step", 1e-12, 1.0, ""),
+    (
+        "dynamics.warmup_revs",
+        KEYED,
+        "revolutions of the angle gear integrated inside initialisation, ending at the start time "
+        "(output starts in steady state; 0 = start from the initial state)",
+        0,
+        0,
+        "",
+    ),
 ]
 
 #: (name, unit, description, lo, hi): the inputs, held between communication points

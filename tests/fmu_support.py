@@ -14,6 +14,7 @@ import tempfile
 from functools import cache
 from pathlib import Path
 
+from dynamics.run import RunSettings
 from dynamics.synthetic import baseline_like_table
 from fmu.build import build_fmu, start_values
 from fmu.codegen import generate_sources
@@ -22,9 +23,13 @@ from fmu.tablefile import table_arrays
 from fmu.variables import variables
 from tests.support import dyn_params
 
-__all__ = ["reference_table", "built_fmus", "TableStruct", "clib", "tmpdir"]
+__all__ = ["NO_WARMUP", "reference_table", "built_fmus", "TableStruct", "clib", "tmpdir"]
 
 _TMP: list[Path] = []
+
+#: the FMUs of these tests start at t = 0 from the static equilibrium (no warm-up inside the
+#: initialisation), as the scipy runs they are compared with (``warmup_revs=0``)
+NO_WARMUP = RunSettings(warmup_revs=0.0)
 
 
 def tmpdir() -> Path:
@@ -44,10 +49,11 @@ def reference_table():
 
 @cache
 def built_fmus(model: str = "6dof") -> dict[int, Path]:
-    """``{2: fmi2.fmu, 3: fmi3.fmu}`` of :func:`reference_table` for ``model``, built once per process."""
+    """``{2: fmi2.fmu, 3: fmi3.fmu}`` of :func:`reference_table` for ``model``, built once per process
+    (without warm-up: :data:`NO_WARMUP`)."""
     table = reference_table()
     out = tmpdir() / f"fmus-{model}"
-    paths = build_fmu(table, dyn_params(table, model=model), out, "both")
+    paths = build_fmu(table, dyn_params(table, model=model), out, "both", run=NO_WARMUP)
     return {2: paths[0], 3: paths[1]}
 
 
@@ -77,7 +83,7 @@ def clib() -> ctypes.CDLL:
     table = reference_table()
     p = dyn_params(table)
     src = tmpdir() / "clib"
-    vars_ = variables(p.model, start_values(table, p))
+    vars_ = variables(p.model, start_values(table, p, run=NO_WARMUP))
     generate_sources(
         src,
         vars_,

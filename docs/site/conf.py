@@ -72,6 +72,7 @@ MARKDOWN = {
     "errors": "docs/ERRORS.md",
     "interfaces": "docs/INTERFACES.md",
     "api-names": "docs/API.md",
+    "fmu": "docs/FMU.md",
 }
 #: repository files the documents link to, besides the documents themselves -> site document
 LINKED = {

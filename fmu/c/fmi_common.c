@@ -12,6 +12,9 @@
 static Status fail(Instance *c, const char *fmt, const char *arg);
 
 #define MAX_EVENTS_PER_STEP 10000
+/* the most internal RK4 steps of the warm-up in initialisation (about 40 s of wall time at 0.8 us per
+   8-DOF RK4 step; 1e4 revolutions at 1200 rpm and the default internal_step need 2.5e8) */
+#define MAX_WARMUP_STEPS 5e7
 #define STATE_MAGIC 0x49545653u /* "ITVS" */
 
 typedef struct {
@@ -194,6 +197,8 @@ ITVMS_INTERNAL void inst_reset(Instance *c) {
     c->table_src = -1;
     c->table_fallback = 0;
     set_defaults(&c->s);
+    c->x_saved = 0;
+    c->warm_valid = 0;
     c->mode = MODE_INSTANTIATED;
 }
 
@@ -207,10 +212,63 @@ ITVMS_INTERNAL Status inst_enter_init(Instance *c) {
     return ST_OK;
 }
 
-/* Initialization Mode: the initial unknowns from the current parameters, inputs and start values */
+static Status integrate(Instance *c, double H);
+
+/* Period of one revolution of the angle gear (the gear whose angle is the table's axis), s */
+static double angle_gear_period(const Instance *c) {
+    double w = c->s.v[VR_operating_speed_rad_s];
+    if (ANGLE_GEAR != 1) w *= c->s.v[VR_base_radius_pinion] / c->s.v[VR_base_radius_wheel];
+    return TABLE_TWO_PI / w;
+}
+
+/* Warm-up inside initialisation (docs/model/fmu.md "Initialisation"): the initial state (static
+ * equilibrium or the start values) is taken at t0 - t_w, t_w = dynamics.warmup_revs revolutions of the
+ * angle gear, and integrated with the Co-Simulation integrator (RK4, step <= internal_step, events
+ * located) up to the start time t0, inputs held; the time is then exactly t0. The same transient as the
+ * scipy path's warm-up (dynamics.integrate.simulate), shifted by t_w: with whole revolutions the angle
+ * at t0 is that of the scipy record's start for t0 = 0. */
+static Status warm_up(Instance *c) {
+    double revs = c->s.v[VR_dynamics_warmup_revs];
+    double t0 = c->s.time, tw = revs * angle_gear_period(c);
+    if (!(tw > 0.0)) {
+        model_initialize(&c->s, &c->table);
+        return ST_OK;
+    }
+    double hmax = c->s.v[VR_internal_step];
+    if (tw / hmax > MAX_WARMUP_STEPS) {
+        inst_log(c, ST_ERROR, "logStatusError", "dynamics.warmup_revs = %g revolutions (%g s) needs %.3g "
+                 "internal steps of internal_step = %g s (at most %.0f): fewer revolutions or a longer "
+                 "internal_step", revs, tw, tw / hmax, hmax, (double)MAX_WARMUP_STEPS);
+        return ST_ERROR;
+    }
+    c->s.time = t0 - tw;
+    model_initialize(&c->s, &c->table);
+    unsigned long n = (unsigned long)ceil(tw / hmax - 1e-9);
+    if (n < 1) n = 1;
+    for (unsigned long i = 0; i < n; i++) {
+        if (integrate(c, tw / n) != ST_OK) {
+            c->s.time = t0;
+            return ST_ERROR;
+        }
+    }
+    c->s.time = t0;
+    model_update_modes(&c->s, &c->table); /* the segment at exactly t0 (round-off of the step sum) */
+    c->s.events = 0;
+    return ST_OK;
+}
+
+/* Initialization Mode: the initial unknowns from the current parameters, inputs and start values
+ * (after the warm-up; computed once until a value is set again) */
 static Status init_values(Instance *c) {
     if (ensure_table(c) != ST_OK) return ST_ERROR;
-    model_initialize(&c->s, &c->table);
+    if (!c->warm_valid) {
+        double *x = &c->s.v[VR_X0];
+        if (c->x_saved) memcpy(x, c->x_set, sizeof c->x_set);
+        else memcpy(c->x_set, x, sizeof c->x_set);
+        c->x_saved = 1;
+        if (warm_up(c) != ST_OK) return ST_ERROR;
+        c->warm_valid = 1;
+    }
     model_outputs(&c->s, &c->table);
     return ST_OK;
 }
@@ -286,7 +344,11 @@ ITVMS_INTERNAL Status inst_set_real(Instance *c, const unsigned *vr, size_t n, c
             return ST_ERROR;
         }
     }
-    for (size_t i = 0; i < n; i++) c->s.v[vr[i]] = value[i];
+    for (size_t i = 0; i < n; i++) {
+        c->s.v[vr[i]] = value[i];
+        if (before_init_done && c->x_saved && vr[i] >= VR_X0 && vr[i] < VR_X0 + NX) c->x_set[vr[i] - VR_X0] = value[i];
+    }
+    if (before_init_done) c->warm_valid = 0;
     return ST_OK;
 }
 
@@ -311,6 +373,7 @@ ITVMS_INTERNAL Status inst_set_bool(Instance *c, const unsigned *vr, size_t n, c
             return fail(c, "%s", "Boolean parameters can only be set before initialisation is finished");
     }
     for (size_t i = 0; i < n; i++) c->s.b[vr[i] - NVARS] = value[i] != 0;
+    c->warm_valid = 0;
     return ST_OK;
 }
 
@@ -440,6 +503,7 @@ ITVMS_INTERNAL Status inst_do_step(Instance *c, double t, double h) {
 ITVMS_INTERNAL Status inst_set_time(Instance *c, double t) {
     if (!isfinite(t)) return fail(c, "%s", "SetTime: time is not finite");
     c->s.time = t;
+    if (c->mode == MODE_INSTANTIATED || c->mode == MODE_INIT) c->warm_valid = 0;
     return ST_OK;
 }
 
@@ -553,6 +617,8 @@ ITVMS_INTERNAL Status inst_set_state(Instance *c, const void *state) {
         }
     }
     c->mode = (Mode)p->mode;
+    c->x_saved = 0;
+    c->warm_valid = c->mode != MODE_INSTANTIATED && c->mode != MODE_INIT;
     return ST_OK;
 }
 

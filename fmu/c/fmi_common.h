@@ -32,6 +32,11 @@ struct Instance {
     Table table;
     int table_src;       /* -1 no table loaded, 0 embedded, 1 resource file */
     int table_fallback;  /* 1: the resource file was missing, the embedded table is used */
+    /* warm-up inside initialisation (dynamics.warmup_revs): the state start values as set (the warm-up
+     * replaces the states in s.v) and whether s.v holds the warmed-up initial values of them */
+    double x_set[NX];
+    int x_saved;
+    int warm_valid;
 };
 
 /* Create an instance (NULL on failure). resource_dir: native path or NULL. The callbacks

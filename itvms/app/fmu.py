@@ -7,8 +7,10 @@ import sys
 from typing import Any
 
 from dynamics.models import MODELS
+from dynamics.run import RunSettings
 from fmu.build import DEFAULT_NAME, build_fmu
 from itvms.app.simulate import params_for
+from itvms.assembly import assemble
 from itvms.config import Config
 from itvms.errors import ItvmsError
 from itvms.table import StiffnessTable
@@ -63,7 +65,10 @@ def run(args: argparse.Namespace, cfg: Config | None, table: Any) -> int:
         if getattr(args, "model", None):
             params = params.with_(model=args.model)
         fmi: int | str = args.fmi if args.fmi == "both" else int(args.fmi)
-        for path in build_fmu(table, params, args.out, fmi, name=getattr(args, "name", DEFAULT_NAME)):
+        run = RunSettings.of(assemble(cfg).dynamics)
+        for path in build_fmu(
+            table, params, args.out, fmi, name=getattr(args, "name", DEFAULT_NAME), run=run
+        ):
             print(path)
     except ItvmsError as exc:
         print(f"itvms: error: fmu build: {exc}", file=sys.stderr)

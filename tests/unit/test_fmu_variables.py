@@ -57,12 +57,17 @@ def _md_variables(model: str, version: int) -> dict[str, dict[str, str]]:
 
 
 def test_keyed_variables_are_config_keys_and_parameter_fields():
-    names = {f.name for f in fields(DynamicsParameters)}
+    """Each keyed variable is a field of DynamicsParameters or, for a run key, of RunSettings."""
+    from dynamics.run import RunSettings
+
+    names = {f.name for f in fields(DynamicsParameters)} | {f.name for f in fields(RunSettings)}
     assert KEYED_VARIABLES, "no FMU variable carries a config key"
     for fmu_name, key_name in KEYED_VARIABLES.items():
         assert key_name in KEYS
         assert fmu_name == _expected(key_name)[0]
-        assert KEYS[key_name].si_name in names, f"{fmu_name}: no DynamicsParameters.{KEYS[key_name].si_name}"
+        assert KEYS[key_name].si_name in names, (
+            f"{fmu_name}: no DynamicsParameters/RunSettings.{KEYS[key_name].si_name}"
+        )
 
 
 @pytest.mark.parametrize("version", [2, 3])

@@ -48,7 +48,8 @@ def test_baseline_fmu_matches_itvms_simulate(baseline, version, fmi_type):
 
 def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
     """Default `itvms simulate` (3 warm-up revolutions, then the record): the FMU started at t = 0 with its
-    defaults reaches the same response; FMU time t_w + t corresponds to the record at t."""
+    defaults runs the same warm-up inside its initialisation (dynamics.warmup_revs), so FMU time t
+    corresponds to the record at t."""
     from itvms.app import fmu as fmu_cli
     from itvms.app.simulate import simulate_run
     from itvms.stiffness import build_table
@@ -57,15 +58,14 @@ def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
     table = build_table(cfg)
     assert fmu_cli.run(argparse.Namespace(table=None, fmi="2", out=str(tmp_path)), cfg, table) == 0
     ref = simulate_run(table, cfg, rate_hz=RATE)
-    t_w = ref.info["t_start_s"]
     r = fmpy.simulate_fmu(
         str(tmp_path / "itvms_gear-fmi2.fmu"),
         fmi_type="CoSimulation",
-        stop_time=t_w + float(ref.t[-1]),
+        stop_time=float(ref.t[-1]),
         output_interval=1.0 / RATE,
         output=["dte"],
     )
-    err = rms_error_of_peak_to_peak(t_w + ref.t, ref["dte"], r["time"], r["dte"])
+    err = rms_error_of_peak_to_peak(ref.t, ref["dte"], r["time"], r["dte"])
     assert err < 0.01, (
         f"FMU (no start values) vs default itvms simulate: DTE RMS error {err:.2e} of p-p (criterion 1 %)"
     )

@@ -16,7 +16,7 @@ from dynamics.integrate import simulate
 from dynamics.models import MODELS
 from fmu.build import build_fmu
 from itvms.table import StiffnessTable
-from tests.fmu_support import built_fmus, reference_table, tmpdir
+from tests.fmu_support import NO_WARMUP, built_fmus, reference_table, tmpdir
 from tests.support import dyn_params
 
 RATE = 51200.0
@@ -61,7 +61,7 @@ def test_load_axis_table_matches_scipy():
         t.angle_rad, k, k, t.breakpoints_rad, load_N=[1000.0, 5000.0, 9000.0], metadata=t.metadata
     )
     params = dyn_params(table)
-    fmu = build_fmu(table, params, tmpdir() / "load-axis", 2)[0]
+    fmu = build_fmu(table, params, tmpdir() / "load-axis", 2, run=NO_WARMUP)[0]
     errs, ref = _compare(fmu, table, params)
     for key, err in errs.items():
         assert err < 1e-3, f"load-axis FMU {key}: RMS error {err:.2e} of p-p vs dynamics.integrate.simulate"
