@@ -192,7 +192,7 @@ def _add_study_commands(add: _Add) -> None:
         "through the [sensor] chain (seeded background), measured and ideal indicators in\n"
         "results.parquet, figures.\n"
         "Resumable after an interruption; runs on a process pool or a Dask cluster.",
-        epilog="The configuration (base config file, overrides, grid) comes from SPEC.toml.",
+        epilog=sweep.EPILOG,
     )
     sweep.add_arguments(p)
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import multiprocessing
 import os
+import re
 import sys
 import threading
 import time
@@ -32,13 +33,27 @@ from pathlib import Path
 from typing import Any
 
 from itvms.app.sweep_case import build_case_table, run_case
-from itvms.app.sweep_plots import sweep_figures
-from itvms.app.sweep_spec import Case, SweepSpec, load_spec
+from itvms.app.sweep_plots import MIN_MAP_SPEEDS, sweep_figures
+from itvms.app.sweep_spec import SPEC_FORMAT, Case, SweepSpec, load_spec
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict, table_config
 from itvms.errors import ConfigError
 
-__all__ = ["SweepResult", "run_sweep", "add_arguments", "run"]
+__all__ = ["SweepResult", "run_sweep", "add_arguments", "run", "EPILOG", "warning_summary"]
+
+#: ``itvms sweep --help`` after the options: the spec format and the example spec
+EPILOG = (
+    "Spec format (TOML; every key of the configuration can be a [grid] or [set] key):\n\n"
+    + "\n".join("  " + line if line else "" for line in SPEC_FORMAT.splitlines())
+    + "\n\nExample (crack depth x speed, 20 cases, commented line by line):\n"
+    "  itvms sweep configs/sweep_crack_speed.toml --out out/sweep_crack_speed --workers 2\n\n"
+    "Output in DIR: results.parquet (one row per case: grid values, measured and _ideal indicators,\n"
+    "mesh-order and sideband amplitudes, status, warnings), cases/ (one file per finished case: the\n"
+    "resume state), tables/ (the stiffness tables, one per distinct stiffness input), figures/\n"
+    "(indicators against crack depth; spectra against speed: a map from "
+    f"{MIN_MAP_SPEEDS} speeds on, else one line per speed).\n"
+    "The warnings of all cases are printed at the end, each once with the number of cases."
+)
 
 
 @dataclass(frozen=True)
@@ -183,17 +198,18 @@ def _engine(workers: int | None, scheduler: str | None, n_tasks: int):
 # the sweep
 
 
-def _progress(total: int, initial: int, enabled: bool):
+def _progress(total: int | None, initial: int, enabled: bool, desc: str = "sweep", unit: str = "case"):
     from tqdm import tqdm
 
     return tqdm(
         total=total,
         initial=initial,
-        unit="case",
-        desc="sweep",
+        unit=unit,
+        desc=desc,
         file=sys.stderr,
         disable=not enabled,
         smoothing=0.1,
+        leave=desc == "sweep",
     )
 
 
@@ -202,7 +218,7 @@ def _outcome_of(fut) -> tuple[Any, BaseException | None]:
     return (None, exc) if exc is not None else (fut.result(), None)
 
 
-def _tables(store: SweepDir, engine, pending: list[Case]):
+def _tables(store: SweepDir, engine, pending: list[Case], progress: bool = False):
     """Load or build the tables of the pending cases; returns ``({key: table}, {key: error}, built, cached)``."""
     by_key: dict[str, Case] = {}
     for c in pending:
@@ -222,19 +238,24 @@ def _tables(store: SweepDir, engine, pending: list[Case]):
     futs = {
         engine.submit(build_case_table, config_to_dict(table_config(c.config))): k for k, c in todo.items()
     }
-    for fut in engine.as_completed(list(futs)):
-        key = futs[fut]
-        out, exc = _outcome_of(fut)
-        if exc is not None:
-            errors[key] = f"{type(exc).__name__}: {exc}"
-            continue
-        table, err, w = out
-        warns[key] = w
-        if err is not None:
-            errors[key] = err
-        else:
-            table.save(store.table_path(key))
-            tables[key] = table
+    bar = _progress(len(futs), 0, progress and bool(futs), "tables", "table")
+    try:
+        for fut in engine.as_completed(list(futs)):
+            key = futs[fut]
+            bar.update(1)
+            out, exc = _outcome_of(fut)
+            if exc is not None:
+                errors[key] = f"{type(exc).__name__}: {exc}"
+                continue
+            table, err, w = out
+            warns[key] = w
+            if err is not None:
+                errors[key] = err
+            else:
+                table.save(store.table_path(key))
+                tables[key] = table
+    finally:
+        bar.close()
     return tables, errors, warns, len(todo) - len(errors), cached
 
 
@@ -259,7 +280,8 @@ def run_sweep(
     scheduler : str, optional
         Address of a Dask distributed scheduler (``tcp://HOST:PORT``); replaces the local pool.
     progress : bool
-        tqdm progress bar with ETA on stderr.
+        tqdm progress bars with ETA on stderr: table building, cases, figure writing. The warnings of
+        the cases are printed to stderr at the end either way (:func:`warning_summary`).
 
     Returns
     -------
@@ -281,18 +303,22 @@ def run_sweep(
         pending = [c for c in sp.cases if c.case_id not in done]
         n_skipped = len(sp.cases) - len(pending)
         built = cached = 0
-        bar = _progress(len(sp.cases), n_skipped, progress)
         engine = _engine(workers, scheduler, max(1, len(pending))) if pending else None
+        bar = None
         try:
             if pending:
-                tables, t_errors, t_warns, built, cached = _tables(store, engine, pending)
+                tables, t_errors, t_warns, built, cached = _tables(store, engine, pending, progress)
+                bar = _progress(len(sp.cases), n_skipped, progress)
                 _run_cases(sp, store, engine, pending, tables, t_errors, t_warns, bar)
         finally:
             if engine is not None:
                 engine.close()
-            bar.close()
+            if bar is not None:
+                bar.close()
         results = store.write_results(sp)
-        figures = _figures(sp, store)
+        figures = _figures(sp, store, progress)
+        for line in warning_summary(sp, store):  # every case's warnings, once, with the case counts
+            sys.stderr.write(line + "\n")
     n_err = sum(1 for c in sp.cases if store.read_case(c.case_id)["row"]["status"] != "ok")
     return SweepResult(
         out_dir=store.root,
@@ -331,7 +357,6 @@ def _run_cases(sp, store: SweepDir, engine, pending, tables, t_errors, t_warns, 
             "logs_dir": str(store.logs_dir) if sp.settings.logs else None,
         }
         futs[engine.submit(run_case, payload, shared[c.table_key])] = c
-    seen: set[str] = set()
     for fut in engine.as_completed(list(futs)):
         c = futs[fut]
         out, exc = _outcome_of(fut)
@@ -349,36 +374,71 @@ def _run_cases(sp, store: SweepDir, engine, pending, tables, t_errors, t_warns, 
         if tw:
             row["warnings"] = "; ".join(sorted(set(tw) | set(filter(None, [row.get("warnings")]))))
         store.write_case(c, row, out["spectrum"], out.get("measurement"))
-        _console_warnings(c, row, seen)
         bar.update(1)
-    if len(seen) > MAX_CONSOLE_WARNINGS:
-        _write(f"itvms sweep: {len(seen) - MAX_CONSOLE_WARNINGS} more case warnings in the 'warnings' column")
 
 
-#: distinct case warnings printed to stderr by one sweep (all of them are in the ``warnings`` column)
+#: distinct warnings printed by :func:`warning_summary` (all of them are in the ``warnings`` column)
 MAX_CONSOLE_WARNINGS = 20
 
 
-def _write(text: str) -> None:
-    from tqdm import tqdm
-
-    tqdm.write(text, file=sys.stderr)  # above the progress bar
+_NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?")
 
 
-def _console_warnings(c: Case, row: dict, seen: set[str]) -> None:
-    """Print a case's warnings (clipping, overload, low SNR, short records ...) once per distinct text."""
-    for text in filter(None, (row.get("warnings") or "").split("; ")):
-        key = text.split(" of ")[0] if text.startswith("measurement:") else text
-        if key in seen:
+def _warning_key(text: str) -> str:
+    """What makes two warnings the same: the text with its numbers replaced (a record length, an SNR,
+    a peak that differ from case to case are the same warning)."""
+    return _NUMBER.sub("#", text)
+
+
+def warning_summary(sp: SweepSpec, store: SweepDir) -> list[str]:
+    """The warnings of the sweep's finished cases, deduplicated, with the number of cases of each.
+
+    One line per distinct warning (clipping, overload, low SNR, short record, table plausibility ...;
+    texts that differ only in their numbers are one warning), most frequent first, naming the first case that raised it and its grid values; at most
+    :data:`MAX_CONSOLE_WARNINGS` lines plus one saying how many more. Empty without warnings.
+
+    Parameters
+    ----------
+    sp : SweepSpec
+    store : SweepDir
+
+    Returns
+    -------
+    list of str
+    """
+    seen: dict[str, list[Any]] = {}  # key -> [count, first case, first text, the texts]
+    done = store.finished()
+    for c in sp.cases:
+        if c.case_id not in done:
             continue
-        seen.add(key)
-        if len(seen) <= MAX_CONSOLE_WARNINGS:
-            values = ", ".join(f"{k}={v!r}" for k, v in c.values.items())
-            _write(f"itvms sweep: warning: case {c.case_id} ({values}): {text}")
+        row = store.read_case(c.case_id)["row"]
+        texts = [t for t in (row.get("warnings") or "").split("; ") if t]
+        for key in dict.fromkeys(_warning_key(t) for t in texts):
+            entry = seen.setdefault(key, [0, c, next(t for t in texts if _warning_key(t) == key), set()])
+            entry[0] += 1
+            entry[3].update(t for t in texts if _warning_key(t) == key)
+    if not seen:
+        return []
+    n = sum(1 for c in sp.cases if c.case_id in done)
+    out = [f"itvms sweep: {len(seen)} distinct warning(s) in {n} finished cases:"]
+    ranked = sorted(seen.values(), key=lambda e: (-e[0], e[1].index))
+    for count, case, text, variants in ranked[:MAX_CONSOLE_WARNINGS]:
+        values = ", ".join(f"{k}={v!r}" for k, v in case.values.items())
+        more = f"; {len(variants)} variants with other numbers" if len(variants) > 1 else ""
+        out.append(f"  [{count}/{n} cases] {text} (first: case {case.case_id}, {values}{more})")
+    if len(ranked) > MAX_CONSOLE_WARNINGS:
+        out.append(
+            f"  ... {len(ranked) - MAX_CONSOLE_WARNINGS} more in the 'warnings' column of results.parquet"
+        )
+    return out
 
 
-def _figures(sp: SweepSpec, store: SweepDir) -> list[Path]:
-    return sweep_figures(sp, store)
+def _figures(sp: SweepSpec, store: SweepDir, progress: bool = False) -> list[Path]:
+    bar = _progress(None, 0, progress, "figures", "figure")
+    try:
+        return sweep_figures(sp, store, tick=lambda: bar.update(1))
+    finally:
+        bar.close()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -396,7 +456,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="Dask scheduler address, e.g. tcp://127.0.0.1:8786",
     )
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -63,7 +63,13 @@ def build_case_table(stiffness_config: dict[str, Any]):
             err = None
         except ItvmsError as exc:
             table, err = None, f"{type(exc).__name__}: {exc}"
-    return table, err, sorted({str(w.message) for w in caught})
+    return table, err, sorted({warning_text(w.message) for w in caught})
+
+
+def warning_text(message: Any) -> str:
+    """A warning as one entry of the ``warnings`` column (entries joined by ``"; "``): its own ``"; "``
+    become ``", "`` so the column splits back into whole warnings."""
+    return str(message).replace("; ", ", ")
 
 
 def sweep_chain(chain: SensorChain, settings: dict[str, Any]) -> SensorChain:
@@ -153,7 +159,7 @@ def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
                 _write_logs(Path(payload["logs_dir"]), payload["case_id"], result, table, cfg)
         except ItvmsError as exc:
             row.update(status="error", error=f"{type(exc).__name__}: {exc}")
-    row["warnings"] = "; ".join(sorted({str(w.message) for w in caught})) or None
+    row["warnings"] = "; ".join(sorted({warning_text(w.message) for w in caught})) or None
     row["wall_s"] = time.perf_counter() - wall0
     return {"row": row, "spectrum": spec_out, "measurement": chain_record}
 

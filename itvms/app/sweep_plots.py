@@ -1,11 +1,12 @@
-"""Figures of a sweep (``DIR/figures``): indicators against crack depth, spectra maps against speed.
+"""Figures of a sweep (``DIR/figures``): indicators against crack depth, spectra against speed (a
+map from :data:`MIN_MAP_SPEEDS` speeds on, else one line per speed).
 
 matplotlib is imported inside the functions (only the figure step needs it).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -15,12 +16,16 @@ from itvms.app.sweep_spec import SweepSpec
 from itvms.app.sweep_store import SweepDir, background_text
 from itvms.atomic import atomic_savefig
 
-__all__ = ["sweep_figures", "indicator_figures", "spectra_maps"]
+__all__ = ["MIN_MAP_SPEEDS", "sweep_figures", "indicator_figures", "spectra_maps", "spectra_lines"]
 
 DEPTH = "crack.depth_pct"
 SPEED = "operating.speed_rpm"
 TORQUE = "operating.torque_Nm"
 MAX_FIGURES = 12
+#: speeds from which the spectra are drawn as a map against speed: a mesh harmonic is then a ray
+#: through at least 5 rows (its slope readable against a resonance's vertical band); with fewer rows
+#: the map is a few coloured stripes, and one line per speed shows the same spectra readably
+MIN_MAP_SPEEDS = 5
 
 #: (column, axis label, scale to the plotted unit)
 PANELS = (
@@ -77,15 +82,20 @@ def _groups(records, keys: list[str]) -> dict[tuple, list[dict]]:
     return groups
 
 
-def sweep_figures(sp: SweepSpec, store: SweepDir) -> list[Path]:
-    """All figures the grid allows; returns their paths."""
+def sweep_figures(sp: SweepSpec, store: SweepDir, tick: Callable[[], object] | None = None) -> list[Path]:
+    """All figures the grid allows; returns their paths. ``tick()`` is called after each figure is
+    written (a progress bar)."""
     recs = _records(sp, store)
     if not recs:
         return []
-    return indicator_figures(sp, recs, store.figures_dir) + spectra_maps(sp, recs, store)
+    n_speeds = len(sp.grid.get(SPEED, ()))
+    spectra = spectra_maps if n_speeds >= MIN_MAP_SPEEDS else spectra_lines
+    return indicator_figures(sp, recs, store.figures_dir, tick) + spectra(sp, recs, store, tick)
 
 
-def indicator_figures(sp: SweepSpec, recs: list[dict], out: Path) -> list[Path]:
+def indicator_figures(
+    sp: SweepSpec, recs: list[dict], out: Path, tick: Callable[[], object] | None = None
+) -> list[Path]:
     """One figure per combination of the other grid keys: each indicator against crack depth.
 
     Lines: one per speed (or torque when the speed is fixed), coloured by a colour map; the depth-0
@@ -139,6 +149,8 @@ def indicator_figures(sp: SweepSpec, recs: list[dict], out: Path) -> list[Path]:
         atomic_savefig(fig, p, dpi=110)
         plt.close(fig)
         paths.append(p)
+        if tick is not None:
+            tick()
     return paths
 
 
@@ -157,12 +169,96 @@ def _maxpool(f: np.ndarray, a: np.ndarray, edges: np.ndarray) -> np.ndarray:
     return np.array([a[i:j].max() if j > i else c for i, j, c in zip(idx[:-1], idx[1:], centre, strict=True)])
 
 
-def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]:
+def _speed_groups(sp: SweepSpec, recs: list[dict]) -> dict[tuple, list[dict]]:
+    """The cases by the other grid keys (at most :data:`MAX_FIGURES` groups are drawn)."""
+    others = [k for k in sp.grid if k != SPEED]
+    groups = _groups(recs, others)
+    if len(groups) > MAX_FIGURES and DEPTH in others:
+        # keep the shallowest and deepest crack of every other combination
+        lo, hi = min(sp.grid[DEPTH]), max(sp.grid[DEPTH])
+        groups = {k: v for k, v in groups.items() if dict(k)[DEPTH] in (lo, hi)}
+    return groups
+
+
+def spectra_lines(
+    sp: SweepSpec, recs: list[dict], store: SweepDir, tick: Callable[[], object] | None = None
+) -> list[Path]:
+    """Amplitude spectra of fewer than :data:`MIN_MAP_SPEEDS` speeds: one line per speed, one figure per
+    combination of the other grid keys.
+
+    Left: frequency (mesh harmonics of each speed as ticks in its colour, natural frequencies of the
+    linearised model dotted). Right: orders of the cracked gear around the first mesh orders (the
+    speeds coincide in orders; the shaft-order sidebands are the small peaks beside the mesh orders).
+    Log amplitude axis.
+    """
+    if SPEED not in sp.grid:
+        return []
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    H = sp.settings.harmonics
+    for gkey, grecs in list(_speed_groups(sp, recs).items())[:MAX_FIGURES]:
+        grecs = sorted(grecs, key=lambda r: r[SPEED])
+        keep = [(r, s) for r in grecs if (s := store.read_spectrum(r["case_id"])) is not None]
+        if not keep:
+            continue
+        r0 = keep[0][0]
+        nat = [fn for fn in r0.get("natural_frequencies_hz") or [] if fn > 1.0]
+        f_top = max((H + 1.5) * max(r["mesh_frequency_hz"] for r, _ in keep), 1.1 * max(nat, default=0.0))
+        fmax = min(float(keep[0][1]["f_hz"][-1]), f_top)
+        z = int(round(r0["mesh_frequency_hz"] / r0["shaft_frequency_hz"]))
+        orders = np.linspace(0.5 * z, (H + 0.5) * z, 2400)
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(14, 5.5), constrained_layout=True)
+        for i, (r, spec) in enumerate(keep):
+            colour = f"C{i}"
+            f, amp = np.asarray(spec["f_hz"]), np.asarray(spec["amp"])
+            sel = f <= fmax
+            label = f"{r[SPEED]:g} rpm"
+            a1.semilogy(f[sel] / 1e3, amp[sel], color=colour, lw=0.7, label=label)
+            for n in range(1, H + 2):
+                a1.axvline(n * r["mesh_frequency_hz"] / 1e3, ymin=0.0, ymax=0.04, color=colour, lw=1.5)
+            a2.semilogy(orders, np.interp(orders * r["shaft_frequency_hz"], f, amp), color=colour, lw=0.7)
+        for fn in nat:
+            if fn <= fmax:
+                a1.axvline(fn / 1e3, color="0.4", ls=":", lw=0.9)
+        a1.set_xlim(0, fmax / 1e3)
+        a1.set_xlabel("frequency [kHz]")
+        a1.set_ylabel(r"amplitude [m/s$^2$] (Hann window, measured)")
+        a1.set_title(
+            "spectrum (ticks: mesh harmonics of each speed; dotted: natural frequencies)", fontsize=9
+        )
+        a1.legend(title="pinion speed", fontsize=8)
+        a2.set_xlabel(f"order of the cracked gear (mesh order = {z})")
+        a2.set_title("order spectrum around the mesh orders (sidebands at mesh order ± k)", fontsize=9)
+        for ax in (a1, a2):
+            ax.grid(alpha=0.3, which="both")
+        title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
+        fig.suptitle(
+            f"Vibration spectra ({r0.get('signal', '')}) at {len(keep)} speed(s) (fewer than "
+            f"{MIN_MAP_SPEEDS}: lines, not a map): {title}",
+            fontsize=10,
+        )
+        p = store.figures_dir / f"spectra_{_slug(gkey)}.png"
+        atomic_savefig(fig, p, dpi=110)
+        plt.close(fig)
+        paths.append(p)
+        if tick is not None:
+            tick()
+    return paths
+
+
+def spectra_maps(
+    sp: SweepSpec, recs: list[dict], store: SweepDir, tick: Callable[[], object] | None = None
+) -> list[Path]:
     """Amplitude spectra against speed, one figure per combination of the other grid keys.
 
     Left: frequency (mesh harmonics are rays from the origin, resonances vertical bands; natural
     frequencies of the linearised model dotted). Right: orders of the cracked gear around the first
     mesh orders (mesh orders and the shaft-order sidebands are vertical lines). Log colour scale.
+    Drawn from :data:`MIN_MAP_SPEEDS` speeds on (:func:`spectra_lines` below).
     """
     if SPEED not in sp.grid or len(sp.grid[SPEED]) < 2:
         return []
@@ -172,12 +268,7 @@ def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
 
-    others = [k for k in sp.grid if k != SPEED]
-    groups = _groups(recs, others)
-    if len(groups) > MAX_FIGURES and DEPTH in others:
-        # keep the shallowest and deepest crack of every other combination
-        lo, hi = min(sp.grid[DEPTH]), max(sp.grid[DEPTH])
-        groups = {k: v for k, v in groups.items() if dict(k)[DEPTH] in (lo, hi)}
+    groups = _speed_groups(sp, recs)
     paths = []
     H = sp.settings.harmonics
     for gkey, grecs in list(groups.items())[:MAX_FIGURES]:
@@ -232,4 +323,6 @@ def spectra_maps(sp: SweepSpec, recs: list[dict], store: SweepDir) -> list[Path]
         atomic_savefig(fig, p, dpi=110)
         plt.close(fig)
         paths.append(p)
+        if tick is not None:
+            tick()
     return paths

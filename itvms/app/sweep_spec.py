@@ -11,15 +11,17 @@ Format (``docs/INTERFACES.md`` section 5)::
     noise = { snr_db = 30 }         # background override of the [sensor] chain: { snr_db = DB } or
                                     # { floor_m_s2_rtHz = S } (replaces sensor + machine densities),
                                     # optional seed = N; false = no background; true/absent = [sensor]
-    ramp = { key = "operating.speed_rpm", start = 600, stop = 3000, steps = 9 }   # optional, stepped
-    # or: ramp = "600:3000"         # true run-up of every case: pinion speed 600 -> 3000 rpm over duration_s
+    # ramp = { key = "operating.speed_rpm", start = 600, stop = 3000, steps = 9 }   # optional: stepped
+    #                               # speeds as a grid key (instead of the [grid] speeds below)
+    # ramp = "600:3000"             # or a true run-up of every case: 600 -> 3000 rpm over duration_s
 
     [grid]                          # config key -> list; cases = Cartesian product
     "crack.depth_pct" = [0, 20, 40, 60]
     "operating.speed_rpm" = [600, 1200]
 
     [set]                           # fixed overrides of every case
-    "model.lubrication" = false
+    "model.lubrication" = false     # dry contact (then also no mixed-EHL roughness term)
+    "model.roughness" = false
 
 Every case's configuration is built (and validated by :func:`itvms.config.apply_dict`) when the spec
 is loaded, so a bad key or value is refused before any work starts.
@@ -52,7 +54,24 @@ __all__ = [
     "canonical_json",
     "stiffness_key",
     "DEFAULT_NOISE",
+    "SPEC_FORMAT",
 ]
+
+
+def _format_block(doc: str) -> str:
+    """The literal block after ``Format (...)::`` of this module's docstring (the one description of
+    the format, shown by ``itvms sweep --help``)."""
+    lines = doc.split("::\n", 1)[1].splitlines()
+    block = []
+    for line in lines[1:]:
+        if line and not line.startswith("    "):
+            break
+        block.append(line[4:])
+    return "\n".join(block).strip("\n")
+
+
+#: the spec format with an example (the block of the module docstring), for ``itvms sweep --help``
+SPEC_FORMAT = _format_block(__doc__ or "")
 
 #: the most cases one spec may expand to (checked before any case is built): at the baseline's
 #: ~3 s a case, 10 000 cases are about 8 h on one core; larger studies are split into several specs
@@ -303,29 +322,8 @@ def _read(spec: str | os.PathLike | Mapping[str, Any]) -> tuple[dict[str, Any], 
     return data, p.parent, str(p)
 
 
-def load_spec(spec: str | os.PathLike | Mapping[str, Any]) -> SweepSpec:
-    """Parse and validate a sweep spec (TOML path or the same structure as a dict); expand the cases.
-
-    Raises
-    ------
-    SweepSpecError
-        Malformed spec (unknown table or key, empty or non-list grid value, missing duration ...).
-    ConfigError
-        A case whose configuration is invalid (the message names the case's grid values).
-    """
-    data, base_dir, source = _read(spec)
-    _unknown("the sweep spec (top level)", data, _TOP_KEYS)
-    if "sweep" not in data:
-        raise SweepSpecError("the sweep spec needs a [sweep] table (with duration_s); got none")
-    settings, ramp = _settings(data["sweep"])
-
-    cfg_path = data.get("config")
-    if cfg_path is not None and not isinstance(cfg_path, str):
-        raise SweepSpecError(f"config must be the path of a TOML config file; got {cfg_path!r}")
-    if cfg_path is not None and base_dir is not None and not Path(cfg_path).is_absolute():
-        cfg_path = str(base_dir / cfg_path)
-    base = load_config(cfg_path)
-
+def _tables_of(data: Mapping[str, Any], ramp: Any) -> tuple[dict[str, list[Any]], dict[str, Any]]:
+    """The ``[grid]`` (with a stepped ramp's values) and the ``[set]`` overrides (with a run-up's), checked."""
     grid_raw = data.get("grid", {})
     set_raw = data.get("set", {})
     for name, t in (("grid", grid_raw), ("set", set_raw)):
@@ -357,13 +355,11 @@ def load_spec(spec: str | os.PathLike | Mapping[str, Any]) -> SweepSpec:
         if k in fixed:
             raise SweepSpecError(f"key {k!r} is in both [grid] and [set]; give it in one place only")
     _nest(grid, "grid")
-    try:
-        base = apply_dict(base, _nest(fixed, "set"), source="[set]")
-    except SweepSpecError:
-        raise
-    except ConfigError as exc:
-        raise SweepSpecError(f"sweep spec [set]: {exc}") from None
+    return grid, fixed
 
+
+def _cases(base: Config, grid: dict[str, list[Any]], settings: SweepSettings) -> list[Case]:
+    """The Cartesian product of ``grid`` over ``base``, each case's configuration validated."""
     keys = list(grid)
     n_cases = math.prod(len(grid[k]) for k in keys)
     if n_cases > MAX_CASES:
@@ -383,6 +379,40 @@ def load_spec(spec: str | os.PathLike | Mapping[str, Any]) -> SweepSpec:
         coerced = {k: (list(v) if isinstance(v, tuple) else v) for k, v in coerced.items()}
         key = _sha256({"config": config_to_dict(cfg), "sweep": settings.to_dict(), "version": __version__})
         cases.append(Case(i, coerced, cfg, key, stiffness_key(cfg)))
+    return cases
+
+
+def load_spec(spec: str | os.PathLike | Mapping[str, Any]) -> SweepSpec:
+    """Parse and validate a sweep spec (TOML path or the same structure as a dict); expand the cases.
+
+    Raises
+    ------
+    SweepSpecError
+        Malformed spec (unknown table or key, empty or non-list grid value, missing duration ...).
+    ConfigError
+        A case whose configuration is invalid (the message names the case's grid values).
+    """
+    data, base_dir, source = _read(spec)
+    _unknown("the sweep spec (top level)", data, _TOP_KEYS)
+    if "sweep" not in data:
+        raise SweepSpecError("the sweep spec needs a [sweep] table (with duration_s); got none")
+    settings, ramp = _settings(data["sweep"])
+
+    cfg_path = data.get("config")
+    if cfg_path is not None and not isinstance(cfg_path, str):
+        raise SweepSpecError(f"config must be the path of a TOML config file; got {cfg_path!r}")
+    if cfg_path is not None and base_dir is not None and not Path(cfg_path).is_absolute():
+        cfg_path = str(base_dir / cfg_path)
+    base = load_config(cfg_path)
+
+    grid, fixed = _tables_of(data, ramp)
+    try:
+        base = apply_dict(base, _nest(fixed, "set"), source="[set]")
+    except SweepSpecError:
+        raise
+    except ConfigError as exc:
+        raise SweepSpecError(f"sweep spec [set]: {exc}") from None
+    cases = _cases(base, grid, settings)
     raw = json.loads(canonical_json(data))
     return SweepSpec(raw, base, grid, fixed, settings, tuple(cases), source)
 
