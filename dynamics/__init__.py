@@ -15,6 +15,7 @@ Also exported: the diagnostics (:func:`indicators`, :func:`fm4`, ...), the senso
 :func:`write_rrd`, :func:`read_mcap`, :func:`read_rrd`). List with units: docs/API.md.
 """
 
+from dynamics.batch import simulate_batch
 from dynamics.diagnostics import compare, fm0, fm4, indicators, na4, spectrum, time_synchronous_average
 from dynamics.integrate import METHODS, Integrator, ShootingReport, shoot_periodic, simulate
 from dynamics.logs import read_mcap, read_rrd, write_mcap, write_rrd
@@ -39,6 +40,7 @@ __all__ = [
     "ShootingReport",
     "shoot_periodic",
     "simulate",
+    "simulate_batch",
     "SimulationResult",
     "indicators",
     "compare",

@@ -147,6 +147,20 @@ def default_experiment(run: RunSettings | None = None) -> Experiment:
     return Experiment(0.0, stop, step, float(run.rtol))
 
 
+def _experiment(run: RunSettings, stop: float | None, step: float | None, tol: float | None) -> Experiment:
+    """The ``DefaultExperiment``: :func:`default_experiment` of ``run`` with the given values replaced."""
+    d = default_experiment(run)
+    values = {
+        "stop_time": d.stop if stop is None else stop,
+        "step_size": d.step if step is None else step,
+        "tolerance": d.tolerance if tol is None else tol,
+    }
+    for label, x in values.items():
+        if not (isinstance(x, int | float) and math.isfinite(x) and x > 0.0):
+            raise ConfigError(f"{label} must be finite and > 0; got {x!r}")
+    return Experiment(0.0, *(float(v) for v in values.values()))
+
+
 def _version() -> str:
     """Installed itvms version (the FMU's generationTool), without importing the core package."""
     try:
@@ -243,17 +257,7 @@ def build_fmu(
     arrays = table_arrays(table)
     values = start_values(table, params, start, run)
     vars_ = variables(model, values)
-    d = default_experiment(run)
-    exp = Experiment(
-        0.0,
-        d.stop if stop_time is None else stop_time,
-        d.step if step_size is None else step_size,
-        d.tolerance if tolerance is None else tolerance,
-    )
-    for label, x in (("stop_time", exp.stop), ("step_size", exp.step), ("tolerance", exp.tolerance)):
-        if not (isinstance(x, int | float) and math.isfinite(x) and x > 0.0):
-            raise ConfigError(f"{label} must be finite and > 0; got {x!r}")
-    exp = Experiment(0.0, float(exp.stop), float(exp.step), float(exp.tolerance))
+    exp = _experiment(run, stop_time, step_size, tolerance)
     targets = [host_target()]
     win = windows_target() if windows else None
     if windows and win is None:

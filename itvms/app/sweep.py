@@ -32,14 +32,23 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from itvms.app.sweep_case import build_case_table, run_case
+from itvms.app.sweep_case import batch_group, build_case_table, run_case, run_case_batch
 from itvms.app.sweep_plots import MIN_MAP_SPEEDS, sweep_figures
 from itvms.app.sweep_spec import SPEC_FORMAT, Case, SweepSpec, load_spec
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict, table_config
 from itvms.errors import ConfigError
 
-__all__ = ["SweepResult", "run_sweep", "add_arguments", "run", "EPILOG", "warning_summary"]
+__all__ = [
+    "SweepResult",
+    "run_sweep",
+    "add_arguments",
+    "run",
+    "EPILOG",
+    "warning_summary",
+    "batches",
+    "BATCH_SIZE",
+]
 
 #: ``itvms sweep --help`` after the options: the spec format and the example spec
 EPILOG = (
@@ -303,13 +312,18 @@ def run_sweep(
         pending = [c for c in sp.cases if c.case_id not in done]
         n_skipped = len(sp.cases) - len(pending)
         built = cached = 0
-        engine = _engine(workers, scheduler, max(1, len(pending))) if pending else None
+        # the batches of the whole spec (independent of the engine and of what is finished); a batch
+        # with a pending case runs whole, so a resumed case is computed as in an uninterrupted sweep
+        todo_ids = {c.case_id for c in pending}
+        chunks = [ch for ch in batches(sp) if any(c.case_id in todo_ids for c in ch)]
+        engine = _engine(workers, scheduler, max(1, len(chunks))) if pending else None
         bar = None
         try:
             if pending:
-                tables, t_errors, t_warns, built, cached = _tables(store, engine, pending, progress)
+                needed = [c for ch in chunks for c in ch]
+                tables, t_errors, t_warns, built, cached = _tables(store, engine, needed, progress)
                 bar = _progress(len(sp.cases), n_skipped, progress)
-                _run_cases(sp, store, engine, pending, tables, t_errors, t_warns, bar)
+                _run_cases(sp, store, engine, chunks, todo_ids, tables, t_errors, t_warns, bar)
         finally:
             if engine is not None:
                 engine.close()
@@ -334,47 +348,100 @@ def run_sweep(
     )
 
 
-def _run_cases(sp, store: SweepDir, engine, pending, tables, t_errors, t_warns, bar) -> None:
+def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, tables, t_errors, t_warns, bar) -> None:
+    """Submit the batches (``chunks``), write the cases of ``todo_ids`` as they come back."""
     settings = sp.settings.to_dict()
     shared = {k: engine.share(t) for k, t in tables.items()}
-    futs = {}
-    for c in pending:
-        info = {
-            "table_file": f"tables/{c.table_key}.npz",
-            "table_sha256": None,
-        }
-        if c.table_key in t_errors:
-            row = {"status": "error", "error": t_errors[c.table_key], "wall_s": 0.0, **info}
-            row["warnings"] = "; ".join(t_warns.get(c.table_key, [])) or None
-            store.write_case(c, row, None)
-            bar.update(1)
-            continue
-        payload = {
-            "case_id": c.case_id,
-            "key": c.key,
-            "config": config_to_dict(c.config),
-            "settings": settings,
-            "logs_dir": str(store.logs_dir) if sp.settings.logs else None,
-        }
-        futs[engine.submit(run_case, payload, shared[c.table_key])] = c
+    futs: dict[Any, tuple[Case, ...]] = {}
+    for chunk in chunks:
+        runnable = []
+        for c in chunk:
+            if c.table_key not in t_errors:
+                runnable.append(c)
+            elif c.case_id in todo_ids:
+                info = {"table_file": f"tables/{c.table_key}.npz", "table_sha256": None}
+                row = {"status": "error", "error": t_errors[c.table_key], "wall_s": 0.0, **info}
+                row["warnings"] = "; ".join(t_warns.get(c.table_key, [])) or None
+                store.write_case(c, row, None)
+                bar.update(1)
+        payloads = [
+            {
+                "case_id": c.case_id,
+                "key": c.key,
+                "config": config_to_dict(c.config),
+                "settings": settings,
+                "logs_dir": str(store.logs_dir) if sp.settings.logs else None,
+            }
+            for c in runnable
+        ]
+        if len(runnable) == 1:
+            futs[engine.submit(run_case, payloads[0], shared[runnable[0].table_key])] = (runnable[0],)
+        elif runnable:
+            futs[engine.submit(_run_batch_task, payloads, [shared[c.table_key] for c in runnable])] = tuple(
+                runnable
+            )
     for fut in engine.as_completed(list(futs)):
-        c = futs[fut]
-        out, exc = _outcome_of(fut)
+        cases = futs[fut]
+        outs, exc = _outcome_of(fut)
         if exc is not None:
             # not a physics refusal (those come back as status=error rows): still record, keep going
-            out = {
-                "row": {"status": "error", "error": f"{type(exc).__name__}: {exc}", "wall_s": None},
-                "spectrum": None,
-            }
-        row = out["row"]
-        table = tables[c.table_key]
-        row["table_sha256"] = table.content_hash.removeprefix("sha256:")
-        row["table_file"] = f"tables/{c.table_key}.npz"
-        tw = t_warns.get(c.table_key) or []
-        if tw:
-            row["warnings"] = "; ".join(sorted(set(tw) | set(filter(None, [row.get("warnings")]))))
-        store.write_case(c, row, out["spectrum"], out.get("measurement"))
-        bar.update(1)
+            err = {"status": "error", "error": f"{type(exc).__name__}: {exc}", "wall_s": None}
+            outs = [{"row": dict(err), "spectrum": None} for _ in cases]
+        elif len(cases) == 1:
+            outs = [outs]
+        for c, out in zip(cases, outs, strict=True):
+            if c.case_id in todo_ids:  # a finished member of a rerun batch keeps its bytes
+                _finish_case(store, tables, t_warns, c, out)
+                bar.update(1)
+
+
+def _run_batch_task(payloads, tables) -> list[dict]:  # pragma: no cover - runs in the workers
+    """A batch of cases in one task (the tables may arrive as Dask futures' results)."""
+    return run_case_batch(payloads, list(tables))
+
+
+#: cases integrated as one batch (:mod:`dynamics.batch`): a fixed size, so that the batches, and with
+#: them the results, do not depend on the engine or the number of workers; 4 keeps two workers busy
+#: on an 8-case series
+BATCH_SIZE = 4
+
+
+def batches(sp: SweepSpec) -> list[list[Case]]:
+    """The tasks of a sweep: cases that share everything but the table (:func:`batch_group`: a
+    crack-depth series, ensemble members, healthy + cracked) in batches of :data:`BATCH_SIZE` in grid
+    order; the other cases alone. Depends on the spec only.
+
+    Parameters
+    ----------
+    sp : SweepSpec
+
+    Returns
+    -------
+    list of list of Case
+    """
+    groups: dict[str, list[Case]] = {}
+    out: list[list[Case]] = []
+    for c in sp.cases:
+        key = batch_group(c.config)
+        if key is None:
+            out.append([c])
+        else:
+            groups.setdefault(key, []).append(c)
+    for g in groups.values():
+        out += [g[i : i + BATCH_SIZE] for i in range(0, len(g), BATCH_SIZE)]
+    return sorted(out, key=lambda ch: ch[0].index)
+
+
+def _finish_case(store: SweepDir, tables: dict, t_warns: dict, c: Case, out: dict) -> None:
+    """Write one finished case (its row completed with the table it used)."""
+    row = out["row"]
+    table = tables[c.table_key]
+    row["table_sha256"] = table.content_hash.removeprefix("sha256:")
+    row["table_file"] = f"tables/{c.table_key}.npz"
+    tw = t_warns.get(c.table_key) or []
+    if tw:
+        row["warnings"] = "; ".join(sorted(set(tw) | set(filter(None, [row.get("warnings")]))))
+    store.write_case(c, row, out["spectrum"], out.get("measurement"))
 
 
 #: distinct warnings printed by :func:`warning_summary` (all of them are in the ``warnings`` column)

@@ -6,6 +6,7 @@ any engine, and both are deterministic: the same input gives bitwise the same ou
 
 from __future__ import annotations
 
+import hashlib
 import time
 import warnings
 from pathlib import Path
@@ -14,7 +15,9 @@ from typing import Any
 import numpy as np
 
 from dynamics.acquisition import SensorChain
+from dynamics.batch import simulate_batch
 from dynamics.diagnostics import spectrum
+from dynamics.engines import resolve_engine
 from dynamics.indicators import names, order_amplitudes, order_columns
 from dynamics.integrate import simulate
 from dynamics.logs import write_mcap, write_rrd
@@ -24,11 +27,19 @@ from dynamics.run import RunSettings
 from itvms.app.guards import check_record
 from itvms.app.simulate import chain_for, finite_or_none, log_metadata, params_for
 from itvms.assembly import assemble
-from itvms.config import Config, apply_dict
+from itvms.config import Config, apply_dict, config_to_dict
 from itvms.errors import ItvmsError
 from itvms.stiffness import build_table
 
-__all__ = ["build_case_table", "run_case", "INDICATORS", "indicator_columns", "sweep_chain"]
+__all__ = [
+    "build_case_table",
+    "run_case",
+    "run_case_batch",
+    "batch_group",
+    "INDICATORS",
+    "indicator_columns",
+    "sweep_chain",
+]
 
 #: indicators of the vibration signal written per case, measured and ideal (the registry's)
 INDICATORS = names(("record", "tsa"))
@@ -88,7 +99,59 @@ def sweep_chain(chain: SensorChain, settings: dict[str, Any]) -> SensorChain:
     )
 
 
-def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
+def _setup(payload: dict[str, Any], table):
+    """``(cfg, params, chain, options)`` of a case: its configuration, dynamics parameters, measurement
+    chain and the keyword arguments of :func:`dynamics.integrate.simulate`."""
+    s = payload["settings"]
+    cfg = _config(payload["config"])
+    a = assemble(cfg)
+    params = _params(table, cfg)
+    chain = sweep_chain(chain_for(cfg), s)
+    options: dict[str, Any] = RunSettings.of(a.dynamics).kwargs() | {
+        "duration_s": s["duration_s"],
+        "sensor": chain,
+    }
+    if s["warmup_revs"] is not None:
+        options["warmup_revs"] = s["warmup_revs"]
+    return cfg, params, chain, options
+
+
+def _evaluate(payload, table, cfg, params, chain, result, row: dict[str, Any]):
+    """Fill ``row`` with the indicators of a simulated case; returns ``(spectrum, chain record)``."""
+    s = payload["settings"]
+    rep = result.report(chain, payload["key"])
+    name, fs, z = rep.measurement.signal, float(result.info["rate_hz"]), params.z_a
+    H, J = s["harmonics"], s["sidebands"]
+    measured = rep.indicators | order_amplitudes(rep.tsa if rep.revolutions.count else None, z, H, J)
+    ideal = rep.ideal | order_amplitudes(ideal_tsa(result, name), z, H, J)
+    check_record(result, rep.revolutions.count)
+    dte = result["dte"]
+    row.update(
+        signal=name,
+        revolutions=rep.revolutions.count,
+        mesh_frequency_hz=params.mesh_frequency,
+        shaft_frequency_hz=params.shaft_frequency,
+        dte_pp=float(np.ptp(dte)),
+        dte_mean=float(np.mean(dte)),
+        nfev=int(result.info["nfev"]),
+        # elastic modes only: the rigid-body rotation (0 Hz up to round-off) is no natural frequency
+        natural_frequencies_hz=[float(f) for f in make_model(params, table).natural_frequencies() if f > 1.0],
+    )
+    for c in indicator_columns(H, J):
+        row[c] = finite_or_none(measured[c])
+        row[f"{c}_ideal"] = finite_or_none(ideal[c])
+    chain_record = finite_or_none(rep.measurement.chain)
+    f, A = spectrum(rep.measurement.x, fs)
+    _, A0 = spectrum(result[name], fs)
+    spec_out = {"f_hz": f.astype(np.float32), "amp": A.astype(np.float32), "amp_ideal": A0.astype(np.float32)}
+    if s["logs"] and payload.get("logs_dir"):
+        _write_logs(Path(payload["logs_dir"]), payload["case_id"], result, table, cfg)
+    return spec_out, chain_record
+
+
+def run_case(
+    payload: dict[str, Any], table, *, _result=None, _shared: tuple = (), _wall: float = 0.0
+) -> dict[str, Any]:
     """Simulate one case and compute its diagnostics.
 
     Parameters
@@ -106,62 +169,58 @@ def run_case(payload: dict[str, Any], table) -> dict[str, Any]:
         chain's record, :attr:`dynamics.acquisition.Measurement.chain`, or None on error).
     """
     wall0 = time.perf_counter()
-    s = payload["settings"]
     row: dict[str, Any] = {"status": "ok", "error": None}
     spec_out = None
     chain_record = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            cfg = _config(payload["config"])
-            a = assemble(cfg)
-            params = _params(table, cfg)
-            chain = sweep_chain(chain_for(cfg), s)
-            options: dict[str, Any] = RunSettings.of(a.dynamics).kwargs() | {
-                "duration_s": s["duration_s"],
-                "sensor": chain,
-            }
-            if s["warmup_revs"] is not None:
-                options["warmup_revs"] = s["warmup_revs"]
-            result = simulate(table, params, **options)
-            rep = result.report(chain, payload["key"])
-            name, fs, z = rep.measurement.signal, float(a.dynamics["rate_hz"]), params.z_a
-            H, J = s["harmonics"], s["sidebands"]
-            measured = rep.indicators | order_amplitudes(rep.tsa if rep.revolutions.count else None, z, H, J)
-            ideal = rep.ideal | order_amplitudes(ideal_tsa(result, name), z, H, J)
-            check_record(result, rep.revolutions.count)
-            dte = result["dte"]
-            row.update(
-                signal=name,
-                revolutions=rep.revolutions.count,
-                mesh_frequency_hz=params.mesh_frequency,
-                shaft_frequency_hz=params.shaft_frequency,
-                dte_pp=float(np.ptp(dte)),
-                dte_mean=float(np.mean(dte)),
-                nfev=int(result.info["nfev"]),
-                # elastic modes only: the rigid-body rotation (0 Hz up to round-off) is no natural frequency
-                natural_frequencies_hz=[
-                    float(f) for f in make_model(params, table).natural_frequencies() if f > 1.0
-                ],
-            )
-            for c in indicator_columns(H, J):
-                row[c] = finite_or_none(measured[c])
-                row[f"{c}_ideal"] = finite_or_none(ideal[c])
-            chain_record = finite_or_none(rep.measurement.chain)
-            f, A = spectrum(rep.measurement.x, fs)
-            _, A0 = spectrum(result[name], fs)
-            spec_out = {
-                "f_hz": f.astype(np.float32),
-                "amp": A.astype(np.float32),
-                "amp_ideal": A0.astype(np.float32),
-            }
-            if s["logs"] and payload.get("logs_dir"):
-                _write_logs(Path(payload["logs_dir"]), payload["case_id"], result, table, cfg)
+            cfg, params, chain, options = _setup(payload, table)
+            result = simulate(table, params, **options) if _result is None else _result
+            spec_out, chain_record = _evaluate(payload, table, cfg, params, chain, result, row)
         except ItvmsError as exc:
             row.update(status="error", error=f"{type(exc).__name__}: {exc}")
-    row["warnings"] = "; ".join(sorted({warning_text(w.message) for w in caught})) or None
-    row["wall_s"] = time.perf_counter() - wall0
+    texts = {warning_text(w.message) for w in (*caught, *_shared)}
+    row["warnings"] = "; ".join(sorted(texts)) or None
+    row["wall_s"] = time.perf_counter() - wall0 + _wall
     return {"row": row, "spectrum": spec_out, "measurement": chain_record}
+
+
+def batch_group(cfg: Config) -> str | None:
+    """What cases must share to run as one batch (:mod:`dynamics.batch`): the configuration without
+    the crack and the roughness seed (what changes only the stiffness table of a crack-depth series,
+    of ensemble members, of healthy + cracked). None: the case runs alone (backlash, a run-up, shooting,
+    a load axis, another engine than the compiled DOP853). The batch itself checks the models
+    (:func:`dynamics.batch.batch_reason`) and runs its cases one at a time when they do not fit."""
+    d, t = cfg.dynamics, cfg.table
+    if d.backlash_um > 0.0 or d.ramp_end_rpm > 0.0 or d.shooting or len(t.loads_N) > 0:
+        return None
+    if resolve_engine(d.engine, d.method) != "dop853":
+        return None
+    c = config_to_dict(cfg)
+    c.pop("crack", None)
+    c.get("surface", {}).pop("seed", None)
+    return hashlib.sha256(repr(sorted((k, repr(v)) for k, v in c.items())).encode()).hexdigest()
+
+
+def run_case_batch(payloads: list[dict[str, Any]], tables: list) -> list[dict[str, Any]]:
+    """:func:`run_case` of cases with one :func:`batch_key`, their dynamics integrated together
+    (:func:`dynamics.batch.simulate_batch`; results equal to one-at-a-time within the solver tolerance).
+    A failure of the batch reruns the cases one at a time (each then reports its own error)."""
+    wall0 = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            setups = [_setup(p, t) for p, t in zip(payloads, tables, strict=True)]
+            options = setups[0][3]
+            results = simulate_batch(tables, [x[1] for x in setups], **options)
+        except ItvmsError:
+            return [run_case(p, t) for p, t in zip(payloads, tables, strict=True)]
+    wall = (time.perf_counter() - wall0) / len(payloads)
+    return [
+        run_case(p, t, _result=r, _shared=tuple(caught), _wall=wall)
+        for p, t, r in zip(payloads, tables, results, strict=True)
+    ]
 
 
 def _write_logs(directory: Path, case_id: str, result, table, cfg: Config) -> None:

@@ -164,6 +164,10 @@ class SweepDir:
                 ) from None
             os.ftruncate(fd, 0)
             os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+            # temporary files of an atomic write interrupted by a kill (the lock says no writer is left)
+            for d in (self.root / "cases", self.root / "tables"):
+                for tmp in d.glob(".*.tmp") if d.is_dir() else ():
+                    tmp.unlink(missing_ok=True)
             yield
         finally:
             os.close(fd)

@@ -129,11 +129,13 @@ def test_tables_shared_across_dynamics_and_reused_from_cache(tmp_path):
 
 
 def test_resume_after_sigkill(tmp_path):
+    """Four cases at four speeds (each its own task: cases at different speeds are not batched, so
+    they finish one after the other and the kill falls between two of them)."""
     spec_path = tmp_path / "spec.toml"
     spec_path.write_text(
         "[sweep]\nduration_s = 0.02\nwarmup_revs = 1\n"
-        '[grid]\n"dynamics.mesh_damping_ratio" = [0.04, 0.05, 0.06, 0.07]\n'
-        '[set]\n"model.lubrication" = false\n"model.roughness" = false\n"operating.speed_rpm" = 3000.0\n'
+        '[grid]\n"operating.speed_rpm" = [3000.0, 3050.0, 3100.0, 3150.0]\n'
+        '[set]\n"model.lubrication" = false\n"model.roughness" = false\n'
     )
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}

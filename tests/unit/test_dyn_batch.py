@@ -1,0 +1,78 @@
+"""Batched integration (dynamics.batch): the stacked right-hand side is the models' own, what is
+batchable, and the fallback to one-at-a-time runs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dynamics.batch import BatchIntegrator, batch_reason, simulate_batch
+from dynamics.models import LINEAR, Segment, make_model
+from dynamics.synthetic import baseline_like_table
+from itvms.errors import ConfigError
+from tests.support import dyn_params
+
+
+def _cases(n=3, **changes):
+    """A crack-depth-like series: the baseline-like table with dips of 0, 10, 20 % ... (one angle grid)."""
+    tables = [baseline_like_table(dip=0.1 * i) for i in range(n)]
+    params = [dyn_params(t).with_(**changes) if changes else dyn_params(t) for t in tables]
+    return tables, params
+
+
+@pytest.mark.parametrize("backend", ["c", "python"])
+@pytest.mark.parametrize("ste", [0.0, 1e-6])
+def test_stacked_rhs_is_bitwise_the_models_rhs(backend, ste):
+    tables, params = _cases(3, ste_amplitude_m=ste)
+    models = [make_model(p, t) for p, t in zip(params, tables, strict=True)]
+    try:
+        bi = BatchIntegrator(models, 1e-6, 1e-12, backend=backend)
+    except ConfigError as exc:  # no compiler: the C backend is optional
+        pytest.skip(str(exc))
+    rng = np.random.default_rng(0)
+    for t in (0.0, 0.0123, 0.031):
+        Y = np.array([m.initial_state() for m in models])
+        Y += rng.normal(scale=1e-7, size=Y.shape)
+        for i in range(len(models)):
+            bi._set_segment(i, t, Y[i])
+        ref = np.concatenate([m.rhs(bi._seg[i])(t, Y[i]) for i, m in enumerate(models)])
+        got = bi.rhs(t, Y.ravel())
+        assert np.array_equal(got, ref), f"{backend}: max |diff| {np.max(np.abs(got - ref))}"
+
+
+def test_what_is_batchable():
+    tables, params = _cases(2)
+    models = [make_model(p, t) for p, t in zip(params, tables, strict=True)]
+    assert batch_reason(models) is None
+    assert "fewer than 2" in batch_reason(models[:1])
+    assert "dop853" in batch_reason(models, engine="solve_ivp")
+    backlash = [make_model(p.with_(backlash_m=1e-5), t) for p, t in zip(params, tables, strict=True)]
+    assert "backlash" in batch_reason(backlash)
+    fast = make_model(params[1].with_(speed_rad_s=2 * params[1].speed_rad_s), tables[1])
+    assert "speed" in batch_reason([models[0], fast])
+
+
+def test_not_batchable_cases_run_one_at_a_time():
+    tables, params = _cases(2, backlash_m=1e-5)
+    res = simulate_batch(tables, params, duration_s=0.002, warmup_revs=0.0, sensor=None)
+    assert [r.info["batch"] for r in res] == [1, 1]
+
+
+def test_bad_input_is_refused_before_work():
+    tables, params = _cases(2)
+    with pytest.raises(ConfigError, match="one table per params"):
+        simulate_batch(tables, params[:1])
+    with pytest.raises(ConfigError, match="dynamics.duration_s"):
+        simulate_batch(tables, params, duration_s=-1.0)
+
+
+def test_segment_of_a_batch_case():
+    tables, params = _cases(2)
+    models = [make_model(p, t) for p, t in zip(params, tables, strict=True)]
+    bi = BatchIntegrator(models, 1e-6, 1e-12, backend="python")
+    bi._set_segment(0, 0.0, models[0].initial_state())
+    assert (
+        isinstance(bi._seg[0], Segment)
+        and bi._seg[0].regime == LINEAR
+        and bi._seg[0].lo <= 0.0 < bi._seg[0].hi
+    )
