@@ -94,6 +94,9 @@ class SweepResult:
     tables_built: int
     tables_cached: int
     figures: tuple[Path, ...] = field(default_factory=tuple)
+    #: wall times of the phases of this call, s: ``tables``, ``cases``, ``results`` (Parquet),
+    #: ``figures``; ``case_writes`` (the case files, part of ``cases``)
+    phases: dict[str, float] = field(default_factory=dict)
 
     def read(self):
         """The results as a :class:`pyarrow.Table`."""
@@ -311,26 +314,14 @@ def run_sweep(
         done = store.finished()
         pending = [c for c in sp.cases if c.case_id not in done]
         n_skipped = len(sp.cases) - len(pending)
-        built = cached = 0
-        # the batches of the whole spec (independent of the engine and of what is finished); a batch
-        # with a pending case runs whole, so a resumed case is computed as in an uninterrupted sweep
-        todo_ids = {c.case_id for c in pending}
-        chunks = [ch for ch in batches(sp) if any(c.case_id in todo_ids for c in ch)]
-        engine = _engine(workers, scheduler, max(1, len(chunks))) if pending else None
-        bar = None
-        try:
-            if pending:
-                needed = [c for ch in chunks for c in ch]
-                tables, t_errors, t_warns, built, cached = _tables(store, engine, needed, progress)
-                bar = _progress(len(sp.cases), n_skipped, progress)
-                _run_cases(sp, store, engine, chunks, todo_ids, tables, t_errors, t_warns, bar)
-        finally:
-            if engine is not None:
-                engine.close()
-            if bar is not None:
-                bar.close()
+        built, cached, ph = _compute(sp, store, pending, workers, scheduler, progress)
+        clock = time.perf_counter
+        t0 = clock()
         results = store.write_results(sp)
+        ph["results"] = (t1 := clock()) - t0
         figures = _figures(sp, store, progress)
+        ph["figures"] = clock() - t1
+        ph["case_writes"] = store.write_seconds
         for line in warning_summary(sp, store):  # every case's warnings, once, with the case counts
             sys.stderr.write(line + "\n")
     n_err = sum(1 for c in sp.cases if store.read_case(c.case_id)["row"]["status"] != "ok")
@@ -345,7 +336,36 @@ def run_sweep(
         tables_built=built,
         tables_cached=cached,
         figures=tuple(figures),
+        phases=ph,
     )
+
+
+def _compute(sp: SweepSpec, store: SweepDir, pending: list[Case], workers, scheduler, progress: bool):
+    """Tables, then cases, of the ``pending`` cases; returns ``(tables built, cached, phase times)``."""
+    built = cached = 0
+    # the batches of the whole spec (independent of the engine and of what is finished); a batch
+    # with a pending case runs whole, so a resumed case is computed as in an uninterrupted sweep
+    todo_ids = {c.case_id for c in pending}
+    chunks = [ch for ch in batches(sp) if any(c.case_id in todo_ids for c in ch)]
+    engine = _engine(workers, scheduler, max(1, len(chunks))) if pending else None
+    bar = None
+    ph: dict[str, float] = {}
+    clock = time.perf_counter
+    try:
+        if pending:
+            needed = [c for ch in chunks for c in ch]
+            t0 = clock()
+            tables, t_errors, t_warns, built, cached = _tables(store, engine, needed, progress)
+            ph["tables"] = (t1 := clock()) - t0
+            bar = _progress(len(sp.cases), len(sp.cases) - len(pending), progress)
+            _run_cases(sp, store, engine, chunks, todo_ids, tables, t_errors, t_warns, bar)
+            ph["cases"] = clock() - t1
+    finally:
+        if engine is not None:
+            engine.close()
+        if bar is not None:
+            bar.close()
+    return built, cached, ph
 
 
 def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, tables, t_errors, t_warns, bar) -> None:
@@ -354,6 +374,8 @@ def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, tables, t_errors, 
     shared = {k: engine.share(t) for k, t in tables.items()}
     futs: dict[Any, tuple[Case, ...]] = {}
     for chunk in chunks:
+        for c in chunk:
+            store.table_users[c.table_key] = store.table_users.get(c.table_key, 0) + (c.case_id in todo_ids)
         runnable = []
         for c in chunk:
             if c.table_key not in t_errors:

@@ -63,10 +63,12 @@ def _params(table, cfg: Config):
 def build_case_table(stiffness_config: dict[str, Any]):
     """The stiffness table of a canonical stiffness configuration (:func:`itvms.config.table_config`).
 
-    Returns ``(table, None, warnings)`` or ``(None, "ErrorType: message", warnings)`` when the
-    physics refuses the configuration (an :class:`~itvms.errors.ItvmsError`).
+    Returns ``(table, None, warnings, seconds)`` or ``(None, "ErrorType: message", warnings, seconds)``
+    when the physics refuses the configuration (an :class:`~itvms.errors.ItvmsError`); ``seconds``:
+    the wall time of the build.
     """
 
+    t0 = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -74,7 +76,7 @@ def build_case_table(stiffness_config: dict[str, Any]):
             err = None
         except ItvmsError as exc:
             table, err = None, f"{type(exc).__name__}: {exc}"
-    return table, err, sorted({warning_text(w.message) for w in caught})
+    return table, err, sorted({warning_text(w.message) for w in caught}), time.perf_counter() - t0
 
 
 def warning_text(message: Any) -> str:
@@ -166,24 +168,30 @@ def run_case(
     dict
         ``row`` (the Parquet columns of the case, without the grid keys) and ``spectrum``
         (``f_hz``, ``amp``, ``amp_ideal`` as float32 arrays, or None on error), ``measurement`` (the
-        chain's record, :attr:`dynamics.acquisition.Measurement.chain`, or None on error).
+        chain's record, :attr:`dynamics.acquisition.Measurement.chain`, or None on error), ``timing``
+        (``dynamics_s``, ``indicators_s``: wall times of the simulation, its share of a batch, and of
+        the diagnostics; None on error).
     """
     wall0 = time.perf_counter()
     row: dict[str, Any] = {"status": "ok", "error": None}
     spec_out = None
     chain_record = None
+    timing = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             cfg, params, chain, options = _setup(payload, table)
             result = simulate(table, params, **options) if _result is None else _result
+            t_dyn = time.perf_counter() - wall0 + _wall
+            t1 = time.perf_counter()
             spec_out, chain_record = _evaluate(payload, table, cfg, params, chain, result, row)
+            timing = {"dynamics_s": t_dyn, "indicators_s": time.perf_counter() - t1}
         except ItvmsError as exc:
             row.update(status="error", error=f"{type(exc).__name__}: {exc}")
     texts = {warning_text(w.message) for w in (*caught, *_shared)}
     row["warnings"] = "; ".join(sorted(texts)) or None
     row["wall_s"] = time.perf_counter() - wall0 + _wall
-    return {"row": row, "spectrum": spec_out, "measurement": chain_record}
+    return {"row": row, "spectrum": spec_out, "measurement": chain_record, "timing": timing}
 
 
 def batch_group(cfg: Config) -> str | None:

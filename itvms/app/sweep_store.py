@@ -143,6 +143,10 @@ class SweepDir:
         self.logs_dir = self.root / "logs"
         self.results_path = self.root / "results.parquet"
         self.state_path = self.root / "sweep.json"
+        #: wall times of this process's run (benchmarks): table builds by key, case writing in total
+        self.table_seconds: dict[str, float] = {}
+        self.table_users: dict[str, int] = {}
+        self.write_seconds = 0.0
 
     def create(self) -> None:
         for d in (self.root, self.cases_dir, self.tables_dir, self.figures_dir):
@@ -203,10 +207,16 @@ class SweepDir:
         return {p.name[: -len(".json")] for p in self.cases_dir.glob("*.json")}
 
     def write_case(
-        self, case: Case, row: dict[str, Any], spectrum: dict | None, measurement: dict | None = None
+        self,
+        case: Case,
+        row: dict[str, Any],
+        spectrum: dict | None,
+        measurement: dict | None = None,
+        timing: dict | None = None,
     ) -> None:
         """Persist a finished case: spectrum first, then the JSON (whose presence marks it done);
-        ``measurement``: the chain the case was measured with (``"measurement"`` of the JSON)."""
+        ``measurement``: the chain the case was measured with (``"measurement"`` of the JSON);
+        ``timing``: wall times of its table, dynamics and diagnostics (``"timing"``, for benchmarks)."""
         if spectrum is not None:
             buf = io.BytesIO()
             np.savez(buf, **spectrum)
@@ -218,6 +228,7 @@ class SweepDir:
             "values": case.values,
             "row": row,
             "measurement": measurement,
+            "timing": timing,
             "finished_at": datetime.datetime.now(datetime.UTC).isoformat(),
             "pid": os.getpid(),
         }
