@@ -259,8 +259,9 @@ def _tables(store: SweepDir, engine, pending: list[Case], progress: bool = False
             if exc is not None:
                 errors[key] = f"{type(exc).__name__}: {exc}"
                 continue
-            table, err, w = out
+            table, err, w, seconds = out
             warns[key] = w
+            store.table_seconds[key] = seconds
             if err is not None:
                 errors[key] = err
             else:
@@ -463,7 +464,12 @@ def _finish_case(store: SweepDir, tables: dict, t_warns: dict, c: Case, out: dic
     tw = t_warns.get(c.table_key) or []
     if tw:
         row["warnings"] = "; ".join(sorted(set(tw) | set(filter(None, [row.get("warnings")]))))
-    store.write_case(c, row, out["spectrum"], out.get("measurement"))
+    t0 = time.perf_counter()
+    timing = dict(out.get("timing") or {})
+    timing["table_s"] = store.table_seconds.get(c.table_key, 0.0)
+    timing["table_shared_by"] = store.table_users.get(c.table_key, 1)
+    store.write_case(c, row, out["spectrum"], out.get("measurement"), timing=timing)
+    store.write_seconds += time.perf_counter() - t0
 
 
 #: distinct warnings printed by :func:`warning_summary` (all of them are in the ``warnings`` column)
