@@ -203,21 +203,31 @@ class BatchIntegrator:
         prev: list = [None, None, None]
         stop: list = []
         logs = [(i, log) for i, log in enumerate(self.logs) if log is not None]
-        om, ang, hi_ev = self._om, self._ang, self._hi_event
+        # steps before every log's window need not be handed over, but the last one before it must be
+        log_from = [min((log.t_lo for _, log in logs), default=math.inf)]
+        om, hi_ev = self._om, self._hi_event
+        W = np.zeros(n)
+        W[:nd] = self._ang  # the angle deviation of each case: Y @ W
 
         def solout(tt, yy):
             Yv = yy.reshape(B, n)
-            ev = (om * tt + Yv[:, :nd] @ ang) - hi_ev
+            ev = (Yv @ W + om * tt) - hi_ev
             pv = prev[1]
-            if pv is not None:
+            # a crossing: from below to >= 0, or leaving 0 upwards (a segment started on its event)
+            if pv is not None and ev.max() >= 0.0:
                 cross = ((pv < 0.0) & (ev >= 0.0)) | ((pv == 0.0) & (ev > 0.0))
                 if cross.any():
                     hit.append(np.flatnonzero(cross))
                     stop.extend((prev[0], prev[2], tt, Yv.copy()))
                     return -1
+            if logs and tt > log_from[0]:
+                if prev[2] is not None:
+                    for i, log in logs:
+                        log.add(prev[0], prev[2][i])
+                log_from[0] = -math.inf
+                for i, log in logs:
+                    log.add(tt, Yv[i])
             prev[0], prev[1], prev[2] = tt, ev, Yv.copy()
-            for i, log in logs:
-                log.add(tt, prev[2][i])
             return 0
 
         budget = self.max_nfev - self.nfev
@@ -278,7 +288,7 @@ class BatchIntegrator:
         seg = self._seg[i]
         rhs = m.rhs(seg)
         g = m.event_function("angle", -seg.hi)
-        t_e, y_e = integ._locate(rhs, g, lambda t, y: m.angle_rate(y, t), ta, ya, tb, yb)
+        t_e, y_e = self._locate(i, rhs, g, ta, ya, tb, yb)
         integ.n_breakpoints += 1
         if log is not None:
             log.add(t_e, y_e)
@@ -310,6 +320,69 @@ class BatchIntegrator:
         if rec is not None:
             rec.add(i, self._seg[i], tb, y)
         return y
+
+    def _locate(self, i: int, rhs, g, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray):
+        """The breakpoint crossing of case ``i`` in ``(ta, tb]`` and its state: the safeguarded Newton
+        iteration of :meth:`Integrator._locate` (each trial state integrated from ``(ta, ya)``, the
+        same stopping rules), started at the root of the cubic Hermite interpolant of the angle through
+        both step ends (their angles and rates), which leaves one or two Newton steps instead of four."""
+        m, integ = self.models[i], self.integrators[i]
+
+        def gdot(t, y):
+            return m.angle_rate(y, t)
+
+        h = tb - ta
+        ga, gb, da, db = g(ta, ya), g(tb, yb), gdot(ta, ya) * h, gdot(tb, yb) * h
+        c2, c3 = (
+            3.0 * (gb - ga) - 2.0 * da - db,
+            2.0 * (ga - gb) + da + db,
+        )  # p(s) = ga + da s + c2 s^2 + c3 s^3
+        u = ga / (ga - gb) if ga != gb else 1.0
+        for _ in range(30):
+            p, dp = ga + u * (da + u * (c2 + u * c3)), da + u * (2.0 * c2 + 3.0 * u * c3)
+            step = p / dp if dp != 0.0 else 0.0
+            u = min(max(u - step, 0.0), 1.0)
+            if abs(step) <= 1e-15:
+                break
+        r = ode(rhs).set_integrator("dop853", rtol=self.rtol, atol=self.atol, nsteps=10_000)
+
+        def state(tk: float) -> np.ndarray:
+            if tk == tb:
+                return yb
+            if tk - ta <= _TINY * max(1.0, abs(tk)):
+                return ya
+            r.set_initial_value(ya, ta)
+            yk = np.array(r.integrate(tk))
+            integ.nfev += int(r._integrator.iwork[16])
+            if r.get_return_code() < 0:
+                raise ConvergenceError(
+                    f"batch: DOP853 failed locating a breakpoint at t = {tk:.9g} s (case {i})"
+                )
+            return yk
+
+        lo, hi, glo = ta, tb, ga
+        tk, yk, step = ta + u * h, yb, math.inf
+        for _ in range(30):
+            tk = min(max(tk, lo), hi)
+            yk = state(tk)
+            gk = g(tk, yk)
+            if gk == 0.0:
+                step = 0.0
+                break
+            if (gk > 0.0) == (glo > 0.0):
+                lo, glo = tk, gk
+            else:
+                hi = tk
+            gd = gdot(tk, yk)
+            step = gk / gd if gd != 0.0 else math.inf
+            if abs(step) <= 1e-14 * max(1.0, abs(tk)):
+                break
+            t_next = tk - step
+            tk = t_next if lo < t_next < hi else 0.5 * (lo + hi)
+        if not abs(step) <= 1e-13 * max(1.0, abs(tk)):  # pragma: no cover - not converged
+            tk = hi
+            yk = state(tk)
+        return tk, yk
 
 
 class _Recorder:
