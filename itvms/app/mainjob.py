@@ -28,6 +28,7 @@ from tqdm import tqdm
 
 from dynamics.indicators import names
 from dynamics.plots import save_overview
+from dynamics.run import RunSettings
 from fmu.build import build_fmu
 from fmu.compile import host_target
 from itvms.app import messages
@@ -301,7 +302,8 @@ _FMU_HINT = (
 
 def _build_fmus(table, cfg: Config, out: Path, final: Path) -> dict:
     """The FMU step into ``out`` (staging directory of ``final``): the built FMUs."""
-    paths = build_fmu(table, params_for(table, cfg), out, "both")
+    run = RunSettings.of(assemble(cfg).dynamics)  # the FMU's DefaultExperiment and warm-up: the config's
+    paths = build_fmu(table, params_for(table, cfg), out, "both", run=run)
     for p in paths:
         print(final / Path(p).name)
     return {"status": "built", "files": [str(Path(p).name) for p in paths]}

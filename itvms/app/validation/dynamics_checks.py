@@ -13,6 +13,7 @@ from scipy.integrate import cumulative_simpson
 
 from dynamics.integrate import simulate
 from dynamics.params import parameters_from_table
+from dynamics.run import RunSettings
 from dynamics.synthetic import baseline_like_table, constant_table, sine_table, square_wave_table
 from fmu.build import build_fmu
 from itvms.app.validation.check import Check, Group, bound_check, relative_check, skipped_check
@@ -186,7 +187,11 @@ def fmu_group(cfg: Config, *, quick: bool = False) -> Group:
     ref = simulate(table, params, warmup_revs=0.0, duration_s=duration, rate_hz=rate)
     checks: list[Check] = []
     with tempfile.TemporaryDirectory(prefix="itvms-validate-fmu-") as tmp:
-        paths = build_fmu(table, params, Path(tmp), versions[0] if len(versions) == 1 else "both")
+        # both from the static equilibrium at t = 0: no warm-up inside the FMU's initialisation either
+        no_warmup = RunSettings(warmup_revs=0.0)
+        paths = build_fmu(
+            table, params, Path(tmp), versions[0] if len(versions) == 1 else "both", run=no_warmup
+        )
         for v, path in zip(versions, paths, strict=True):
             for fmi_type in ("CoSimulation", "ModelExchange"):
                 err = fmu_dte_error(path, fmi_type, ref, rate)
