@@ -1,7 +1,8 @@
-"""Work of one sweep task, run in a worker process (pool or Dask): build a table, simulate one case.
+"""Work of one sweep task, run in a worker process (pool or Dask): build a table, simulate one case,
+or simulate a batch of cases together (:func:`run_case_batch`, :mod:`dynamics.batch`).
 
-Both functions take and return plain data (dicts, the table object, numpy arrays), so they pickle to
-any engine, and both are deterministic: the same input gives bitwise the same output on any worker.
+The functions take and return plain data (dicts, the table object, numpy arrays), so they pickle to
+any engine, and are deterministic: the same input gives bitwise the same output on any worker.
 """
 
 from __future__ import annotations
