@@ -14,8 +14,8 @@ from _timing import median_time
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from itvms.app.simulate import params_for
 from itvms.config import Config
+from itvms.pipeline.simulation import params_for
 from tests.fmu_support import built_fmus, reference_table
 
 RATE = 51200.0

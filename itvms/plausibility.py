@@ -5,7 +5,7 @@ nonsense) or issues a :class:`PlausibilityWarning` (the result is usable but out
 fitted for). The command line prints warnings as one line and also puts them into the JSON summaries
 (``warnings: [...]``), never only to stderr.
 
-Guards of the stiffness core (this module; the dynamics guards live in :mod:`itvms.app.guards`):
+Guards of the stiffness core (this module; the dynamics guards live in :mod:`itvms.pipeline.guards`):
 
 * mesh stiffness per face width against ISO 6336-1 method B (:mod:`itvms.iso6336`), scaled by
   E / 206 GPa for other materials: warning outside :data:`ISO_WARN_BAND`, error outside

@@ -223,7 +223,7 @@ def run_study(
     chunk: int | None = None,
     ensemble: int | None = None,
 ) -> StudyResult:
-    """Run study ``name`` about the baseline ``cfg`` (computation only; :mod:`itvms.app.studies` writes the files).
+    """Run study ``name`` about the baseline ``cfg`` (computation only; :mod:`itvms.app.cmd_studies` writes the files).
 
     Parameters
     ----------
@@ -261,7 +261,7 @@ def run_all(
 ) -> dict[str, StudyResult]:
     """Run the studies ``names`` (default all) on one executor, computing shared cases once.
 
-    Computation only; :func:`itvms.app.studies.run_all` also writes the files. ``ensemble`` as in
+    Computation only; :func:`itvms.app.cmd_studies.run_all` also writes the files. ``ensemble`` as in
     :func:`run_study`.
     """
     studies = [get_study(n) for n in names]

@@ -1,7 +1,7 @@
 """Command line of the face: argument parsing, config loading and dispatch.
 
 Each command's work lives in :mod:`itvms.app.commands` and the face modules it calls
-(:mod:`itvms.app.ehl`, :mod:`itvms.app.simulate`, :mod:`itvms.app.fmu`, :mod:`itvms.app.studies`,
+(:mod:`itvms.app.cmd_ehl`, :mod:`itvms.app.simulate`, :mod:`itvms.app.cmd_fmu`, :mod:`itvms.app.cmd_studies`,
 :mod:`itvms.app.mainjob`).
 """
 
@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 from dynamics.models import MODELS
 from itvms import __version__
-from itvms.app import commands, ehl, fmu, interrupts, messages, simulate, sweep, validate
+from itvms.app import cmd_ehl, cmd_fmu, cmd_validate, commands, interrupts, messages, simulate, sweep
 from itvms.app.arguments import check_values
 from itvms.app.outputs import check_outputs
 from itvms.config import Config, load_config
@@ -120,7 +120,7 @@ def _add_core_commands(add: _Add) -> None:
         "pitch point.",
     )
     _common(p)
-    ehl.add_arguments(p)
+    cmd_ehl.add_arguments(p)
 
 
 def _add_dynamics_commands(add: _Add) -> None:
@@ -150,7 +150,7 @@ def _add_dynamics_commands(add: _Add) -> None:
         "with fmpy. Needs a C compiler (gcc); Windows binaries too when x86_64-w64-mingw32-gcc exists.",
     )
     _common(p)
-    fmu.add_arguments(p)
+    cmd_fmu.add_arguments(p)
 
 
 def _add_study_commands(add: _Add) -> None:
@@ -204,7 +204,7 @@ def _add_study_commands(add: _Add) -> None:
         "write validation.md / validation.json and figures; the exit code says whether all passed.",
     )
     _common(p)
-    validate.add_arguments(p)
+    cmd_validate.add_arguments(p)
 
 
 #: exit code after a closed output pipe (``itvms stiffness --json | head``): 128 + SIGPIPE, what a shell

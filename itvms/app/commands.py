@@ -8,7 +8,11 @@ from pathlib import Path
 
 import numpy as np
 
-from itvms.app import ehl, fmu, mainjob, messages, simulate, studies, sweep, validate
+from itvms.app import cmd_ehl as ehl
+from itvms.app import cmd_fmu as fmu
+from itvms.app import cmd_studies as studies
+from itvms.app import cmd_validate as validate
+from itvms.app import mainjob, messages, simulate, sweep
 from itvms.app.arguments import parse_loads
 from itvms.atomic import atomic_savetxt
 from itvms.config import Config

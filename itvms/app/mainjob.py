@@ -11,46 +11,38 @@ Writes into the output directory::
     fmu/         the FMI 2.0 and 3.0 FMUs of the cracked pair
     summary.json, summary.md
 
-Part of the face (:mod:`itvms.app`): it calls library functions of the core, the dynamics and the FMU.
+Part of the face (:mod:`itvms.app`): it runs the pieces of :mod:`itvms.pipeline.job` (and the simulate
+and FMU pipelines) as steps into a staged output directory, and prints.
 """
 
 from __future__ import annotations
 
 import json
-import shutil
 import sys
 import time
 from pathlib import Path
-from typing import Any
 
-import numpy as np
 from tqdm import tqdm
 
 from dynamics.indicators import names
 from dynamics.plots import save_overview
-from fmu.build import build_fmu
 from fmu.compile import host_target
 from itvms.app import messages
 from itvms.app.outdir import staged_output
-from itvms.app.simulate import finite_or_none, params_for, simulate_run, summary, write_logs
 from itvms.app.steps import Steps
 from itvms.assembly import assemble
-from itvms.atomic import atomic_savetxt, atomic_write_text
+from itvms.atomic import atomic_write_text
 from itvms.config import Config
-from itvms.plots.stiffness import plot_contact_modes, plot_healthy_cracked, plot_model_comparison
+from itvms.pipeline.fmu_build import build_fmus_from_config, c_compiler
+from itvms.pipeline.job import contact_modes_figure, save_tables, simulate_pair, stiffness_models
+from itvms.pipeline.simulation import finite_or_none, summary, write_logs
+from itvms.plots.stiffness import plot_healthy_cracked
 from itvms.plots.surfaces import plot_surfaces
-from itvms.stiffness import build_table, compute_stiffness
 
 __all__ = ["run_main_job"]
 
 #: diagnostics shown in summary.md: the indicator registry (dynamics.indicators.INDICATORS)
 INDICATORS = names()
-
-MODELS = {
-    "dry": {"lubrication": False, "roughness": False},
-    "lubricated": {"lubrication": True, "roughness": False},
-    "lubricated+rough": {"lubrication": True, "roughness": True},
-}
 
 
 class _Progress:
@@ -65,53 +57,6 @@ class _Progress:
 
     def close(self) -> None:
         self.bar.close()
-
-
-def _stiffness_models(cfg: Config, out: Path, figs: Path) -> dict:
-    summary = {}
-    for ctype in ("root", "surface"):
-        results = {}
-        for label, model in MODELS.items():
-            results[label] = compute_stiffness(cfg.with_(crack={"type": ctype}, model=model))
-        ang = results["dry"].healthy.angle
-        cols = [np.degrees(ang)]
-        names = ["angle_deg"]
-        for label, r in results.items():
-            cols += [r.healthy.k, r.cracked.k]
-            names += [f"{label}_healthy_N_per_m", f"{label}_{ctype}_cracked_N_per_m"]
-        atomic_savetxt(out / f"curves_{ctype}_crack.csv", cols, ",".join(names))
-        fig = "fig6_root_crack_models.png" if ctype == "root" else "fig7_surface_crack_models.png"
-        plot_model_comparison(figs / fig, results, ctype)
-        summary[ctype] = {label: r.summary() for label, r in results.items()}
-    return summary
-
-
-def _contact_modes_figure(cfg: Config, path: Path) -> Path:
-    """Dry / paper / series I-TVMS of the configured crack (the two modes share one contact map)."""
-    results = {"dry (Hertz)": compute_stiffness(cfg.with_(model=MODELS["dry"]))}
-    lub = {"lubrication": True, "roughness": cfg.model.roughness}
-    results["paper (default): k_r + k_o"] = compute_stiffness(cfg.with_(model={**lub, "contact": "paper"}))
-    results["series: 1/k_H + 1/(k_r + k_o)"] = compute_stiffness(
-        cfg.with_(model={**lub, "contact": "series"})
-    )
-    return plot_contact_modes(path, results)
-
-
-def _simulate(cfg: Config, table, table_h, quick: bool) -> dict:
-    """The healthy and cracked simulations (``{"healthy": result, "cracked": result}``)."""
-    kw: dict[str, Any] = {"duration_s": 0.06, "warmup_revs": 1.0} if quick else {}
-    return {name: simulate_run(tab, cfg, **kw) for name, tab in (("healthy", table_h), ("cracked", table))}
-
-
-def _tables(cfg: Config, dirs: dict[str, Path]) -> tuple:
-    """The configured cracked and healthy tables, saved (.npz, .csv); returns ``(result, cracked, healthy)``."""
-    res = compute_stiffness(cfg)
-    table = build_table(cfg, result=res)
-    table_h = build_table(cfg, healthy=True)
-    for name, t in (("cracked", table), ("healthy", table_h)):
-        t.save(dirs["tables"] / f"table_{name}.npz")
-        t.to_csv(dirs["tables"] / f"table_{name}.csv")
-    return res, table, table_h
 
 
 #: the glossary of summary.md: (quantity, definition)
@@ -284,11 +229,6 @@ def _fmt_ideal(entry: dict) -> str:
     return "undefined" if "undefined" in entry else _fmt(entry["value"])
 
 
-def c_compiler() -> str | None:
-    """Path of the C compiler the FMU build calls (:func:`fmu.compile.host_target`), None if missing."""
-    return shutil.which(host_target().cc)
-
-
 #: why the FMU step is skipped without a compiler, and what to do
 _NO_COMPILER = (
     "no C compiler found ({cc} is not on PATH); the FMU compiles its model in C: install gcc (or cc) "
@@ -301,7 +241,7 @@ _FMU_HINT = (
 
 def _build_fmus(table, cfg: Config, out: Path, final: Path) -> dict:
     """The FMU step into ``out`` (staging directory of ``final``): the built FMUs."""
-    paths = build_fmu(table, params_for(table, cfg), out, "both")
+    paths = build_fmus_from_config(table, cfg, out, "both")
     for p in paths:
         print(final / Path(p).name)
     return {"status": "built", "files": [str(Path(p).name) for p in paths]}
@@ -352,16 +292,16 @@ def _run_into(cfg: Config, out: Path, final: Path, *, quick: bool, t0: float) ->
     steps = Steps("itvms run")
     prog = _Progress(total=6)
     try:
-        st = steps.run("stiffness models", lambda: _stiffness_models(cfg, dirs["stiffness"], dirs["figures"]))
+        st = steps.run("stiffness models", lambda: stiffness_models(cfg, dirs["stiffness"], dirs["figures"]))
         prog.step("stiffness models")
-        tables = steps.run("tables", lambda: _tables(cfg, dirs))
+        tables = steps.run("tables", lambda: save_tables(cfg, dirs["tables"]))
         figs = dirs["figures"]
         steps.run(
             "stiffness figure",
             lambda: plot_healthy_cracked(figs / "stiffness_configured.png", tables[0]),
             needs=["tables"],
         )
-        steps.run("contact modes figure", lambda: _contact_modes_figure(cfg, figs / "fig_contact_modes.png"))
+        steps.run("contact modes figure", lambda: contact_modes_figure(cfg, figs / "fig_contact_modes.png"))
         prog.step("tables")
         steps.run("surface figures", lambda: plot_surfaces(figs, seed=assemble(cfg).surface.seed))
         prog.step("surfaces")
@@ -379,7 +319,7 @@ def _run_into(cfg: Config, out: Path, final: Path, *, quick: bool, t0: float) ->
 def _dynamics_steps(steps: Steps, cfg: Config, tables, dirs: dict[str, Path], quick: bool) -> dict | None:
     """Simulations, their logs and the vibration figure, each a step; the summary's ``dynamics``."""
     t_start = time.time_ns()  # the run's start: log time = start + simulated time
-    res = steps.run("simulations", lambda: _simulate(cfg, tables[1], tables[2], quick), needs=["tables"])
+    res = steps.run("simulations", lambda: simulate_pair(cfg, tables[1], tables[2], quick), needs=["tables"])
     if res is None:
         return None
     runs = [("healthy", res["healthy"], tables[2]), ("cracked", res["cracked"], tables[1])]

@@ -7,60 +7,26 @@ table; this module adds the simulate-specific options and runs::
                    [--duration S] [--rate HZ] [--json] [--mcap FILE] [--rrd FILE] [--plot FILE]
                    [--ramp RPM0:RPM1] [--spectrogram FILE]
 
-Errors (:class:`itvms.errors.ItvmsError` subclasses) propagate to the caller, which prints them.
+The work is :func:`itvms.pipeline.simulation.simulate_case`; this module parses and prints. Errors
+(:class:`itvms.errors.ItvmsError` subclasses) propagate to the caller, which prints them.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
-import time
-from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
-from dynamics.acquisition import SensorChain
 from dynamics.diagnostics import compare
 from dynamics.indicators import names
-from dynamics.integrate import simulate
-from dynamics.logs import RunCase, write_run_logs
-from dynamics.monitoring import summary_record
-from dynamics.params import DynamicsParameters, parameters_from_table
-from dynamics.plots import save_overview, save_spectrogram
-from dynamics.result import SimulationResult
-from dynamics.run import RunSettings
-from itvms.app import guards, messages
-from itvms.assembly import assemble
-from itvms.config import Config, config_to_dict, parse_speed_ramp
+from itvms.app import messages
+from itvms.config import parse_speed_ramp
 from itvms.errors import ConfigError
+from itvms.pipeline.simulation import indicator_values, simulate_case
 
-__all__ = [
-    "add_arguments",
-    "run",
-    "summary",
-    "params_for",
-    "chain_for",
-    "simulate_run",
-    "log_metadata",
-    "write_logs",
-    "crack_window_deg",
-]
+__all__ = ["add_arguments", "run"]
 
-#: run keys of the JSON summary (always present; ``None`` when undefined)
-SUMMARY_KEYS = (
-    "signal",
-    "signal_unit",
-    "indicators",
-    "ideal_indicators",
-    "measurement",
-    "mesh_frequency_hz",
-    "revolutions",
-    "wall_s",
-    "nfev",
-)
 
 #: indicators printed by the text output (registry order, without the DTE ones)
 TEXT_INDICATORS = names(("record", "tsa"))
@@ -126,119 +92,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def finite_or_none(obj: Any) -> Any:
-    """``obj`` with every non-finite float (also inside dicts, lists, tuples) replaced by None: what
-    the JSON summaries and the sweep rows write (``allow_nan=False``)."""
-    if isinstance(obj, dict):
-        return {k: finite_or_none(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [finite_or_none(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
-def indicator_values(indicators: dict[str, dict[str, Any]]) -> dict[str, Any]:
-    """``{name: value}`` of a summary's ``indicators`` (or ``ideal_indicators``) entry."""
-    return {k: v["value"] for k, v in indicators.items()}
-
-
-def summary(result, cfg: Config | None = None, *, noise_key: str = "simulate") -> dict[str, Any]:
-    """The diagnostics dict printed by ``itvms simulate`` (JSON-serialisable, no NaN).
-
-    ``indicators``: the registry's indicators (:data:`dynamics.indicators.INDICATORS`) of the signal
-    measured with the ``[sensor]`` chain of ``cfg`` (:func:`dynamics.monitoring.analyse`; background
-    seeded by ``noise_key``), ``{name: {"value", "unit", "signal"}}``, ``value`` None when undefined
-    (e.g. FM4 of less than one revolution). ``ideal_indicators``: the same of the noiseless,
-    point-sampled simulated signal, FM4/NA4/NB4 undefined there (``"undefined"``: why).
-    ``measurement``: the chain the record was measured with (docs/INTERFACES.md, "Vibration summary").
-    """
-    report = result.report(result.sensor or chain_for(cfg), noise_key)
-    info = result.info
-    guards.check_record(result, report.revolutions.count)
-    rec = summary_record(report)
-    out: dict[str, Any] = {
-        "signal": rec["signal"],
-        "signal_unit": rec["signal_unit"],
-        "indicators": rec["indicators"],
-        "ideal_indicators": rec["ideal_indicators"],
-        "measurement": rec["measurement"],
-        "mesh_frequency_hz": result.params.mesh_frequency,
-        "revolutions": rec["revolutions"],
-        "points_per_revolution": rec["points_per_revolution"],
-        "wall_s": info["wall_s"],
-        "nfev": info["nfev"],
-    }
-    out.update(
-        model=result.params.model,
-        engine=info.get("engine"),
-        method=info["method"],
-        rtol=info["rtol"],
-        duration_s=info["duration_s"],
-        rate_hz=info["rate_hz"],
-        breakpoints=info["breakpoints"],
-        contact_events=info["contact_events"],
-        table_hash=info.get("table_hash"),
-    )
-    if "shooting" in info:
-        out["shooting_residual"] = info["shooting"]["residual"]
-        out["shooting_converged"] = info["shooting"]["converged"]
-    return finite_or_none(out)
-
-
-class SimulationProgress:
-    """Progress bar on stderr over the simulated time (tqdm, shown on a terminal only), fed by
-    ``simulate(progress=...)``."""
-
-    def __init__(self, desc: str):
-        self.bar = tqdm(
-            total=100, file=sys.stderr, desc=desc, unit="%", leave=False, bar_format=_BAR, disable=None
-        )
-
-    def __call__(self, fraction: float) -> None:
-        n = int(100 * fraction)
-        if n > self.bar.n:
-            self.bar.update(n - self.bar.n)
-
-    def close(self) -> None:
-        self.bar.close()
-
-
-_BAR = "{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}]"
-
-
-def params_for(table, cfg: Config) -> DynamicsParameters:
-    """Dynamics parameters of ``table`` with the settings and the operating point of ``cfg``."""
-    a = assemble(cfg)
-    return parameters_from_table(
-        table, a.dynamics, torque_Nm=a.operating.torque, speed_rad_s=a.operating.omega1
-    )
-
-
-def chain_for(cfg: Config | None) -> SensorChain:
-    """The measurement chain of the ``[sensor]`` section of ``cfg`` (None: the defaults)."""
-    return SensorChain() if cfg is None else SensorChain(**assemble(cfg).sensor)
-
-
-def simulate_run(table, cfg: Config, *, progress: str | None = None, **options: Any) -> SimulationResult:
-    """:func:`dynamics.integrate.simulate` with every setting of ``cfg``; ``options`` override
-    single solver / record settings (e.g. ``duration_s``). ``progress``: label of a progress bar on
-    stderr (None: no bar)."""
-    a = assemble(cfg)
-    params = params_for(table, cfg)
-    kw = {"sensor": chain_for(cfg), **RunSettings.of(a.dynamics).kwargs(), **options}
-    guards.check_simulation(table, params, kw)  # memory / work bounds and plausibility, before the work
-    if progress is None:
-        return simulate(table, params, **kw)
-    bar = SimulationProgress(progress)
-    try:
-        return simulate(table, params, progress=bar, **kw)
-    finally:
-        bar.close()
-
-
 def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
-    """Run ``itvms simulate``; returns the exit code (0).
+    """Run ``itvms simulate`` (:func:`itvms.pipeline.simulation.simulate_case`) and print its
+    diagnostics; returns the exit code (0).
 
     Parameters
     ----------
@@ -251,89 +107,37 @@ def run(args: argparse.Namespace, cfg, table, table_healthy=None) -> int:
     table_healthy : StiffnessTable, optional
         Healthy pair; when given it is simulated with the same settings and the indicators are
         printed side by side (JSON: key ``"healthy"``).
+
+    Returns
+    -------
+    int
+        The exit code, 0.
     """
     kw: dict[str, Any] = {}
     if getattr(args, "duration", None) is not None:
         kw["duration_s"] = args.duration
     if getattr(args, "rate", None) is not None:
         kw["rate_hz"] = args.rate
-    label = "cracked" if table_healthy is not None else "simulate"
-    t_start = time.time_ns()  # the run's start: log time = start + simulated time
-    result = simulate_run(table, cfg, progress=f"simulate {label}", **kw)
-    out = summary(result, cfg, noise_key=label)
-    if "ramp" in result.info:
-        out["ramp"] = dict(result.info["ramp"])
-    healthy = None
-    if table_healthy is not None:
-        healthy = simulate_run(table_healthy, cfg, progress="simulate healthy", **kw)
-        out["healthy"] = summary(healthy, cfg, noise_key="healthy")
-    if getattr(args, "mcap", None) or getattr(args, "rrd", None):
-        write_logs(
-            cfg, [("healthy", healthy, table_healthy), (label, result, table)], args.mcap, args.rrd, t_start
-        )
-    if getattr(args, "plot", None):
-        save_overview(result, args.plot, healthy=healthy)
-    if getattr(args, "spectrogram", None):
-        save_spectrogram(result, args.spectrogram)
+    out = simulate_case(
+        cfg,
+        table,
+        table_healthy,
+        options=kw,
+        mcap=getattr(args, "mcap", None),
+        rrd=getattr(args, "rrd", None),
+        plot=getattr(args, "plot", None),
+        spectrogram=getattr(args, "spectrogram", None),
+    )
     out["warnings"] = messages.collected()
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(out, allow_nan=False, sort_keys=False) + "\n")
     else:
-        text = _text(out, healthy is not None)
+        text = _text(out, "healthy" in out)
         if "ramp" in out:
             r = out["ramp"]
             text += f"run-up {r['start_rpm']:.6g} -> {r['end_rpm']:.6g} rpm over {r['duration_s']:g} s\n"
         sys.stdout.write(text)
     return 0
-
-
-def crack_window_deg(cfg: Config) -> tuple[float, float] | None:
-    """Angles of the cracked gear (deg) at which the cracked tooth enters and leaves contact: its
-    meshing interval, ``tooth x 360/z`` plus the contact ratio times ``360/z`` (``None``: no crack)."""
-    a = assemble(cfg)
-    if a.crack.type == "none":
-        return None
-    pair = a.pair()
-    z = pair.pinion.z if a.crack.gear == "pinion" else pair.wheel.z
-    start = 360.0 * a.crack.tooth / z
-    return start, start + 360.0 * pair.contact_ratio / z
-
-
-def write_logs(cfg: Config, runs, mcap=None, rrd=None, start_epoch_ns: int | None = None) -> None:
-    """The MCAP and rerun logs of a run: every ``(name, result, table)`` of ``runs`` with a result (the
-    healthy pair first) in one file each (:func:`dynamics.logs.write_run_logs`)."""
-    runs = [r for r in runs if r[1] is not None]
-    if len(runs) == 1:  # one case: named after the file, as before
-        stem = Path(mcap or rrd).stem
-        runs = [(stem if stem.replace("-", "_").isidentifier() else "sim", runs[0][1], runs[0][2])]
-    window = crack_window_deg(cfg)
-    cases = [
-        RunCase(name, r, tab, log_metadata(r, cfg), window if name != "healthy" else None)
-        for name, r, tab in runs
-    ]
-    config = config_to_dict(cfg)
-    write_run_logs(
-        cases,
-        mcap=mcap,
-        rrd=rrd,
-        config=config,
-        baseline=config_to_dict(Config()),
-        start_epoch_ns=start_epoch_ns,
-    )
-
-
-def log_metadata(result: SimulationResult, cfg: Config) -> dict[str, Any]:
-    """Metadata of an MCAP / rerun log: the result's metadata plus the run configuration (JSON-clean)."""
-    md = result.metadata()
-    md["config"] = config_to_dict(cfg)
-    md["sensor"] = chain_for(cfg).describe(float(result.rate_hz))  # the chain the indicators use
-    return json.loads(json.dumps(md, allow_nan=False, default=_json_default))
-
-
-def _json_default(o: Any) -> Any:
-    if hasattr(o, "tolist"):
-        return o.tolist()
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
 def _text(out: dict[str, Any], with_healthy: bool) -> str:

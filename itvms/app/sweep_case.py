@@ -21,11 +21,11 @@ from dynamics.logs import write_mcap, write_rrd
 from dynamics.models import make_model
 from dynamics.monitoring import ideal_tsa
 from dynamics.run import RunSettings
-from itvms.app.guards import check_record
-from itvms.app.simulate import chain_for, finite_or_none, log_metadata, params_for
 from itvms.assembly import assemble
 from itvms.config import Config, apply_dict
 from itvms.errors import ItvmsError
+from itvms.pipeline.guards import check_record
+from itvms.pipeline.simulation import chain_for, finite_or_none, log_metadata, params_for
 from itvms.stiffness import build_table
 
 __all__ = ["build_case_table", "run_case", "INDICATORS", "indicator_columns", "sweep_chain"]

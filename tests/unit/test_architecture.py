@@ -41,25 +41,27 @@ def _contracts() -> dict[str, dict]:
 def test_contracts_hold_on_the_tree():
     res = _lint(ROOT)
     assert res.returncode == 0, res.stdout + res.stderr
-    assert "7 kept, 0 broken" in res.stdout
+    assert "8 kept, 0 broken" in res.stdout
 
 
 def test_core_contract_lists_every_core_module():
-    # a new module of itvms must join the core contract (or the face): nothing slips through
+    # a new module of itvms must join the core contract (or the library layer, or the face)
     children = {
         f"itvms.{p.stem if p.suffix == '.py' else p.name}"
         for p in (ROOT / "itvms").iterdir()
         if (p.suffix == ".py" and p.stem != "__init__") or (p.is_dir() and (p / "__init__.py").exists())
     }
-    assert set(_contracts()["core"]["source_modules"]) == children - {"itvms.app"}
+    assert set(_contracts()["core"]["source_modules"]) == children - {"itvms.app", "itvms.pipeline"}
 
 
 @pytest.mark.parametrize(
     "module, line, contract",
     [
-        ("itvms/geometry.py", "import dynamics.params", "core: itvms (without itvms.app)"),
+        ("itvms/geometry.py", "import dynamics.params", "core: itvms (without itvms.pipeline"),
         ("dynamics/params.py", "import itvms.assembly", "dynamics: from itvms only"),
         ("itvms/table/stiffness_table.py", "import itvms.app.cli", "face: nothing imports itvms.app"),
+        ("itvms/stiffness.py", "import itvms.pipeline.simulation", "core: itvms (without itvms.pipeline"),
+        ("itvms/pipeline/job.py", "import itvms.app.cli", "pipeline: the library layer"),
     ],
 )
 def test_forbidden_import_breaks_the_contracts(tmp_path, module, line, contract):

@@ -106,8 +106,9 @@ def _args(**kw):
 
 def test_cli_json(capsys, tmp_path):
     from dynamics.synthetic import baseline_like_table
-    from itvms.app.simulate import SUMMARY_KEYS, run
+    from itvms.app.simulate import run
     from itvms.config import load_config
+    from itvms.pipeline.simulation import SUMMARY_KEYS
 
     # the default warm-up (3 revolutions): after half a revolution the start-up transient of the
     # 1-DOF model is still in the record, and a measured healthy FM4 rightly reads it

@@ -142,7 +142,7 @@ def test_severe_roughness_hits_floor_without_nan(base):
 
 
 def test_cli_json(capsys):
-    from itvms.app import ehl as cli
+    from itvms.app import cmd_ehl as cli
     from itvms.config import load_config
 
     p = argparse.ArgumentParser()
@@ -162,7 +162,7 @@ def test_cli_json(capsys):
 
 
 def test_cli_bad_value():
-    from itvms.app import ehl as cli
+    from itvms.app import cmd_ehl as cli
     from itvms.config import load_config
 
     p = argparse.ArgumentParser()

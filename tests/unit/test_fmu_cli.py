@@ -1,10 +1,10 @@
-"""`itvms fmu build` entry points (itvms/app/fmu.py)."""
+"""`itvms fmu build` entry points (itvms/app/cmd_fmu.py)."""
 
 from __future__ import annotations
 
 import argparse
 
-from itvms.app.fmu import add_arguments, run
+from itvms.app.cmd_fmu import add_arguments, run
 from itvms.config import Config
 from tests.fmu_support import reference_table
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from itvms import studies
-from itvms.app import studies as app_studies
+from itvms.app import cmd_studies as app_studies
 from itvms.config import load_config
 from itvms.errors import ConfigError
 

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from itvms.app import validate
+from itvms.app import cmd_validate as validate
 from itvms.app.cli import main as cli_main
 from itvms.app.validation import stiffness_checks
 from itvms.app.validation.references import iso6336_stiffness

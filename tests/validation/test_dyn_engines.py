@@ -16,8 +16,8 @@ import pytest
 
 from dynamics.integrate import ENGINES, resolve_engine, simulate
 from dynamics.synthetic import baseline_like_table, constant_table
-from itvms.app.simulate import summary
 from itvms.errors import ConfigError
+from itvms.pipeline.simulation import summary
 from tests.support import dyn_params
 
 K_CONST = 3.6e8

@@ -24,8 +24,8 @@ RATE = 51200.0
 
 @pytest.fixture(scope="module")
 def baseline(tmp_path_factory):
-    from itvms.app import fmu as fmu_cli
-    from itvms.app.simulate import simulate_run
+    from itvms.app import cmd_fmu as fmu_cli
+    from itvms.pipeline.simulation import simulate_run
     from itvms.stiffness import build_table
 
     cfg = load_config(overrides=["dynamics.warmup_revs=0", "dynamics.duration_s=0.04"])
@@ -49,8 +49,8 @@ def test_baseline_fmu_matches_itvms_simulate(baseline, version, fmi_type):
 def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
     """Default `itvms simulate` (3 warm-up revolutions, then the record): the FMU started at t = 0 with its
     defaults reaches the same response; FMU time t_w + t corresponds to the record at t."""
-    from itvms.app import fmu as fmu_cli
-    from itvms.app.simulate import simulate_run
+    from itvms.app import cmd_fmu as fmu_cli
+    from itvms.pipeline.simulation import simulate_run
     from itvms.stiffness import build_table
 
     cfg = load_config(overrides=["dynamics.duration_s=0.03"])

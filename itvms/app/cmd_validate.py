@@ -11,7 +11,7 @@ fails. ``--json`` prints ``{"summary", "meta", "checks": [{"quantity", "source",
 "deviation", "tolerance", "pass", "why", "unit", ...}]}`` on stdout. ``--quick`` runs a reduced set
 (coarser grids, fewer cases, FMI 2 only) in ~15 s; the full run takes ~1 min on two cores.
 
->>> from itvms.app.validate import run_validation
+>>> from itvms.app.cmd_validate import run_validation
 >>> checks = run_validation("out/validation", quick=True)   # doctest: +SKIP
 >>> all(c.passed for c in checks)                           # doctest: +SKIP
 """

@@ -7,10 +7,10 @@ import sys
 from typing import Any
 
 from dynamics.models import MODELS
-from fmu.build import DEFAULT_NAME, build_fmu
-from itvms.app.simulate import params_for
+from fmu.build import DEFAULT_NAME
 from itvms.config import Config
 from itvms.errors import ItvmsError
+from itvms.pipeline.fmu_build import build_fmus_from_config
 from itvms.table import StiffnessTable
 
 __all__ = ["add_arguments", "run"]
@@ -46,8 +46,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace, cfg: Config | None, table: Any) -> int:
     """Build the FMU(s); print the written paths. Returns the exit code (0 = success).
 
-    ``table`` is used when ``--table`` is not given. The parameter start values are
-    :func:`itvms.app.simulate.params_for` of the table and ``cfg`` (the same values as
+    ``table`` is used when ``--table`` is not given. The work is
+    :func:`itvms.pipeline.fmu_build.build_fmus_from_config` (parameter start values: the same as
     ``itvms simulate``). Errors of this package (``ItvmsError``) are reported on stderr with exit
     code 2.
     """
@@ -57,13 +57,16 @@ def run(args: argparse.Namespace, cfg: Config | None, table: Any) -> int:
         if table is None:
             print("itvms: error: fmu build: no stiffness table (pass --table FILE)", file=sys.stderr)
             return 2
-        if cfg is None:
-            cfg = Config()
-        params = params_for(table, cfg)
-        if getattr(args, "model", None):
-            params = params.with_(model=args.model)
         fmi: int | str = args.fmi if args.fmi == "both" else int(args.fmi)
-        for path in build_fmu(table, params, args.out, fmi, name=getattr(args, "name", DEFAULT_NAME)):
+        paths = build_fmus_from_config(
+            table,
+            cfg,
+            args.out,
+            fmi,
+            name=getattr(args, "name", DEFAULT_NAME),
+            model=getattr(args, "model", None),
+        )
+        for path in paths:
             print(path)
     except ItvmsError as exc:
         print(f"itvms: error: fmu build: {exc}", file=sys.stderr)
