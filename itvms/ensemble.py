@@ -22,10 +22,9 @@ exactly.
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Mapping, Sequence
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,6 +32,7 @@ import numpy as np
 
 from itvms.config import Config
 from itvms.errors import ConfigError
+from itvms.pool import run_pool, worker_count
 from itvms.stiffness import compute_stiffness, raw_table_curves, table_from_curves
 
 __all__ = [
@@ -207,17 +207,9 @@ def run_ensemble(
     seeds = ensemble_seeds(cfg, n)
     loads = tuple(float(F) for F in loads_N) if loads_N else None
     jobs = [(realisation_config(cfg, s), bool(table), loads) for s in seeds]
-    nw = min(len(seeds), os.cpu_count() or 1) if workers is None else int(workers)
-    if nw < 1:
-        raise ConfigError(f"--workers must be >= 1; got {workers!r}")
+    nw = worker_count(workers, len(seeds))
     t0 = time.perf_counter()
-    if executor is not None:
-        outs = list(executor.map(_realise, jobs))
-    elif nw == 1:
-        outs = [_realise(j) for j in jobs]
-    else:
-        with ProcessPoolExecutor(max_workers=nw) as ex:
-            outs = list(ex.map(_realise, jobs))
+    outs = run_pool(_realise, jobs, workers=nw, executor=executor)
     wall = time.perf_counter() - t0
     angle = outs[0]["angle"]
     for o in outs[1:]:

@@ -232,7 +232,7 @@ def run_study(
     cfg : Config
         Baseline configuration (model flags, gear pair, crack defaults ...).
     executor : concurrent.futures.Executor, optional
-        Where the cases run; default a ``ProcessPoolExecutor(max_workers=workers or os.cpu_count())``
+        Where the cases run; default a process pool of :func:`itvms.pool.run_pool` (``workers`` processes)
         created and shut down here.
     workers : int, optional
         Worker count of the default executor.

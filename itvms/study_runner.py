@@ -7,13 +7,11 @@ one healthy curve; a work item is a list of such cases and returns plain arrays,
 
 from __future__ import annotations
 
-import os
-import sys
 import threading
 import time
 import warnings
 from collections.abc import Mapping, Sequence
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -23,6 +21,7 @@ from itvms.assembly import assemble
 from itvms.config import Config, CrackConfig
 from itvms.errors import CrackError
 from itvms.mesh import build_mesh_model, mesh_stiffness
+from itvms.pool import run_pool
 from itvms.stiffness import contact_model_for
 
 __all__ = [
@@ -222,19 +221,9 @@ def run_jobs(
 ) -> list[dict[str, Any]]:
     """Run :func:`compute_cases` over ``cfgs`` (deduplicated, grouped) on ``executor``; input order."""
     items = plan_groups(cfgs, labels, chunk)
-    own = executor is None
-    ex: Executor = ProcessPoolExecutor(max_workers=workers or os.cpu_count()) if own else executor  # type: ignore[assignment]
+    outs = run_pool(compute_cases, items, workers=workers, executor=executor, desc=desc, weights=len)
     done: dict[Config, dict[str, Any]] = {}
-    try:
-        from tqdm import tqdm
-
-        futs: dict[Future, list[tuple[Config, str]]] = {ex.submit(compute_cases, it): it for it in items}
-        with tqdm(total=sum(map(len, items)), desc=desc, file=sys.stderr, disable=None, leave=False) as bar:
-            for f in as_completed(futs):
-                for (c, _), r in zip(futs[f], f.result(), strict=True):
-                    done[c] = r
-                bar.update(len(futs[f]))
-    finally:
-        if own:
-            ex.shutdown(wait=True, cancel_futures=True)
+    for it, out in zip(items, outs, strict=True):
+        for (c, _), r in zip(it, out, strict=True):
+            done[c] = r
     return [done[c] for c in cfgs]

@@ -19,13 +19,9 @@ Engines: a local process pool (default, ``--workers N``) or an existing Dask dis
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import os
 import sys
-import threading
-import time
 from collections.abc import Mapping
-from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures import as_completed as cf_as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,6 +33,7 @@ from itvms.app.sweep_spec import Case, SweepSpec, load_spec
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict, table_config
 from itvms.errors import ConfigError
+from itvms.pool import process_pool
 
 __all__ = ["SweepResult", "run_sweep", "add_arguments", "run"]
 
@@ -82,18 +79,6 @@ class SweepResult:
 # engines
 
 
-def _watch_parent(parent: int) -> None:  # pragma: no cover - runs in the worker processes
-    """Exit a pool worker when its parent dies (a SIGKILLed sweep must not leave workers behind)."""
-
-    def loop() -> None:
-        while True:
-            if os.getppid() != parent:
-                os._exit(1)
-            time.sleep(0.5)
-
-    threading.Thread(target=loop, daemon=True).start()
-
-
 class _PoolEngine:
     """``concurrent.futures.ProcessPoolExecutor`` with spawned workers (no inherited lock or state)."""
 
@@ -101,12 +86,7 @@ class _PoolEngine:
 
     def __init__(self, workers: int) -> None:
         self.workers = workers
-        self._ex = ProcessPoolExecutor(
-            max_workers=workers,
-            mp_context=multiprocessing.get_context("spawn"),
-            initializer=_watch_parent,
-            initargs=(os.getpid(),),
-        )
+        self._ex = process_pool(workers)
 
     def share(self, obj: Any) -> Any:
         return obj

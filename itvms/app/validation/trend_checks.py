@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +23,7 @@ from itvms.app.validation.references import iso6336_stiffness
 from itvms.assembly import assemble
 from itvms.compliance import FoundationRangeWarning
 from itvms.config import CONTACT_MODES, Config
+from itvms.pool import run_pool
 from itvms.stiffness import compute_stiffness
 
 __all__ = ["trends_group", "modes_group", "Finding", "case_stats", "MODES"]
@@ -267,11 +267,7 @@ def _compute(cfgs: Sequence[Config], workers: int) -> dict[Config, dict]:
     for c in uniq:
         groups.setdefault(c.with_(model={"contact": MODES[0]}), []).append(c)
     items = list(groups.values())
-    if workers > 1 and len(items) > 2:
-        with ProcessPoolExecutor(max_workers=workers) as ex:
-            outs = list(ex.map(_mode_stats, items))
-    else:
-        outs = [_mode_stats(it) for it in items]
+    outs = run_pool(_mode_stats, items, workers=workers if len(items) > 2 else 1)
     return {c: st for it, out in zip(items, outs, strict=True) for c, st in zip(it, out, strict=True)}
 
 
