@@ -1,7 +1,8 @@
 """Plots of simulation results.
 
 matplotlib is imported inside the functions that draw (a heavy optional dependency; Agg backend for
-files). Every function returns the :class:`matplotlib.figure.Figure` it drew on.
+files). Every function returns the :class:`matplotlib.figure.Figure` it drew on. The run-up
+spectrogram is in :mod:`dynamics.runup_plots`.
 """
 
 from __future__ import annotations
@@ -10,7 +11,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy.signal import spectrogram
 
 from dynamics.diagnostics import spectral_markers, spectrum
 from dynamics.models import linear_natural_frequencies
@@ -24,9 +24,6 @@ __all__ = [
     "plot_compare",
     "plot_difference",
     "save_overview",
-    "plot_spectrogram",
-    "save_spectrogram",
-    "pinion_speed",
     "natural_frequencies_hz",
     "unit_label",
 ]
@@ -406,35 +403,8 @@ def _entry_times(result) -> np.ndarray:
     return result.t[i]
 
 
-def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure: bool = False):
-    """Save the vibration overview of ``result`` (the cracked run) to ``path``.
-
-    Rows: (a) DTE against time (both runs); (b) cracked and (c) healthy: the vibration signal per
-    revolution, its spectrum up to above the highest natural frequency and a zoom on the shaft-order
-    sidebands of the dominant mesh harmonic; (d) cracked − healthy DTE per revolution. Without
-    ``healthy`` only rows (a) and (b). ``natural_hz`` overrides the modes marked on the spectra
-    (default: :func:`natural_frequencies_hz`). Returns the figure when ``return_figure`` (the caller
-    closes it), else None.
-    """
-    plt = _pyplot()
-    p = result.params
-    sig = result.vibration_signal
-    _, unit, sname = _display(result, sig)
-    nat = natural_frequencies_hz(p) if natural_hz is None else np.asarray(natural_hz, dtype=float)
-    runs = [("cracked", result, _C_CRACKED)] + (
-        [("healthy", healthy, _C_HEALTHY)] if healthy is not None else []
-    )
-    nrows = 2 + (2 if healthy is not None else 0)
-    fig = plt.figure(figsize=(16, 3.4 * nrows + 0.8), layout="constrained")
-    gs = fig.add_gridspec(nrows, 3, width_ratios=(1.15, 1.35, 0.75), height_ratios=[0.8] + [1] * (nrows - 1))
-    rpm = p.speed_rad_s * 60.0 / (2 * math.pi)
-    fig.suptitle(
-        f"Gear-pair vibration, {p.model} model, pinion {rpm:.0f} rpm, {p.torque_Nm:g} N m: "
-        + ("cracked vs healthy" if healthy is not None else "cracked"),
-        fontsize=12,
-    )
-
-    a0 = fig.add_subplot(gs[0, :])
+def _overview_dte(a0, runs, result) -> None:
+    """Row (a) of the overview: the DTE of every run against time, the tooth entries marked."""
     for name, r, c in runs:
         a0.plot(r.t * 1e3, r["dte"] * 1e6, lw=0.9 if name == "cracked" else 0.5, color=c, label=name)
     for i, te in enumerate(_entry_times(result)):
@@ -447,6 +417,11 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
     a0.grid(alpha=0.2)
     _legend_outside(a0)
 
+
+def _overview_rows(fig, gs, runs, result, sig, nat) -> tuple[list[Any], list[Any], list[Any]]:
+    """Rows (b), (c) of the overview: per revolution, spectrum and sidebands of each run; the axes."""
+    p = result.params
+    _, unit, sname = _display(result, sig)
     fmax = default_fmax(result, nat)
     harmonic = dominant_harmonic(result, sig, fmax)
     axes_rev: list[Any] = []
@@ -475,7 +450,12 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
         axes_rev.append(ar)
         axes_sp.append(asp)
         axes_sb.append(asb)
-    # one legend for the markers of the spectra, outside the data (below the figure's last row)
+    return axes_rev, axes_sp, axes_sb
+
+
+def _overview_legend(fig, axes, runs, result) -> None:
+    """One legend for the markers of the spectra, outside the data (below the figure's last row)."""
+    axes_rev, axes_sp, axes_sb = axes
     handles: list[Any] = []
     labels: list[str] = []
     for a in (axes_rev[0], axes_sp[0], axes_sb[0]):
@@ -495,6 +475,40 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
         title=f"per-revolution panels: angle 0 = cracked tooth enters contact; spectra: Hann window, {result.t.size / result.rate_hz * 1e3:.0f} ms record",
         title_fontsize=8,
     )
+
+
+def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure: bool = False):
+    """Save the vibration overview of ``result`` (the cracked run) to ``path``.
+
+    Rows: (a) DTE against time (both runs); (b) cracked and (c) healthy: the vibration signal per
+    revolution, its spectrum up to above the highest natural frequency and a zoom on the shaft-order
+    sidebands of the dominant mesh harmonic; (d) cracked − healthy DTE per revolution. Without
+    ``healthy`` only rows (a) and (b). ``natural_hz`` overrides the modes marked on the spectra
+    (default: :func:`natural_frequencies_hz`). Returns the figure when ``return_figure`` (the caller
+    closes it), else None.
+    """
+    plt = _pyplot()
+    p = result.params
+    sig = result.vibration_signal
+    _, unit, sname = _display(result, sig)
+    nat = natural_frequencies_hz(p) if natural_hz is None else np.asarray(natural_hz, dtype=float)
+    runs = [("cracked", result, _C_CRACKED)] + (
+        [("healthy", healthy, _C_HEALTHY)] if healthy is not None else []
+    )
+    nrows = 2 + (2 if healthy is not None else 0)
+    fig = plt.figure(figsize=(16, 3.4 * nrows + 0.8), layout="constrained")
+    gs = fig.add_gridspec(nrows, 3, width_ratios=(1.15, 1.35, 0.75), height_ratios=[0.8] + [1] * (nrows - 1))
+    rpm = p.speed_rad_s * 60.0 / (2 * math.pi)
+    fig.suptitle(
+        f"Gear-pair vibration, {p.model} model, pinion {rpm:.0f} rpm, {p.torque_Nm:g} N m: "
+        + ("cracked vs healthy" if healthy is not None else "cracked"),
+        fontsize=12,
+    )
+
+    _overview_dte(fig.add_subplot(gs[0, :]), runs, result)
+
+    axes = _overview_rows(fig, gs, runs, result, sig, nat)
+    _overview_legend(fig, axes, runs, result)
     if healthy is not None:
         ad = fig.add_subplot(gs[3, :])
         plot_difference(healthy, result, "dte", ax=ad)
@@ -504,144 +518,3 @@ def save_overview(result, path, healthy=None, *, natural_hz=None, return_figure:
         return fig
     plt.close(fig)
     return None
-
-
-# ---------------------------------------------------------------------------------------- run-up
-
-
-def pinion_speed(result, t=None) -> np.ndarray:
-    """Nominal pinion speed ``Omega1(t)`` rad/s at the record times ``t`` (default ``result.t``):
-    ``Omega1 + alpha1 t`` under a run-up (``result.info["ramp"]``), else constant."""
-    t = result.t if t is None else np.asarray(t, dtype=float)
-    alpha = (result.info.get("ramp") or {}).get("alpha1_rad_s2", 0.0)
-    return result.params.speed_rad_s + alpha * t
-
-
-def plot_spectrogram(
-    result,
-    signal: str | None = None,
-    ax=None,
-    *,
-    fmax: float | None = None,
-    natural_hz=None,
-    orders: int | None = None,
-    nperseg: int | None = None,
-    dynamic_range_db: float = 80.0,
-):
-    """Spectrogram of a vibration signal with the mesh orders and the natural frequencies overlaid.
-
-    The power spectral density of short Hann-windowed segments (``scipy.signal.spectrogram``, 75 %
-    overlap) in dB re 1 unit^2/Hz against the time since the end of the warm-up (top axis: the
-    nominal pinion speed in rpm under a run-up) and the frequency up to ``fmax`` (default: above the
-    highest natural frequency). Dashed lines: the mesh orders ``k z1 Omega1(t) / 2 pi``,
-    ``k = 1..orders`` (default: every order that starts below ``fmax``, at most 40); dotted lines: the natural frequencies of the linearised model at the mean mesh
-    stiffness (default :func:`natural_frequencies_hz`). Where an order line crosses a mode the
-    response of a run-up peaks (resonance passage). ``nperseg`` defaults to the power of two
-    that resolves a quarter of the lowest mesh frequency (at least 8 windows per record, 256..16384
-    samples); ``dynamic_range_db`` clips the colour scale below the
-    maximum. Returns the figure.
-    """
-    fig, ax = _axes(ax)
-    p = result.params
-    sig = signal or result.vibration_signal
-    fac, unit, sname = _display(result, sig)
-    x = np.asarray(result[sig], dtype=float) * fac
-    fs = result.rate_hz
-    if nperseg is None:
-        # resolve the mesh orders: frequency resolution fs/nperseg <= a quarter of the lowest mesh
-        # frequency of the record, but at least 8 windows over the record (256..16384 samples)
-        ramp = result.info.get("ramp") or {}
-        f_mesh = p.mesh_frequency * min(1.0, ramp.get("end_rpm", 1.0) / ramp.get("start_rpm", 1.0))
-        need = 4.0 * fs / max(f_mesh, 1e-9)
-        cap = max(256, x.size // 8)
-        nperseg = int(min(16384, cap, max(256, 2 ** math.ceil(math.log2(need)))))
-    nperseg = int(min(nperseg, x.size))
-    f, t, S = spectrogram(x - x.mean(), fs=fs, window="hann", nperseg=nperseg, noverlap=3 * nperseg // 4)
-    nat = natural_frequencies_hz(p) if natural_hz is None else np.asarray(natural_hz, dtype=float)
-    if fmax is None:
-        fmax = default_fmax(result, nat)
-    fmax = min(float(fmax), fs / 2.0)
-    keep = f <= fmax
-    db = 10.0 * np.log10(np.maximum(S[keep], np.finfo(float).tiny))
-    top = float(np.max(db)) if db.size else 0.0
-    mesh = ax.pcolormesh(
-        t,
-        f[keep],
-        db,
-        shading="nearest",
-        cmap="magma",
-        vmin=top - dynamic_range_db,
-        vmax=top,
-        rasterized=True,
-    )
-    cb = fig.colorbar(mesh, ax=ax, pad=0.01)
-    cb.set_label(f"PSD of {sname} (dB re 1 ({unit})$^2$/Hz)", fontsize=8)
-    tt = np.linspace(0.0, result.t[-1] if result.t.size else 0.0, 200)
-    w = pinion_speed(result, tt)
-    if orders is None:
-        orders = max(1, min(40, int(fmax // max(p.mesh_frequency, 1e-9))))
-    for k in range(1, int(orders) + 1):
-        ax.plot(
-            tt,
-            k * p.z1 * w / (2 * math.pi),
-            color="w",
-            ls="--",
-            lw=0.7,
-            alpha=0.55,
-            label="mesh orders $k z_1 \\Omega_1(t)/2\\pi$" if k == 1 else None,
-        )
-        if k > 5 and k % 5:
-            continue
-        ax.annotate(
-            f"{k}×",
-            (tt[-1], k * p.z1 * w[-1] / (2 * math.pi)),
-            color="w",
-            fontsize=7,
-            xytext=(-14, 3),
-            textcoords="offset points",
-            bbox={"facecolor": "black", "alpha": 0.5, "lw": 0, "pad": 0.8},
-        )
-    for i, fn in enumerate(nat[nat <= fmax]):
-        ax.axhline(fn, color="cyan", ls=":", lw=1.3, label="natural frequencies" if i == 0 else None)
-        ax.annotate(
-            f"{fn:.0f} Hz",
-            (0.0, fn),
-            xycoords=("axes fraction", "data"),
-            color="cyan",
-            fontsize=7,
-            xytext=(3, 2),
-            textcoords="offset points",
-            bbox={"facecolor": "black", "alpha": 0.6, "lw": 0, "pad": 1.0},  # legible on any colour
-        )
-    ax.set_ylim(0.0, fmax)
-    ax.set_xlim(t[0] if t.size else 0.0, t[-1] if t.size else 1.0)
-    ax.set_xlabel("time since end of warm-up (s)")
-    ax.set_ylabel("frequency (Hz)")
-    ramp = result.info.get("ramp")
-    rpm0 = p.speed_rad_s * 60.0 / (2 * math.pi)
-    if ramp:
-        a = ramp["alpha1_rad_s2"] * 60.0 / (2 * math.pi)  # rpm per second
-        sec = ax.secondary_xaxis("top", functions=(lambda s: rpm0 + a * s, lambda r: (r - rpm0) / a))
-        sec.set_xlabel("nominal pinion speed (rpm)", fontsize=8)
-        what = f"run-up {ramp['start_rpm']:.0f} → {ramp['end_rpm']:.0f} rpm in {ramp['duration_s']:g} s"
-    else:
-        what = f"constant speed {rpm0:.0f} rpm"
-    ax.set_title(
-        f"Spectrogram of {sname}, {p.model} model, {what} (Hann, {nperseg} samples = {nperseg / fs * 1e3:.0f} ms)",
-        fontsize=9,
-        loc="left",
-    )
-    leg = ax.legend(fontsize=7, loc="upper left", framealpha=0.6)
-    leg.get_frame().set_facecolor("0.3")
-    for txt in leg.get_texts():
-        txt.set_color("w")
-    return fig
-
-
-def save_spectrogram(result, path, signal: str | None = None, **kw) -> None:
-    """Save :func:`plot_spectrogram` of ``result`` to ``path`` (PNG/PDF/SVG by the suffix)."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(10, 5.2), layout="constrained")
-    plot_spectrogram(result, signal, ax=ax, **kw)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -32,9 +32,10 @@ from dynamics.integrate import simulate
 from dynamics.logs import RunCase, write_run_logs
 from dynamics.monitoring import summary_record
 from dynamics.params import DynamicsParameters, parameters_from_table
-from dynamics.plots import save_overview, save_spectrogram
+from dynamics.plots import save_overview
 from dynamics.result import SimulationResult
 from dynamics.run import RunSettings
+from dynamics.runup_plots import save_spectrogram
 from itvms.assembly import assemble
 from itvms.config import Config, config_to_dict
 from itvms.pipeline import guards

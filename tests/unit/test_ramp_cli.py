@@ -8,8 +8,8 @@ import math
 import pytest
 
 from dynamics.integrate import simulate
-from dynamics.plots import pinion_speed, plot_spectrogram
 from dynamics.run import RunSettings
+from dynamics.runup_plots import pinion_speed, plot_spectrogram
 from dynamics.synthetic import baseline_like_table
 from itvms.app.cli import build_parser, main
 from itvms.assembly import assemble
