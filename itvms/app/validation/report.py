@@ -180,7 +180,20 @@ FIGURES = {
 
 
 def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
-    """PNG figures of the groups that carry figure data; returns the written paths."""
+    """PNG figures of the groups that carry figure data.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        Directory of the figures (created).
+    groups : sequence of Group
+        The report's groups; those of :data:`_FIGURES` with their figure data get a figure.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The written PNG files.
+    """
     # matplotlib is heavy and only needed for the report files: imported here, with the Agg backend
     import matplotlib
 
@@ -190,113 +203,134 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     data = {g.key: g for g in groups}
     written: list[Path] = []
-
-    def save(fig, stem):
+    for key, needs, draw, stem in _FIGURES:
+        if key not in data or (needs and not data[key].data.get(needs)):
+            continue
+        fig = draw(plt, data[key])
+        if fig is None:
+            continue
         p = out_dir / f"{stem}.png"
         atomic_savefig(fig, p, dpi=110, bbox_inches="tight")
         plt.close(fig)
         written.append(p)
-
-    if "iso" in data and data["iso"].data.get("iso_rows"):
-        rows = data["iso"].data["iso_rows"]
-        x = np.arange(len(rows))
-        fig, ax = plt.subplots(figsize=(8, 4.2))
-        wdt = 0.2
-        bars = (
-            ("iso_single", "ISO 6336-1 c′·b", "#9ecae1"),
-            ("ours_single", "ours: max single-pair k", "#3182bd"),
-            ("iso_mesh", "ISO 6336-1 c_γα·b", "#fdae6b"),
-            ("ours_mean", "ours: mean mesh k", "#e6550d"),
-        )
-        for i, (key, label, color) in enumerate(bars):
-            offset = (i - 0.5 * (len(bars) - 1)) * wdt
-            ax.bar(x + offset, [r[key] / 1e8 for r in rows], wdt, label=label, color=color)
-        ax.set_xticks(x, [r["case"].replace(", ", "\n") for r in rows])
-        ax.set_ylabel("stiffness (10⁸ N/m)")
-        ax.set_xlabel("gear pair (tooth numbers z1/z2, profile shifts x1/x2)")
-        ax.set_title("Dry healthy mesh stiffness vs ISO 6336-1 method B")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-        save(fig, "iso6336_stiffness")
-
-    if "quadrature" in data and data["quadrature"].data.get("quadrature"):
-        q = data["quadrature"].data["quadrature"]
-        fig, ax = plt.subplots(figsize=(7, 4.2))
-        for (name, errs), mk in zip(q.items(), "osd", strict=False):
-            n = np.array(sorted(errs))
-            e = np.maximum([errs[k] for k in n], 1e-17)
-            ax.semilogy(n, e, marker=mk, label=name)
-        ax.axhline(1e-6, color="0.4", ls="--", lw=1)
-        ax.annotate(
-            "target 1e-6",
-            xy=(1.0, 1e-6),
-            xycoords=("axes fraction", "data"),
-            xytext=(-4, 3),
-            textcoords="offset points",
-            ha="right",
-            color="0.3",
-            fontsize=8,
-        )
-        ax.axvline(24, color="0.7", ls=":", lw=1)
-        ax.set_xlabel("Gauss–Legendre nodes per sub-interval n")
-        ax.set_ylabel("max |λ(n)/λ(64) − 1| over the profile (–)")
-        ax.set_title("Tooth-compliance quadrature convergence (default n = 24)")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-        save(fig, "quadrature_convergence")
-
-    if "hertz" in data and data["hertz"].data.get("hertz"):
-        h = data["hertz"].data["hertz"]
-        fig, ax = plt.subplots(figsize=(7, 4.2))
-        ax.plot(
-            h["x_over_a"], h["p_hertz"] / 1e9, "k--", lw=1.2, label="Hertz ellipse (Johnson 1985, eq. 4.45)"
-        )
-        ax.plot(h["x_over_a"], h["p"] / 1e9, color="#3182bd", lw=1.5, label="EHL solver")
-        ax.set_xlim(-1.5, 1.5)
-        ax.set_xlabel("x / a (Hertz half-widths)")
-        ax.set_ylabel("pressure (GPa)")
-        ax.set_title(f"EHL dry limit: w = {h['w']:.3g} N/m, u = {h['u']} m/s")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-        save(fig, "hertz_dry_limit")
-
-    if "film" in data and data["film"].data.get("film"):
-        f = data["film"].data["film"]
-        loads, R, U, dev = f["loads"], f["R"], f["U"], f["dev"]
-        keys = list(dev)
-        fig, axes = plt.subplots(
-            1, len(keys), figsize=(4.3 * len(keys), 3.8), squeeze=False, layout="constrained"
-        )
-        for ik, k in enumerate(keys):
-            ax = axes[0, ik]
-            ratio = 1.0 + dev[k]
-            im = ax.imshow(ratio, origin="lower", cmap="RdBu_r", vmin=0.8, vmax=1.2, aspect="auto")
-            for iw in range(loads.size):
-                for ip in range(R.size):
-                    ax.text(ip, iw, f"{ratio[iw, ip]:.2f}", ha="center", va="center", fontsize=7)
-            ax.set_xticks(range(R.size), [f"{r * 1e3:.1f}\n{u:.2f}" for r, u in zip(R, U, strict=True)])
-            ax.set_yticks(range(loads.size), [f"{w / 1e3:.0f}" for w in loads])
-            ax.set_xlabel("position on the path: R (mm) / u (m/s)")
-            if ik == 0:
-                ax.set_ylabel("load per length w (kN/m)")
-            quantity, fit_name = k.split(" / ")
-            ax.set_title(f"{quantity}: ours / {fit_name}", fontsize=9)
-        fig.colorbar(im, ax=axes, shrink=0.8, label="ratio ours / fit (–)")
-        fig.suptitle("Smooth EHL film (flooded inlet) vs Pan–Hamrock (1989) and Dowson–Higginson (1966)")
-        save(fig, "film_vs_pan_hamrock")
-
-    if "trends" in data:
-        cs = [c for c in data["trends"].checks if c.unit in ("%", "% points") and isinstance(c.ours, float)]
-        if cs:
-            fig, ax = plt.subplots(figsize=(8, 0.26 * len(cs) + 1.2))
-            y = np.arange(len(cs))[::-1]
-            colors = [{"pass": "#31a354", "deviation": "#fd8d3c"}.get(c.status, "#de2d26") for c in cs]
-            ax.barh(y, [c.ours for c in cs], color=colors)
-            ax.axvline(0.0, color="k", lw=0.8)
-            ax.set_yticks(y, [_short(c.quantity) for c in cs], fontsize=7)
-            ax.set_xlabel("measured change (% of the stiffness, or % points)")
-            ax.set_title(
-                "Section-3 findings: measured effect (green: as the paper, orange: documented deviation)"
-            )
-            save(fig, "section3_trends")
     return written
+
+
+def _fig_iso(plt, g: Group):
+    """Dry healthy mesh stiffness against ISO 6336-1 method B, per gear pair (bars)."""
+    rows = g.data["iso_rows"]
+    x = np.arange(len(rows))
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    wdt = 0.2
+    bars = (
+        ("iso_single", "ISO 6336-1 c′·b", "#9ecae1"),
+        ("ours_single", "ours: max single-pair k", "#3182bd"),
+        ("iso_mesh", "ISO 6336-1 c_γα·b", "#fdae6b"),
+        ("ours_mean", "ours: mean mesh k", "#e6550d"),
+    )
+    for i, (key, label, color) in enumerate(bars):
+        offset = (i - 0.5 * (len(bars) - 1)) * wdt
+        ax.bar(x + offset, [r[key] / 1e8 for r in rows], wdt, label=label, color=color)
+    ax.set_xticks(x, [r["case"].replace(", ", "\n") for r in rows])
+    ax.set_ylabel("stiffness (10⁸ N/m)")
+    ax.set_xlabel("gear pair (tooth numbers z1/z2, profile shifts x1/x2)")
+    ax.set_title("Dry healthy mesh stiffness vs ISO 6336-1 method B")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    return fig
+
+
+def _fig_quadrature(plt, g: Group):
+    """Convergence of the tooth-compliance quadrature with the Gauss-Legendre nodes."""
+    q = g.data["quadrature"]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (name, errs), mk in zip(q.items(), "osd", strict=False):
+        n = np.array(sorted(errs))
+        e = np.maximum([errs[k] for k in n], 1e-17)
+        ax.semilogy(n, e, marker=mk, label=name)
+    ax.axhline(1e-6, color="0.4", ls="--", lw=1)
+    ax.annotate(
+        "target 1e-6",
+        xy=(1.0, 1e-6),
+        xycoords=("axes fraction", "data"),
+        xytext=(-4, 3),
+        textcoords="offset points",
+        ha="right",
+        color="0.3",
+        fontsize=8,
+    )
+    ax.axvline(24, color="0.7", ls=":", lw=1)
+    ax.set_xlabel("Gauss–Legendre nodes per sub-interval n")
+    ax.set_ylabel("max |λ(n)/λ(64) − 1| over the profile (–)")
+    ax.set_title("Tooth-compliance quadrature convergence (default n = 24)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    return fig
+
+
+def _fig_hertz(plt, g: Group):
+    """EHL pressure in the dry limit against the Hertz ellipse."""
+    h = g.data["hertz"]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.plot(h["x_over_a"], h["p_hertz"] / 1e9, "k--", lw=1.2, label="Hertz ellipse (Johnson 1985, eq. 4.45)")
+    ax.plot(h["x_over_a"], h["p"] / 1e9, color="#3182bd", lw=1.5, label="EHL solver")
+    ax.set_xlim(-1.5, 1.5)
+    ax.set_xlabel("x / a (Hertz half-widths)")
+    ax.set_ylabel("pressure (GPa)")
+    ax.set_title(f"EHL dry limit: w = {h['w']:.3g} N/m, u = {h['u']} m/s")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    return fig
+
+
+def _fig_film(plt, g: Group):
+    """Smooth EHL film against the Pan-Hamrock and Dowson-Higginson fits (ratio maps)."""
+    f = g.data["film"]
+    loads, R, U, dev = f["loads"], f["R"], f["U"], f["dev"]
+    keys = list(dev)
+    fig, axes = plt.subplots(
+        1, len(keys), figsize=(4.3 * len(keys), 3.8), squeeze=False, layout="constrained"
+    )
+    for ik, k in enumerate(keys):
+        ax = axes[0, ik]
+        ratio = 1.0 + dev[k]
+        im = ax.imshow(ratio, origin="lower", cmap="RdBu_r", vmin=0.8, vmax=1.2, aspect="auto")
+        for iw in range(loads.size):
+            for ip in range(R.size):
+                ax.text(ip, iw, f"{ratio[iw, ip]:.2f}", ha="center", va="center", fontsize=7)
+        ax.set_xticks(range(R.size), [f"{r * 1e3:.1f}\n{u:.2f}" for r, u in zip(R, U, strict=True)])
+        ax.set_yticks(range(loads.size), [f"{w / 1e3:.0f}" for w in loads])
+        ax.set_xlabel("position on the path: R (mm) / u (m/s)")
+        if ik == 0:
+            ax.set_ylabel("load per length w (kN/m)")
+        quantity, fit_name = k.split(" / ")
+        ax.set_title(f"{quantity}: ours / {fit_name}", fontsize=9)
+    fig.colorbar(im, ax=axes, shrink=0.8, label="ratio ours / fit (–)")
+    fig.suptitle("Smooth EHL film (flooded inlet) vs Pan–Hamrock (1989) and Dowson–Higginson (1966)")
+    return fig
+
+
+def _fig_trends(plt, g: Group):
+    """The measured effect of each section-3 finding (horizontal bars)."""
+    cs = [c for c in g.checks if c.unit in ("%", "% points") and isinstance(c.ours, float)]
+    if not cs:
+        return None
+    fig, ax = plt.subplots(figsize=(8, 0.26 * len(cs) + 1.2))
+    y = np.arange(len(cs))[::-1]
+    colors = [{"pass": "#31a354", "deviation": "#fd8d3c"}.get(c.status, "#de2d26") for c in cs]
+    ax.barh(y, [c.ours for c in cs], color=colors)
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_yticks(y, [_short(c.quantity) for c in cs], fontsize=7)
+    ax.set_xlabel("measured change (% of the stiffness, or % points)")
+    ax.set_title("Section-3 findings: measured effect (green: as the paper, orange: documented deviation)")
+    return fig
+
+
+#: the report's figures: (group key, figure data it needs (None: its checks), draw(plt, group), file stem)
+_FIGURES = (
+    ("iso", "iso_rows", _fig_iso, "iso6336_stiffness"),
+    ("quadrature", "quadrature", _fig_quadrature, "quadrature_convergence"),
+    ("hertz", "hertz", _fig_hertz, "hertz_dry_limit"),
+    ("film", "film", _fig_film, "film_vs_pan_hamrock"),
+    ("trends", None, _fig_trends, "section3_trends"),
+)
 
 
 def _short(q: str) -> str:
