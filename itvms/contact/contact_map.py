@@ -274,6 +274,11 @@ def build_contact_map(
             for k in names:
                 grid[k][i, j] = getattr(st, k)
             psi[i] = st.plasticity_index
+    return _map_of(s_c, loads, grid, psi, rough, law, fallbacks, int(H.size))
+
+
+def _map_of(s_c, loads, grid, psi, rough: bool, law, fallbacks, n_ehl_solves: int) -> ContactMap:
+    """The :class:`ContactMap` of the contact-stiffness grid (positions x loads) of :func:`build_contact_map`."""
     return ContactMap(
         s=s_c,
         loads=loads,
@@ -282,7 +287,7 @@ def build_contact_map(
         asperity_fraction=grid["asperity_load_fraction"],
         label="lubricated+rough" if rough else "lubricated",
         fallbacks=tuple(fallbacks),
-        n_ehl_solves=int(H.size),
+        n_ehl_solves=n_ehl_solves,
         k_r=grid["k_r"],
         k_o=grid["k_o"],
         plastic_fraction=grid["plastic_load_fraction"] if rough else None,

@@ -202,16 +202,9 @@ def contact_stiffness(
     negligible (boundary lubrication): the separation then solves W_a(d) = w × face width, the film is the
     gap between mean planes h = d + y_s, at the ambient-pressure bulk modulus B0 (``regime="boundary"``).
     """
-    w = positive("w (load per unit length)", w, "N/m")
-    R = positive("R (equivalent radius)", R, "m")
-    face_width = positive("face_width", face_width, "m")
-    E_reduced = positive("E_reduced", E_reduced, "Pa")
-    B0 = positive("B0", B0, "Pa")
-    B0_prime = positive("B0_prime", B0_prime, "-")
-    if not callable(film):
-        raise ConfigError(f"film must be a callable film(w, E) -> (h_mean, p_mean, b); got {film!r}")
-    if not 0.0 < x_min < 0.5:
-        raise ConfigError(f"x_min must be in (0, 0.5); got {x_min!r}")
+    w, R, face_width, E_reduced, B0, B0_prime = _checked_inputs(
+        w, R, face_width, E_reduced, B0, B0_prime, film, x_min
+    )
     b_h = hertz_half_width(w, R, E_reduced)
     A_n = 2.0 * b_h * face_width
     if not roughness:
@@ -223,6 +216,28 @@ def contact_stiffness(
         raise ConfigError(f"stats must be a SurfaceStats when roughness is on; got {stats!r}")
     law = GreenwoodWilliamson(0.5 * E_reduced) if asperity is None else asperity
     share = _LoadSharing(w, face_width, E_reduced, A_n, stats, film, law)
+    return _shared_state(share, stats, x_min, rtol, b_h, B0, B0_prime)
+
+
+def _checked_inputs(w, R, face_width, E_reduced, B0, B0_prime, film, x_min) -> tuple[float, ...]:
+    """The positive inputs of :func:`contact_stiffness` as floats; ``film`` and ``x_min`` checked
+    (a named error otherwise)."""
+    if not callable(film):
+        raise ConfigError(f"film must be a callable film(w, E) -> (h_mean, p_mean, b); got {film!r}")
+    if not 0.0 < x_min < 0.5:
+        raise ConfigError(f"x_min must be in (0, 0.5); got {x_min!r}")
+    return (
+        positive("w (load per unit length)", w, "N/m"),
+        positive("R (equivalent radius)", R, "m"),
+        positive("face_width", face_width, "m"),
+        positive("E_reduced", E_reduced, "Pa"),
+        positive("B0", B0, "Pa"),
+        positive("B0_prime", B0_prime, "-"),
+    )
+
+
+def _shared_state(share, stats: SurfaceStats, x_min: float, rtol: float, b_h, B0, B0_prime) -> ContactState:
+    """Solve the load sharing (mixed, or boundary when the fluid share is negligible) and its state."""
     x, regime = share.solve(x_min, rtol)
     if regime == "boundary":
         d, h, p, wa = share.boundary()

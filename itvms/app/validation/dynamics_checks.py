@@ -27,7 +27,12 @@ K_CONST = 3.6e8
 
 def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
     """1-DOF closed form, static transmission error at low speed, energy balance of the 6-DOF model."""
-    checks: list[Check] = []
+    checks = [*_step_response_checks(cfg), _static_te_check(cfg), _energy_check(cfg)]
+    return Group("dynamics", "Vibration model: exact solutions", tuple(checks))
+
+
+def _step_response_checks(cfg: Config) -> list[Check]:
+    """1-DOF, constant stiffness: the damped oscillator under the nominal force (frequency, history)."""
     # 1-DOF constant stiffness = damped oscillator under the nominal force
     table = constant_table(K_CONST)
     p = parameters_from_table(table, assemble(cfg).dynamics, model="1dof")
@@ -38,8 +43,8 @@ def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
     )
     exact = damped_step_response(r.t, p.nominal_force, K_CONST, me, c)
     err = float(np.max(np.abs(r["dte"] - exact)) / (p.nominal_force / K_CONST))
-    checks.append(_natural_frequency_check(r, p.nominal_force, K_CONST, me, c))
-    checks.append(
+    return [
+        _natural_frequency_check(r, p.nominal_force, K_CONST, me, c),
         bound_check(
             "1-DOF, constant k = 3.6e8 N/m, step load from rest: max |DTE − x(t)| / static deflection (3 ms)",
             "closed-form damped oscillator m_e x″ + c x′ + k x = F0 (Kahraman & Singh 1990, linear case)",
@@ -50,8 +55,12 @@ def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
             1e-8,
             "integrator rtol 1e-10 over ~18 periods: the global error stays below 1e-8 of the static deflection",
             group="dynamics",
-        )
-    )
+        ),
+    ]
+
+
+def _static_te_check(cfg: Config) -> Check:
+    """1-DOF at low speed: DTE = static transmission error F0 / k(theta) between the stiffness jumps."""
     # low speed: DTE = static transmission error F0 / k(theta) between the stiffness jumps
     table = square_wave_table(dip=0.15, speed_rpm=20.0)
     p = parameters_from_table(table, assemble(cfg).dynamics, model="1dof")
@@ -62,20 +71,22 @@ def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
     dist = np.min(np.abs(((th[:, None] - bps[None, :]) + np.pi) % (2 * np.pi) - np.pi), axis=1)
     far = dist > 4e-3 * p.speed_rad_s
     err = float(np.max(np.abs(r["dte"][far] - ste[far]) / ste[far]))
-    checks.append(
-        bound_check(
-            "1-DOF at 20 rpm (mesh 5 Hz ≪ mesh mode): max |DTE/STE − 1| away from the jumps",
-            "quasi-static limit: DTE → F0 / k(θ) (static transmission error)",
-            err,
-            "F0/k(θ)",
-            err,
-            None,
-            2e-4,
-            "4 ms after each jump the transient has decayed to exp(−ζ ω_n t) ≈ 2.5e-5; the inertia term "
-            "(mesh frequency / natural frequency)² ≈ 1e-6",
-            group="dynamics",
-        )
+    return bound_check(
+        "1-DOF at 20 rpm (mesh 5 Hz ≪ mesh mode): max |DTE/STE − 1| away from the jumps",
+        "quasi-static limit: DTE → F0 / k(θ) (static transmission error)",
+        err,
+        "F0/k(θ)",
+        err,
+        None,
+        2e-4,
+        "4 ms after each jump the transient has decayed to exp(−ζ ω_n t) ≈ 2.5e-5; the inertia term "
+        "(mesh frequency / natural frequency)² ≈ 1e-6",
+        group="dynamics",
     )
+
+
+def _energy_check(cfg: Config) -> Check:
+    """Energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2."""
     # energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2
     table = sine_table(K_CONST, 0.15, 16)
     p = parameters_from_table(table, assemble(cfg).dynamics, model="6dof")
@@ -94,23 +105,20 @@ def dynamics_group(cfg: Config, *, quick: bool = False) -> Group:
     err = float(np.max(np.abs((E - E[0]) - work)) / scale)
     work_np = cumulative_simpson(p_ext - p_diss, x=r.t, initial=0.0)
     err_np = float(np.max(np.abs((E - E[0]) - work_np)) / scale)
-    checks.append(
-        bound_check(
-            f"6-DOF, k(θ) = k0 (1 + 0.15 sin 16θ), 4 ms from rest: energy residual / max ΔE "
-            f"(without the parametric term: {err_np:.1e})",
-            "Oh, Grosh & Barber (2005), J. Vib. Acoust. 127: dE/dt = P_ext − P_diss + ½ (dk/dθ) θ′ δ²",
-            err,
-            0.0,
-            err,
-            None,
-            1e-5,
-            "Simpson at 4 MHz on modes ≤ 8.4 kHz (~1e-9), solver rtol 1e-11, and the slope jumps of the "
-            "piecewise-linear table at the ~160 nodes crossed (~2e-6 measured)",
-            group="dynamics",
-            kind="consistency",
-        )
+    return bound_check(
+        f"6-DOF, k(θ) = k0 (1 + 0.15 sin 16θ), 4 ms from rest: energy residual / max ΔE "
+        f"(without the parametric term: {err_np:.1e})",
+        "Oh, Grosh & Barber (2005), J. Vib. Acoust. 127: dE/dt = P_ext − P_diss + ½ (dk/dθ) θ′ δ²",
+        err,
+        0.0,
+        err,
+        None,
+        1e-5,
+        "Simpson at 4 MHz on modes ≤ 8.4 kHz (~1e-9), solver rtol 1e-11, and the slope jumps of the "
+        "piecewise-linear table at the ~160 nodes crossed (~2e-6 measured)",
+        group="dynamics",
+        kind="consistency",
     )
-    return Group("dynamics", "Vibration model: exact solutions", tuple(checks))
 
 
 def _natural_frequency_check(r, F: float, k: float, me: float, c: float) -> Check:
