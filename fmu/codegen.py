@@ -156,6 +156,8 @@ def generate_sources(
     equations = f"models/{model}.c"
     (dest / "models").mkdir(exist_ok=True)
     shutil.copyfile(model_source(model), dest / equations)
+    for header in sorted((C_DIR / "models").glob("*.h")):  # code shared by model files (bearings.h)
+        shutil.copyfile(header, dest / "models" / header.name)
     (dest / "vars.h").write_text(
         _vars_header(vars_, model, equations, guid, angle_gear, z_angle_gear), "utf-8"
     )

@@ -4,19 +4,12 @@
 
 enum { X1, Y1, X2, Y2, PHIM, PHI1, Q, PHIL, VX1, VY1, VX2, VY2, DPHIM, DPHI1, DQ, DPHIL };
 
-/* the supports' share of the mesh deflection: y1 - y2 along the line of action */
-static double support_deflection(const double *x) { return x[Y1] - x[Y2]; }
-static double support_deflection_rate(const double *x) { return x[VY1] - x[VY2]; }
+#include "bearings.h"
 
 /* the static equilibrium positions under the mesh force F0 (N) with the mesh compression q_mesh (m) */
 static void equilibrium_positions(const ModelState *s, double F0, double q_mesh, double *x) {
     double rb1 = P(base_radius_pinion), rb2 = P(base_radius_wheel);
-    double kb = P(dynamics_bearing_stiffness_N_m);
-    x[Y1] = -F0 / kb;
-    x[Y2] = F0 / kb;
-    double q0 = q_mesh + (x[Y2] - x[Y1]);
-    x[Q] = q0;
-    x[PHI1] = ANGLE_GEAR == 1 ? 0.0 : q0 / rb1; /* the angle gear's deviation is 0 */
+    double q0 = bearing_equilibrium(s, F0, q_mesh, x);
     double phi2 = (rb1 * x[PHI1] - q0) / rb2;
     x[PHIM] = x[PHI1] + P(operating_torque_Nm) / P(dynamics_shaft_stiffness1_Nm_rad);
     x[PHIL] = phi2 - P(torque_load) / P(dynamics_shaft_stiffness2_Nm_rad);
@@ -34,12 +27,7 @@ static double shaft_torque2(const ModelState *s, const double *x, double phi2, d
 static void accelerations(const ModelState *s, const double *x, double F, double *dx) {
     double I1 = P(inertia_pinion), I2 = P(inertia_wheel);
     double rb1 = P(base_radius_pinion), rb2 = P(base_radius_wheel);
-    double m1 = P(mass_pinion), m2 = P(mass_wheel);
-    double kb = P(dynamics_bearing_stiffness_N_m), cb = P(dynamics_bearing_damping_N_s_m);
-    dx[VX1] = (-kb * x[X1] - cb * x[VX1]) / m1;
-    dx[VY1] = (-kb * x[Y1] - cb * x[VY1] - F) / m1;
-    dx[VX2] = (-kb * x[X2] - cb * x[VX2]) / m2;
-    dx[VY2] = (-kb * x[Y2] - cb * x[VY2] + F) / m2;
+    bearing_accelerations(s, x, F, dx);
     double phi2 = (rb1 * x[PHI1] - x[Q]) / rb2, w2 = (rb1 * x[DPHI1] - x[DQ]) / rb2;
     double Ms1 = shaft_torque1(s, x), Ms2 = shaft_torque2(s, x, phi2, w2);
     double a1 = (Ms1 - rb1 * F) / I1, a2 = (rb2 * F - Ms2) / I2;
@@ -51,10 +39,7 @@ static void accelerations(const ModelState *s, const double *x, double F, double
 
 /* the bearing accelerations, the motor and load speeds and the shaft torques */
 static void model_signals(ModelState *s, const double *x, const double *dx, double phi2, double dphi2) {
-    P(ax1) = dx[VX1];
-    P(ay1) = dx[VY1];
-    P(ax2) = dx[VX2];
-    P(ay2) = dx[VY2];
+    bearing_signals(s, dx);
     P(omega_motor) = P(operating_speed_rad_s) + x[DPHIM];
     P(omega_load) = omega2(s) + x[DPHIL];
     P(shaft_torque_motor) = shaft_torque1(s, x);
