@@ -35,16 +35,10 @@ _LAZY = {
     "StiffnessTable": "itvms.table",
 }
 
-__all__ = [
-    "__version__",
-    *_LAZY,
-    "ItvmsError",
-    "ConfigError",
-    "GeometryError",
-    "CrackError",
-    "ConvergenceError",
-    "TableError",
-]
+#: the errors of the package's API (docs/API.md), imported above
+_ERRORS = (ItvmsError, ConfigError, GeometryError, CrackError, ConvergenceError, TableError)
+
+__all__ = ["__version__", *_LAZY, *(e.__name__ for e in _ERRORS)]
 
 
 def __getattr__(name: str):

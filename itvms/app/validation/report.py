@@ -216,6 +216,14 @@ def write_figures(out_dir: Path, groups: Sequence[Group]) -> list[Path]:
     return written
 
 
+def _label(ax, xlabel: str, ylabel: str, title: str) -> None:
+    """Axis labels, title and the legend right of the axes (no frame)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+
+
 def _fig_iso(plt, g: Group):
     """Dry healthy mesh stiffness against ISO 6336-1 method B, per gear pair (bars)."""
     rows = g.data["iso_rows"]
@@ -232,10 +240,12 @@ def _fig_iso(plt, g: Group):
         offset = (i - 0.5 * (len(bars) - 1)) * wdt
         ax.bar(x + offset, [r[key] / 1e8 for r in rows], wdt, label=label, color=color)
     ax.set_xticks(x, [r["case"].replace(", ", "\n") for r in rows])
-    ax.set_ylabel("stiffness (10⁸ N/m)")
-    ax.set_xlabel("gear pair (tooth numbers z1/z2, profile shifts x1/x2)")
-    ax.set_title("Dry healthy mesh stiffness vs ISO 6336-1 method B")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    _label(
+        ax,
+        "gear pair (tooth numbers z1/z2, profile shifts x1/x2)",
+        "stiffness (10⁸ N/m)",
+        "Dry healthy mesh stiffness vs ISO 6336-1 method B",
+    )
     return fig
 
 
@@ -259,10 +269,12 @@ def _fig_quadrature(plt, g: Group):
         fontsize=8,
     )
     ax.axvline(24, color="0.7", ls=":", lw=1)
-    ax.set_xlabel("Gauss–Legendre nodes per sub-interval n")
-    ax.set_ylabel("max |λ(n)/λ(64) − 1| over the profile (–)")
-    ax.set_title("Tooth-compliance quadrature convergence (default n = 24)")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    _label(
+        ax,
+        "Gauss–Legendre nodes per sub-interval n",
+        "max |λ(n)/λ(64) − 1| over the profile (–)",
+        "Tooth-compliance quadrature convergence (default n = 24)",
+    )
     return fig
 
 
@@ -273,10 +285,12 @@ def _fig_hertz(plt, g: Group):
     ax.plot(h["x_over_a"], h["p_hertz"] / 1e9, "k--", lw=1.2, label="Hertz ellipse (Johnson 1985, eq. 4.45)")
     ax.plot(h["x_over_a"], h["p"] / 1e9, color="#3182bd", lw=1.5, label="EHL solver")
     ax.set_xlim(-1.5, 1.5)
-    ax.set_xlabel("x / a (Hertz half-widths)")
-    ax.set_ylabel("pressure (GPa)")
-    ax.set_title(f"EHL dry limit: w = {h['w']:.3g} N/m, u = {h['u']} m/s")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    _label(
+        ax,
+        "x / a (Hertz half-widths)",
+        "pressure (GPa)",
+        f"EHL dry limit: w = {h['w']:.3g} N/m, u = {h['u']} m/s",
+    )
     return fig
 
 
