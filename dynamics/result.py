@@ -13,7 +13,8 @@ from dynamics.dense import DenseRecord
 from dynamics.diagnostics import time_synchronous_average
 from dynamics.monitoring import ConditionReport, analyse, ideal_indicators
 from dynamics.params import DynamicsParameters
-from dynamics.plots import plot_revolutions, plot_signals, plot_spectrum
+from dynamics.plots import plot_revolutions, plot_signals
+from dynamics.spectrum_plots import plot_spectrum
 
 __all__ = ["SignalInfo", "SIGNAL_CATALOGUE", "signal_info", "SimulationResult"]
 

@@ -11,14 +11,27 @@ import math
 import numpy as np
 from scipy.signal import spectrogram
 
-from dynamics.plots import _axes, _display, _pyplot, default_fmax, natural_frequencies_hz
+from dynamics.plots import _axes, _display, _pyplot, natural_frequencies_hz
+from dynamics.spectrum_plots import default_fmax
 
 __all__ = ["pinion_speed", "plot_spectrogram", "save_spectrogram"]
 
 
 def pinion_speed(result, t=None) -> np.ndarray:
-    """Nominal pinion speed ``Omega1(t)`` rad/s at the record times ``t`` (default ``result.t``):
-    ``Omega1 + alpha1 t`` under a run-up (``result.info["ramp"]``), else constant."""
+    """Nominal pinion speed ``Omega1 + alpha1 t`` at the record times (constant without a run-up).
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation (SI time histories; time in s).
+    t : array_like, optional
+        Times since the end of the warm-up, s (default ``result.t``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The speed, rad/s.
+    """
     t = result.t if t is None else np.asarray(t, dtype=float)
     alpha = (result.info.get("ramp") or {}).get("alpha1_rad_s2", 0.0)
     return result.params.speed_rad_s + alpha * t
@@ -37,16 +50,35 @@ def plot_spectrogram(
 ):
     """Spectrogram of a vibration signal with the mesh orders and the natural frequencies overlaid.
 
-    The power spectral density of short Hann-windowed segments (``scipy.signal.spectrogram``, 75 %
-    overlap) in dB re 1 unit^2/Hz against the time since the end of the warm-up (top axis: the
-    nominal pinion speed in rpm under a run-up) and the frequency up to ``fmax`` (default: above the
-    highest natural frequency). Dashed lines: the mesh orders ``k z1 Omega1(t) / 2 pi``,
-    ``k = 1..orders`` (default: every order that starts below ``fmax``, at most 40); dotted lines: the natural frequencies of the linearised model at the mean mesh
-    stiffness (default :func:`natural_frequencies_hz`). Where an order line crosses a mode the
-    response of a run-up peaks (resonance passage). ``nperseg`` defaults to the power of two
-    that resolves a quarter of the lowest mesh frequency (at least 8 windows per record, 256..16384
-    samples); ``dynamic_range_db`` clips the colour scale below the
-    maximum. Returns the figure.
+    The PSD of Hann-windowed segments (``scipy.signal.spectrogram``, 75 % overlap) in dB re 1
+    unit^2/Hz against the time since the end of the warm-up (top axis: the nominal pinion speed in
+    rpm under a run-up). Dashed: the mesh orders ``k z1 Omega1(t) / 2 pi``; dotted: the natural
+    frequencies. Where an order crosses a mode a run-up's response peaks (resonance passage).
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation (SI time histories; time in s).
+    signal : str, optional
+        Signal name (default: the vibration signal).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure).
+    fmax : float, optional
+        Upper frequency, Hz (default: above the highest natural frequency).
+    natural_hz : array_like, optional
+        Natural frequencies, Hz (default :func:`dynamics.plots.natural_frequencies_hz`).
+    orders : int, optional
+        Mesh orders drawn (default: every order that starts below ``fmax``, at most 40).
+    nperseg : int, optional
+        Segment length, samples (default: the power of two that resolves a quarter of the lowest mesh
+        frequency, at least 8 windows per record, 256..16384).
+    dynamic_range_db : float
+        Colour range below the maximum, dB.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
     """
     fig, ax = _axes(ax)
     p = result.params
@@ -62,6 +94,24 @@ def plot_spectrogram(
     if fmax is None:
         fmax = default_fmax(result, nat)
     fmax = min(float(fmax), fs / 2.0)
+    _psd_image(fig, ax, t, f, S, fmax, dynamic_range_db, f"PSD of {sname} (dB re 1 ({unit})$^2$/Hz)")
+    _overlay_orders(ax, result, fmax, orders)
+    _overlay_modes(ax, nat, fmax)
+    ax.set_ylim(0.0, fmax)
+    ax.set_xlim(t[0] if t.size else 0.0, t[-1] if t.size else 1.0)
+    ax.set_xlabel("time since end of warm-up (s)")
+    ax.set_ylabel("frequency (Hz)")
+    _spectrogram_title(ax, result, sname, nperseg)
+    leg = ax.legend(fontsize=7, loc="upper left", framealpha=0.6)
+    leg.get_frame().set_facecolor("0.3")
+    for txt in leg.get_texts():
+        txt.set_color("w")
+    return fig
+
+
+def _psd_image(fig, ax, t, f, S, fmax: float, dynamic_range_db: float, label: str) -> None:
+    """The PSD ``S`` (unit^2/Hz) up to ``fmax`` in dB as an image, ``dynamic_range_db`` below its
+    maximum, with its colour bar."""
     keep = f <= fmax
     db = 10.0 * np.log10(np.maximum(S[keep], np.finfo(float).tiny))
     top = float(np.max(db)) if db.size else 0.0
@@ -76,19 +126,7 @@ def plot_spectrogram(
         rasterized=True,
     )
     cb = fig.colorbar(mesh, ax=ax, pad=0.01)
-    cb.set_label(f"PSD of {sname} (dB re 1 ({unit})$^2$/Hz)", fontsize=8)
-    _overlay_orders(ax, result, fmax, orders)
-    _overlay_modes(ax, nat, fmax)
-    ax.set_ylim(0.0, fmax)
-    ax.set_xlim(t[0] if t.size else 0.0, t[-1] if t.size else 1.0)
-    ax.set_xlabel("time since end of warm-up (s)")
-    ax.set_ylabel("frequency (Hz)")
-    _spectrogram_title(ax, result, sname, nperseg)
-    leg = ax.legend(fontsize=7, loc="upper left", framealpha=0.6)
-    leg.get_frame().set_facecolor("0.3")
-    for txt in leg.get_texts():
-        txt.set_color("w")
-    return fig
+    cb.set_label(label, fontsize=8)
 
 
 def _default_nperseg(result, n: int) -> int:
@@ -170,7 +208,19 @@ def _spectrogram_title(ax, result, sname: str, nperseg: int) -> None:
 
 
 def save_spectrogram(result, path, signal: str | None = None, **kw) -> None:
-    """Save :func:`plot_spectrogram` of ``result`` to ``path`` (PNG/PDF/SVG by the suffix)."""
+    """Save :func:`plot_spectrogram` of ``result`` to ``path``.
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation (SI time histories; time in s).
+    path : path
+        Image file (PNG/PDF/SVG by the suffix, 110 dpi).
+    signal : str, optional
+        Signal name (default: the vibration signal).
+    **kw
+        Further options of :func:`plot_spectrogram`.
+    """
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(10, 5.2), layout="constrained")
     plot_spectrogram(result, signal, ax=ax, **kw)

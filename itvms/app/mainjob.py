@@ -25,7 +25,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from dynamics.indicators import names
-from dynamics.plots import save_overview
+from dynamics.overview_plots import save_overview
 from fmu.compile import host_target
 from itvms.app import messages
 from itvms.app.outdir import staged_output

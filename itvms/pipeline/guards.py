@@ -75,7 +75,18 @@ def _gear_of(table) -> SimpleNamespace | None:
 
 
 def check_table_stiffness(table) -> list[str]:
-    """The table's revolution-mean stiffness against ISO 6336-1; returns the warning texts."""
+    """The table's revolution-mean stiffness against ISO 6336-1 (:func:`itvms.plausibility.check_mesh_stiffness`).
+
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m (with its gear geometry in the metadata; without it nothing is checked).
+
+    Returns
+    -------
+    list of str
+        The warning texts (empty: plausible, or no geometry to compare with).
+    """
     g = _gear_of(table)
     if g is None:
         return []
@@ -87,7 +98,26 @@ def check_table_stiffness(table) -> list[str]:
 def estimate_nfev(
     params, table, *, rtol: float, duration_s: float, warmup_revs: float
 ) -> tuple[float, float]:
-    """Estimated RHS evaluations of one simulation and the highest natural frequency f_max (Hz)."""
+    """Estimated right-hand-side evaluations of one simulation, from the highest natural frequency.
+
+    Parameters
+    ----------
+    params : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m (its maximum sets the stiffest mode).
+    rtol : float
+        Relative tolerance of the integrator.
+    duration_s : float
+        Recorded duration, s.
+    warmup_revs : float
+        Warm-up, revolutions of the cracked gear.
+
+    Returns
+    -------
+    tuple of float
+        ``(nfev, f_max)``: the evaluations and the highest natural frequency, Hz.
+    """
     k_max = float(np.max(table.k))
     f_max = float(np.max(model_spec(params).natural_frequencies(k_max)))
     t_total = warmup_revs * params.revolution_period + duration_s
@@ -98,9 +128,20 @@ def estimate_nfev(
 def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
     """Refuse a simulation too large for memory or the RHS budget; warn on implausible settings.
 
-    ``options``: the keyword arguments of :func:`dynamics.integrate.simulate` (``duration_s``,
-    ``rate_hz``, ``warmup_revs``, ``rtol``, ``atol``). Returns the warning texts (also issued as
-    :class:`~itvms.plausibility.PlausibilityWarning`).
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m.
+    params : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    options : dict
+        The keyword arguments of :func:`dynamics.integrate.simulate` (``duration_s`` s, ``rate_hz``
+        Hz, ``warmup_revs``, ``rtol``, ``atol`` m).
+
+    Returns
+    -------
+    list of str
+        The warning texts (also issued as :class:`~itvms.plausibility.PlausibilityWarning`).
 
     Raises
     ------
@@ -143,6 +184,13 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
             "dynamics.bearing_stiffness_N_m / stiffness table (f_max grows as sqrt(k))"
         )
 
+    return out + _setting_warnings(params, atol, rate)
+
+
+def _setting_warnings(params, atol: float, rate: float) -> list[str]:
+    """``dynamics.atol`` against the static mesh deflection F/k (error or warning) and the mesh
+    frequency against the Nyquist frequency of the output rate (warning); the warning texts."""
+    out: list[str] = []
     d0 = params.nominal_force / params.k_mean
     if atol > ATOL_ERROR_FRACTION * d0:
         raise ConfigError(
@@ -154,7 +202,7 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
             f"dynamics.atol = {atol:g} is more than {ATOL_WARN_FRACTION:g} x the static mesh deflection "
             f"F/k = {d0:.3g} m: the vibration is resolved coarsely"
         )
-        warnings.warn(msg, PlausibilityWarning, stacklevel=2)
+        warnings.warn(msg, PlausibilityWarning, stacklevel=3)  # at the caller of check_simulation
         out.append(msg)
 
     f_mesh = params.mesh_frequency
@@ -163,7 +211,7 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
             f"mesh frequency {f_mesh:.6g} Hz is above the Nyquist frequency {rate / 2:.6g} Hz of the output "
             f"rate dynamics.rate_hz = {rate:g} Hz: the recorded signals alias (use a rate > {2 * f_mesh:.3g} Hz)"
         )
-        warnings.warn(msg, PlausibilityWarning, stacklevel=2)
+        warnings.warn(msg, PlausibilityWarning, stacklevel=3)  # at the caller of check_simulation
         out.append(msg)
     return out
 
@@ -180,6 +228,18 @@ def check_record(result, revolutions: int | None) -> list[str]:
       time-synchronous average is dominated by noise and transients (FM0, FM4, NA4, sidebands);
     * a speed run-up: the TSA-based indicators are not comparable with constant-speed thresholds
       (healthy FM4 ~3), and the mesh frequency reported is the start value.
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation.
+    revolutions : int or None
+        Whole revolutions of the cracked gear in the record (None: unknown).
+
+    Returns
+    -------
+    list of str
+        The warning texts (also issued as :class:`~itvms.plausibility.PlausibilityWarning`).
     """
     msgs = []
     p = result.params

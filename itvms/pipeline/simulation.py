@@ -31,8 +31,8 @@ from dynamics.acquisition import SensorChain
 from dynamics.integrate import simulate
 from dynamics.logs import RunCase, write_run_logs
 from dynamics.monitoring import summary_record
+from dynamics.overview_plots import save_overview
 from dynamics.params import DynamicsParameters, parameters_from_table
-from dynamics.plots import save_overview
 from dynamics.result import SimulationResult
 from dynamics.run import RunSettings
 from dynamics.runup_plots import save_spectrogram
@@ -70,8 +70,19 @@ SUMMARY_KEYS = (
 
 
 def finite_or_none(obj: Any) -> Any:
-    """``obj`` with every non-finite float (also inside dicts, lists, tuples) replaced by None: what
-    the JSON summaries and the sweep rows write (``allow_nan=False``)."""
+    """``obj`` with every non-finite float replaced by None: what the JSON summaries and the sweep rows
+    write (``allow_nan=False``).
+
+    Parameters
+    ----------
+    obj : Any
+        A value, dict, list or tuple (nested; floats in any unit).
+
+    Returns
+    -------
+    Any
+        The same structure (tuples become lists) with NaN and +-inf replaced by None.
+    """
     if isinstance(obj, dict):
         return {k: finite_or_none(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
@@ -82,7 +93,18 @@ def finite_or_none(obj: Any) -> Any:
 
 
 def indicator_values(indicators: dict[str, dict[str, Any]]) -> dict[str, Any]:
-    """``{name: value}`` of a summary's ``indicators`` (or ``ideal_indicators``) entry."""
+    """``{name: value}`` of a summary's ``indicators`` (or ``ideal_indicators``) entry.
+
+    Parameters
+    ----------
+    indicators : dict
+        ``{name: {"value", "unit", "signal"}}`` of :func:`summary`.
+
+    Returns
+    -------
+    dict
+        ``{name: value}`` (each in its indicator's unit; None when undefined).
+    """
     return {k: v["value"] for k, v in indicators.items()}
 
 
@@ -95,6 +117,21 @@ def summary(result, cfg: Config | None = None, *, noise_key: str = "simulate") -
     (e.g. FM4 of less than one revolution). ``ideal_indicators``: the same of the noiseless,
     point-sampled simulated signal, FM4/NA4/NB4 undefined there (``"undefined"``: why).
     ``measurement``: the chain the record was measured with (docs/INTERFACES.md, "Vibration summary").
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        A simulation (SI time histories).
+    cfg : itvms.config.Config, optional
+        Its configuration (the ``[sensor]`` chain; None: the chain the result carries, else the defaults).
+    noise_key : str
+        Seed key of the measurement background.
+
+    Returns
+    -------
+    dict
+        The summary (docs/INTERFACES.md, "Vibration summary"): frequencies in Hz, times in s, indicators
+        in the units they name.
     """
     report = result.report(result.sensor or chain_for(cfg), noise_key)
     info = result.info
@@ -151,7 +188,20 @@ _BAR = "{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}]"
 
 
 def params_for(table, cfg: Config) -> DynamicsParameters:
-    """Dynamics parameters of ``table`` with the settings and the operating point of ``cfg``."""
+    """Dynamics parameters of ``table`` with the settings and the operating point of ``cfg``.
+
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m over the angle of the angle gear, rad.
+    cfg : itvms.config.Config
+        Run configuration (``[dynamics]``, ``[operating]``: torque N m, speed rpm -> rad/s).
+
+    Returns
+    -------
+    dynamics.params.DynamicsParameters
+        The SI parameters of the vibration model.
+    """
     a = assemble(cfg)
     return parameters_from_table(
         table, a.dynamics, torque_Nm=a.operating.torque, speed_rad_s=a.operating.omega1
@@ -159,14 +209,42 @@ def params_for(table, cfg: Config) -> DynamicsParameters:
 
 
 def chain_for(cfg: Config | None) -> SensorChain:
-    """The measurement chain of the ``[sensor]`` section of ``cfg`` (None: the defaults)."""
+    """The measurement chain of the ``[sensor]`` section of ``cfg``.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config or None
+        Run configuration (None: the chain's defaults).
+
+    Returns
+    -------
+    dynamics.acquisition.SensorChain
+        Anti-alias filter, sampling and background of the measured signal (SI).
+    """
     return SensorChain() if cfg is None else SensorChain(**assemble(cfg).sensor)
 
 
 def simulate_run(table, cfg: Config, *, progress: str | None = None, **options: Any) -> SimulationResult:
-    """:func:`dynamics.integrate.simulate` with every setting of ``cfg``; ``options`` override
-    single solver / record settings (e.g. ``duration_s``). ``progress``: label of a progress bar on
-    stderr (None: no bar)."""
+    """:func:`dynamics.integrate.simulate` with every setting of ``cfg``, after the bounds and
+    plausibility guards of :mod:`itvms.pipeline.guards`.
+
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m over the angle of the angle gear, rad.
+    cfg : itvms.config.Config
+        Run configuration (parameters, sensor chain, run settings).
+    progress : str, optional
+        Label of a progress bar on stderr (None: no bar).
+    **options
+        Single solver / record settings overriding the config (e.g. ``duration_s`` in s,
+        ``rate_hz`` in Hz, ``warmup_revs``).
+
+    Returns
+    -------
+    dynamics.result.SimulationResult
+        The recorded time histories (SI).
+    """
     a = assemble(cfg)
     params = params_for(table, cfg)
     kw = {"sensor": chain_for(cfg), **RunSettings.of(a.dynamics).kwargs(), **options}
@@ -236,8 +314,19 @@ def simulate_case(
 
 
 def crack_window_deg(cfg: Config) -> tuple[float, float] | None:
-    """Angles of the cracked gear (deg) at which the cracked tooth enters and leaves contact: its
-    meshing interval, ``tooth x 360/z`` plus the contact ratio times ``360/z`` (``None``: no crack)."""
+    """Angles of the cracked gear at which the cracked tooth enters and leaves contact: its meshing
+    interval, ``tooth x 360/z`` plus the contact ratio times ``360/z``.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration (geometry and ``[crack]``).
+
+    Returns
+    -------
+    tuple of float or None
+        ``(start, end)`` in deg; None without a crack.
+    """
     a = assemble(cfg)
     if a.crack.type == "none":
         return None
@@ -249,7 +338,19 @@ def crack_window_deg(cfg: Config) -> tuple[float, float] | None:
 
 def write_logs(cfg: Config, runs, mcap=None, rrd=None, start_epoch_ns: int | None = None) -> None:
     """The MCAP and rerun logs of a run: every ``(name, result, table)`` of ``runs`` with a result (the
-    healthy pair first) in one file each (:func:`dynamics.logs.write_run_logs`)."""
+    healthy pair first) in one file each (:func:`dynamics.logs.write_run_logs`).
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration (stored in the logs, with the baseline for comparison).
+    runs : sequence of tuple
+        ``(name, SimulationResult or None, StiffnessTable)``; runs without a result are left out.
+    mcap, rrd : path, optional
+        The MCAP and rerun files to write (None: not written).
+    start_epoch_ns : int, optional
+        Log time of the record's start, ns since the Unix epoch.
+    """
     runs = [r for r in runs if r[1] is not None]
     if len(runs) == 1:  # one case: named after the file, as before
         stem = Path(mcap or rrd).stem
@@ -271,7 +372,21 @@ def write_logs(cfg: Config, runs, mcap=None, rrd=None, start_epoch_ns: int | Non
 
 
 def log_metadata(result: SimulationResult, cfg: Config) -> dict[str, Any]:
-    """Metadata of an MCAP / rerun log: the result's metadata plus the run configuration (JSON-clean)."""
+    """Metadata of an MCAP / rerun log: the result's metadata plus the run configuration.
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation.
+    cfg : itvms.config.Config
+        Its configuration.
+
+    Returns
+    -------
+    dict
+        JSON-clean metadata (SI values, the config in config units, the sensor chain at the output
+        rate in Hz).
+    """
     md = result.metadata()
     md["config"] = config_to_dict(cfg)
     md["sensor"] = chain_for(cfg).describe(float(result.rate_hz))  # the chain the indicators use

@@ -164,7 +164,7 @@ def test_plot_helpers_smoke(tmp_path):
     import matplotlib.pyplot as plt
 
     from dynamics.integrate import simulate
-    from dynamics.plots import plot_compare
+    from dynamics.overview_plots import plot_compare
     from dynamics.synthetic import baseline_like_table
     from tests.support import dyn_params
 

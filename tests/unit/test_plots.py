@@ -13,7 +13,8 @@ matplotlib.use("Agg")
 from support import dyn_params  # noqa: E402
 
 from dynamics.integrate import simulate  # noqa: E402
-from dynamics.plots import natural_frequencies_hz, save_overview  # noqa: E402
+from dynamics.overview_plots import save_overview  # noqa: E402
+from dynamics.plots import natural_frequencies_hz  # noqa: E402
 from dynamics.synthetic import baseline_like_table  # noqa: E402
 
 
