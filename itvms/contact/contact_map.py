@@ -228,7 +228,8 @@ def build_contact_map(
 
     Parameters
     ----------
-    pair : GearPair
+    pair : itvms.geometry.GearPair
+        The gear pair (path of contact, radii of curvature, face width; SI).
     material, lubricant, operating, surface, ehl
         SI inputs from :func:`itvms.assembly.assemble`.
     roughness : bool
@@ -241,9 +242,16 @@ def build_contact_map(
         Positions at which the local roughness and the contact stiffness are evaluated.
     n_loads : int
         Pair loads of the grid, log-spaced over ``load_range`` times the total normal load.
+    load_range : tuple of float
+        Smallest and largest pair load of the grid as fractions of the total normal load.
     total_load : float, optional
         Total normal mesh force F, N (default T/r_b1). Pair loads outside the grid are clamped, so a
         curve at another total load needs its own map (:func:`itvms.stiffness.contact_model_for`).
+
+    Returns
+    -------
+    ContactMap
+        Contact stiffness k_c (N/m), film thickness (m) and load shares over (position m, pair load N).
     """
     Er = reduced_modulus(material.E, material.nu)
     law = asperity_model(asperity, 0.5 * Er, material.hardness, material.nu)
@@ -297,10 +305,22 @@ def _map_of(s_c, loads, grid, psi, rough: bool, law, fallbacks, n_ehl_solves: in
 
 
 def asperity_summary(contact, healthy) -> dict:
-    """The ``asperity`` entry of the stiffness summary: the summit law, the plasticity index range
-    along the path and, over every tooth pair in contact during the revolution of ``healthy`` (a
-    :class:`itvms.mesh.MeshCurve`), the range of the share of the pair load carried by the summits and of
-    the share of that summit load past yield inception (both in %). Empty for a smooth contact."""
+    """The ``asperity`` entry of the stiffness summary (empty for a smooth contact).
+
+    Parameters
+    ----------
+    contact : ContactMap
+        The contact map of the run.
+    healthy : itvms.mesh.MeshCurve
+        The healthy curve over one revolution (its tooth pairs in contact).
+
+    Returns
+    -------
+    dict
+        The summit law, the plasticity index range along the path and, over every tooth pair in
+        contact, the range of the share of the pair load carried by the summits and of the share of
+        that summit load past yield inception (both in %).
+    """
     interface = getattr(contact, "interface", contact)
     if getattr(interface, "plasticity_index", None) is None:
         return {}

@@ -48,7 +48,28 @@ def _alpha_eta0(alpha, eta0) -> tuple[float, float]:
 
 
 def dimensionless_groups(w: float, R: float, u: float, E_reduced: float, eta0: float, alpha: float):
-    """Return (W, U, G) = (w/(E'R), eta0 u/(E'R), alpha E'), all dimensionless."""
+    """The dimensionless load, speed and material groups of a line contact (Dowson & Higginson 1966).
+
+    Parameters
+    ----------
+    w : float
+        Load per unit length, N/m.
+    R : float
+        Reduced radius of curvature, m.
+    u : float
+        Entrainment (mean rolling) speed, m/s.
+    E_reduced : float
+        Reduced modulus E', Pa.
+    eta0 : float
+        Ambient viscosity, Pa s.
+    alpha : float
+        Pressure-viscosity coefficient, 1/Pa.
+
+    Returns
+    -------
+    tuple of float
+        ``(W, U, G) = (w/(E'R), eta0 u/(E'R), alpha E')``, all dimensionless.
+    """
     w, R, u = positive("w", w), positive("R", R), positive("u", u)
     E, eta0, alpha = positive("E_reduced", E_reduced), positive("eta0", eta0), positive("alpha", alpha)
     return w / (E * R), eta0 * u / (E * R), alpha * E
@@ -94,7 +115,19 @@ def dowson_higginson_hmin(
 ) -> float:
     """Minimum film thickness of a smooth line contact, Dowson-Higginson: h_min/R = 2.65 U^0.70 G^0.54 W^-0.13.
 
-    Arguments as :func:`pan_hamrock`; returns h_min [m].
+    Parameters
+    ----------
+    w, R, u, E_reduced : float
+        Load per length [N/m], reduced radius [m], entrainment (mean) speed [m/s], reduced modulus [Pa].
+    alpha : float or Lubricant
+        Pressure-viscosity coefficient [1/Pa], or a :class:`Lubricant` (as in :func:`pan_hamrock`).
+    eta0 : float, optional
+        Ambient viscosity [Pa s]; required (keyword) when ``alpha`` is a number.
+
+    Returns
+    -------
+    float
+        h_min [m].
 
     References
     ----------

@@ -46,6 +46,11 @@ def log_kernel_coefficients(n: int, dx: float) -> np.ndarray:
         Number of grid nodes.
     dx : float
         Uniform grid spacing (any length unit; the result is in that unit times ln of that unit).
+
+    Returns
+    -------
+    numpy.ndarray
+        The ``n`` coefficients (unit of ``dx`` times ln of that unit).
     """
     t = np.arange(n, dtype=float) * dx
     return (_g2(t + dx) - 2.0 * _g2(t) + _g2(t - dx)) / dx
@@ -67,5 +72,10 @@ def deformation_matrix(n: int, dx: float) -> np.ndarray:
         Number of nodes of the uniform grid.
     dx : float
         Grid spacing in Hertz half-widths.
+
+    Returns
+    -------
+    numpy.ndarray
+        The ``(n, n)`` matrix (dimensionless, read-only).
     """
     return _deformation_matrix_cached(int(n), float(dx))

@@ -106,17 +106,34 @@ class Lubricant:
 def lubricant_laws(spec) -> Lubricant:
     """The pressure-viscosity (Roelands) and pressure-density (Dowson-Higginson) laws of a lubricant.
 
-    ``spec`` is the SI lubricant of a run (:class:`itvms.assembly.Lubricant`: ``eta0`` Pa s, ``p0`` Pa,
-    ``Z``, ``rho0`` kg/m^3).
+    Parameters
+    ----------
+    spec : itvms.assembly.Lubricant
+        The SI lubricant of a run (``eta0`` Pa s, ``p0`` Pa, ``Z``, ``rho0`` kg/m^3).
+
+    Returns
+    -------
+    Lubricant
+        The laws' constants for the EHL solver (SI).
     """
     return Lubricant(eta0_Pas=spec.eta0, p0_Pa=spec.p0, Z=spec.Z, rho0_kg_m3=spec.rho0)
 
 
 def roelands_alpha(lubricant: Lubricant) -> float:
-    """Initial pressure-viscosity coefficient of the Roelands law, alpha = d(ln eta)/dp at p = 0 [1/Pa].
+    """Initial pressure-viscosity coefficient of the Roelands law, alpha = d(ln eta)/dp at p = 0.
 
     ``alpha = Z (ln eta0 + 9.67) / p0``; for Table 1 (0.05 Pa s, 1.96e8 Pa, 0.68) alpha = 2.32e-8 1/Pa.
     This is the alpha entering the material parameter G = alpha E' of the film-thickness formulas.
+
+    Parameters
+    ----------
+    lubricant : Lubricant
+        Roelands constants (``eta0_Pas`` Pa s, ``p0_Pa`` Pa, ``Z``).
+
+    Returns
+    -------
+    float
+        alpha, 1/Pa.
     """
     if not isinstance(lubricant, Lubricant):
         raise ConfigError(f"lubricant must be an itvms.contact.ehl.Lubricant; got {type(lubricant).__name__}")

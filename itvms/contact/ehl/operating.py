@@ -38,6 +38,8 @@ class PitchPoint:
 def pitch_point_conditions(pair, material, operating) -> PitchPoint:
     """Pitch-point contact conditions of ``pair`` (Table 1 by default).
 
+    Table 1 gives w = 1.478e5 N/m, R = 7.388 mm, u = 1.547 m/s, E' = 231.3 GPa.
+
     Parameters
     ----------
     pair : itvms.geometry.GearPair
@@ -47,7 +49,10 @@ def pitch_point_conditions(pair, material, operating) -> PitchPoint:
     operating : itvms.assembly.OperatingPoint
         Pinion torque ``torque`` N m and speed ``omega1`` rad/s.
 
-    Table 1 gives w = 1.478e5 N/m, R = 7.388 mm, u = 1.547 m/s, E' = 231.3 GPa.
+    Returns
+    -------
+    PitchPoint
+        Load per length N/m, reduced radius m, entrainment speed m/s, reduced modulus Pa, normal force N.
     """
     alpha_w = pair.alpha_w
     rb1, rb2 = pair.pinion.r_b, pair.wheel.r_b

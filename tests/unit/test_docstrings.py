@@ -1,0 +1,82 @@
+"""numpydoc Parameters / Returns on every public function of the modules listed here (numpydoc's
+validator, ``numpydoc.validate``: GL08 no docstring, PR01 a parameter not documented, RT01 no
+Returns section of a function that returns a value).
+
+The list grows module by module until it holds the whole of itvms, dynamics and fmu; a module that
+joins it stays documented. ``python tests/unit/test_docstrings.py`` prints the count over all
+public functions of the three packages.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+import sys
+
+import pytest
+
+numpydoc_validate = pytest.importorskip("numpydoc.validate")
+
+#: modules whose public functions are all documented (Parameters with units, Returns)
+CHECKED = (
+    "itvms.pipeline.simulation",
+    "itvms.pipeline.guards",
+    "itvms.pipeline.job",
+    "itvms.pipeline.fmu_build",
+    "itvms.pool",
+    "itvms.contact.model",
+    "itvms.contact.contact_map",
+    "itvms.contact.ehl.solver",
+    "itvms.contact.ehl.newton",
+    "itvms.contact.ehl.formulas",
+    "itvms.contact.ehl.kernel",
+    "itvms.contact.ehl.lubricant",
+    "itvms.contact.ehl.operating",
+    "dynamics.plots",
+    "dynamics.spectrum_plots",
+    "dynamics.overview_plots",
+    "dynamics.runup_plots",
+)
+#: the numpydoc checks kept
+CODES = {"GL08", "PR01", "RT01"}
+
+
+def public_functions(module_name: str) -> list[str]:
+    """Qualified names of the public functions defined in ``module_name``."""
+    mod = importlib.import_module(module_name)
+    return [
+        f"{module_name}.{name}"
+        for name, obj in vars(mod).items()
+        if not name.startswith("_") and inspect.isfunction(obj) and obj.__module__ == module_name
+    ]
+
+
+def missing(qualname: str) -> set[str]:
+    """The kept numpydoc error codes of one function."""
+    return {code for code, _ in numpydoc_validate.validate(qualname)["errors"]} & CODES
+
+
+@pytest.mark.parametrize("module_name", CHECKED)
+def test_public_functions_document_parameters_and_returns(module_name):
+    bad = {q: sorted(missing(q)) for q in public_functions(module_name)}
+    bad = {q: codes for q, codes in bad.items() if codes}
+    assert not bad, f"numpydoc Parameters/Returns missing (GL08/PR01/RT01): {bad}"
+
+
+def count(roots=("itvms", "dynamics", "fmu")) -> tuple[int, int]:
+    """(documented, public) functions of the packages, without the face itvms.app."""
+    names: list[str] = []
+    for root in roots:
+        pkg = importlib.import_module(root)
+        mods = [root] + [m.name for m in pkgutil.walk_packages(pkg.__path__, root + ".")]
+        for m in mods:
+            if m.startswith("itvms.app") or any(p.startswith("_") for p in m.split(".")[1:]):
+                continue
+            names += public_functions(m)
+    return sum(1 for q in names if not missing(q)), len(names)
+
+
+if __name__ == "__main__":
+    ok, total = count()
+    sys.stdout.write(f"public functions with Parameters/Returns: {ok} of {total}\n")
