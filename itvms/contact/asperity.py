@@ -53,6 +53,11 @@ def gw_integral(k: float, t: float) -> float:
     t : float
         Standardised separation d / σ_s.
 
+    Returns
+    -------
+    float
+        F_k(t) (dimensionless).
+
     Notes
     -----
     Limits: F_k(0) = 2^(k/2 - 1) Γ((k + 1)/2) / √π; F_k(t) ~ φ(t) Γ(k + 1) / t^(k+1) for t → +∞;
@@ -94,6 +99,11 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
         Hertz contact modulus E* = E'/2, Pa.
     A_n : float
         Nominal contact area, m².
+
+    Returns
+    -------
+    float
+        W_a, N.
     """
     E_star = _check("E_star", E_star, "Pa")
     A_n = _check("A_n (nominal area)", A_n, "m^2")
@@ -103,7 +113,24 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
 
 
 def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
-    """Asperity normal contact stiffness k_r = -dW_a/dd at separation d, N/m (arguments: :func:`gw_load`)."""
+    """Asperity normal contact stiffness k_r = -dW_a/dd at separation d, N/m (arguments: :func:`gw_load`).
+
+    Parameters
+    ----------
+    d : float
+        Separation between the mean plane of the summits and the flat, m.
+    stats : SurfaceStats
+        Composite surface statistics (n, β, σ_s).
+    E_star : float
+        Hertz contact modulus E* = E'/2, Pa.
+    A_n : float
+        Nominal contact area, m².
+
+    Returns
+    -------
+    float
+        k_r, N/m.
+    """
     E_star = _check("E_star", E_star, "Pa")
     A_n = _check("A_n (nominal area)", A_n, "m^2")
     s = stats.sigma_s
@@ -115,6 +142,18 @@ def gw_area_fraction(d: float, stats: SurfaceStats) -> float:
     """Real-to-nominal contact area ratio τ = A_r / A_n = π n β σ_s F_1(d/σ_s) (-).
 
     Not clipped: GW (no interaction between summits) becomes meaningless as τ approaches 1.
+
+    Parameters
+    ----------
+    d : float
+        Separation between the mean plane of the summits and the flat, m.
+    stats : SurfaceStats
+        Composite surface statistics (n, β, σ_s).
+
+    Returns
+    -------
+    float
+        τ (dimensionless).
     """
     s = stats.sigma_s
     return math.pi * stats.n_asperity * stats.beta * s * gw_integral(1.0, d / s)

@@ -32,7 +32,24 @@ ASPERITY_MODELS: dict[str, Callable[[float, float, float], AsperityModel]] = {
 
 def asperity_model(name: str, E_star: float, hardness: float, nu: float) -> AsperityModel:
     """The summit law ``name`` of :data:`ASPERITY_MODELS` for the contact modulus E* (Pa), the flank
-    hardness H (Pa) and Poisson's ratio ν."""
+    hardness H (Pa) and Poisson's ratio ν.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`ASPERITY_MODELS`.
+    E_star : float
+        Hertz contact modulus E* = E'/2, Pa.
+    hardness : float
+        Flank hardness H, Pa.
+    nu : float
+        Poisson's ratio.
+
+    Returns
+    -------
+    AsperityModel
+        The summit law (elastic Greenwood–Williamson or elastic–plastic Kogut–Etsion).
+    """
     try:
         make = ASPERITY_MODELS[name]
     except KeyError:

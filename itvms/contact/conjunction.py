@@ -39,6 +39,11 @@ def series_stiffness(k_elastic: ArrayLike, k_interface: ArrayLike) -> np.ndarray
         Elastic (Hertzian) stiffness of the two bodies, N/m, > 0.
     k_interface : array_like
         Stiffness of the interface layer k_r + k_o, N/m, > 0; ``inf`` (rigid layer) gives k_elastic exactly.
+
+    Returns
+    -------
+    numpy.ndarray
+        k, N/m.
     """
     ke = np.asarray(k_elastic, dtype=float)
     ki = np.asarray(k_interface, dtype=float)

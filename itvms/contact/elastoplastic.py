@@ -79,17 +79,60 @@ _XG, _WG = np.polynomial.legendre.leggauss(48)
 
 
 def ke_coefficient(nu: float) -> float:
-    """K = 0.454 + 0.41 ν, the maximum Hertz pressure at yield inception over H (Chang et al. 1987)."""
+    """K = 0.454 + 0.41 ν, the maximum Hertz pressure at yield inception over H (Chang et al. 1987).
+
+    Parameters
+    ----------
+    nu : float
+        Poisson's ratio.
+
+    Returns
+    -------
+    float
+        K (dimensionless).
+    """
     return 0.454 + 0.41 * in_range("nu (Poisson ratio)", nu, 0.0, 0.5)
 
 
 def critical_interference(beta: float, E_star: float, hardness: float, nu: float) -> float:
-    """ω_c = (π K H / (2 E*))² β, m: interference of yield inception of a summit of radius β (m)."""
+    """ω_c = (π K H / (2 E*))² β, m: interference of yield inception of a summit of radius β (m).
+
+    Parameters
+    ----------
+    beta : float
+        Summit radius, m.
+    E_star : float
+        Hertz contact modulus, Pa.
+    hardness : float
+        Hardness H, Pa.
+    nu : float
+        Poisson's ratio.
+
+    Returns
+    -------
+    float
+        ω_c, m.
+    """
     return (math.pi * ke_coefficient(nu) * hardness / (2.0 * E_star)) ** 2 * beta
 
 
 def plasticity_index(stats: SurfaceStats, E_star: float, hardness: float) -> float:
-    """Greenwood–Williamson plasticity index ψ = (E*/H) (σ_s/β)^½ (-)."""
+    """Greenwood–Williamson plasticity index ψ = (E*/H) (σ_s/β)^½ (-).
+
+    Parameters
+    ----------
+    stats : SurfaceStats
+        Composite surface statistics (σ_s, β in m).
+    E_star : float
+        Hertz contact modulus, Pa.
+    hardness : float
+        Hardness H, Pa.
+
+    Returns
+    -------
+    float
+        ψ (dimensionless).
+    """
     return E_star / hardness * math.sqrt(stats.sigma_s / stats.beta)
 
 
@@ -102,7 +145,20 @@ def _gauss(a: float, b: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def normal_density(z: np.ndarray, sigma: float) -> np.ndarray:
-    """Normal density of standard deviation ``sigma`` at ``z`` (1/m)."""
+    """Normal density of standard deviation ``sigma`` at ``z`` (1/m).
+
+    Parameters
+    ----------
+    z : numpy.ndarray
+        Heights, m.
+    sigma : float
+        Standard deviation, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        The density, 1/m.
+    """
     return np.exp(-0.5 * (z / sigma) ** 2) / (math.sqrt(2.0 * math.pi) * sigma)
 
 
@@ -112,6 +168,22 @@ def summit_nodes(law_breaks, d: float, sigma: float, top: float) -> tuple[np.nda
     The interval is cut where the summit law changes (``law_breaks``, m) and at the heights
     z = d + ω = 0, ±3 σ, ±6 σ, so that each piece has a smooth integrand; Gauss–Legendre on each. The first
     piece [0, ω_1] is mapped as ω = ω_1 v² (the Hertz law P ~ ω^(3/2) is smooth in v).
+
+    Parameters
+    ----------
+    law_breaks : sequence of float
+        Interferences at which the summit law changes, m.
+    d : float
+        Separation of the summits' mean plane, m.
+    sigma : float
+        Summit height deviation σ_s, m.
+    top : float
+        Upper end of the interference interval, m.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(omega, weights)``, both m.
     """
     cuts = {c for c in law_breaks if 0.0 < c < top}
     cuts |= {-d + k * sigma for k in (-6.0, -3.0, 0.0, 3.0, 6.0) if 0.0 < -d + k * sigma < top}

@@ -31,6 +31,20 @@ def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float |
 
     Note the factor 2: E' is twice the Hertz contact modulus E* of Johnson (1985). Gear 2 defaults to gear 1;
     with one material E' = E/(1 - ν²) (Table 1 steel, 212 GPa and 0.289: 231.3 GPa).
+
+    Parameters
+    ----------
+    E1 : float
+        Young's modulus of gear 1, Pa.
+    nu1 : float
+        Poisson's ratio of gear 1.
+    E2, nu2 : float, optional
+        The same of gear 2 (default: gear 1's).
+
+    Returns
+    -------
+    float
+        E', Pa.
     """
     E1 = positive("E1", E1, "Pa")
     E2 = E1 if E2 is None else positive("E2", E2, "Pa")
@@ -52,6 +66,11 @@ def hertz_half_width(w: float, R: float, E_reduced: float) -> float:
         Equivalent radius of curvature, m.
     E_reduced : float
         EHL reduced modulus E' (= 2 E*), Pa.
+
+    Returns
+    -------
+    float
+        b_H, m.
     """
     w = positive("w (load per unit length)", w, "N/m")
     R = positive("R (equivalent radius)", R, "m")
@@ -64,13 +83,42 @@ def hertz_line_contact(w: float, R: float, E_reduced: float) -> tuple[float, flo
 
     The pressure is p_H (1 - x²/b_H²)^(1/2); arguments as :func:`hertz_half_width` (Johnson 1985,
     Eqs. 4.43 and 4.45 with E* = E'/2).
+
+    Parameters
+    ----------
+    w : float
+        Load per unit face width, N/m.
+    R : float
+        Equivalent radius of curvature, m.
+    E_reduced : float
+        EHL reduced modulus E' (= 2 E*), Pa.
+
+    Returns
+    -------
+    tuple of float
+        ``(b_H, p_H)``: half-width, m, and peak pressure, Pa.
     """
     b = hertz_half_width(w, R, E_reduced)
     return b, 2.0 * w / (math.pi * b)
 
 
 def hertz_max_pressure(w: float, R: float, E_reduced: float) -> float:
-    """Maximum Hertz pressure p_H = 2 w / (π b_H), Pa (mean pressure over the zone is w / (2 b_H))."""
+    """Maximum Hertz pressure p_H = 2 w / (π b_H), Pa (mean pressure over the zone is w / (2 b_H)).
+
+    Parameters
+    ----------
+    w : float
+        Load per unit face width, N/m.
+    R : float
+        Equivalent radius of curvature, m.
+    E_reduced : float
+        EHL reduced modulus E' (= 2 E*), Pa.
+
+    Returns
+    -------
+    float
+        p_H, Pa.
+    """
     return hertz_line_contact(w, R, E_reduced)[1]
 
 
@@ -87,6 +135,11 @@ def dry_hertz_stiffness(E: float, nu: float, face_width: float) -> float:
         Poisson ratio, in [0, 0.5).
     face_width : float
         Face width b, m.
+
+    Returns
+    -------
+    float
+        k_h, N/m.
     """
     E = positive("E (Young's modulus)", E, "Pa")
     face_width = positive("face_width", face_width, "m")

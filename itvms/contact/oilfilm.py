@@ -59,6 +59,11 @@ def tait_relative_volume(p: float, B0: float, B0_prime: float) -> float:
         Isothermal bulk modulus at ambient pressure, Pa.
     B0_prime : float
         Its pressure derivative at ambient pressure (-).
+
+    Returns
+    -------
+    float
+        V/V0 (dimensionless).
     """
     _check_tait(p, B0, B0_prime)
     n1 = 1.0 + B0_prime
@@ -67,6 +72,20 @@ def tait_relative_volume(p: float, B0: float, B0_prime: float) -> float:
 
 def bulk_modulus(p: float, B0: float, B0_prime: float) -> float:
     """Isothermal tangent bulk modulus of the Tait equation, B(p) = (V/V0) (B0 + (1 + B0') p), Pa.
+
+    Parameters
+    ----------
+    p : float
+        Pressure above ambient, Pa, >= 0.
+    B0 : float
+        Isothermal bulk modulus at ambient pressure, Pa.
+    B0_prime : float
+        Its pressure derivative at ambient pressure (-).
+
+    Returns
+    -------
+    float
+        B(p), Pa.
 
     Raises
     ------
@@ -100,6 +119,11 @@ def oil_film_stiffness(B: float, A_n: float, h: float, tau: float = 0.0) -> floa
         Mean film thickness over the Hertz zone, m.
     tau : float
         Real (asperity) contact area fraction, in [0, 1].
+
+    Returns
+    -------
+    float
+        k_o, N/m.
     """
     for name, v, unit in (("B", B, "Pa"), ("A_n", A_n, "m^2"), ("h (mean film thickness)", h, "m")):
         if not (math.isfinite(v) and v > 0.0):
@@ -118,6 +142,22 @@ def pan_hamrock_film(R: float, u: float, eta0: float, alpha: float) -> Callable[
     The mean film over the Hertz zone is taken as the central film (the Hertz-zone film of a heavily loaded
     EHL contact is nearly parallel), the mean pressure over the zone as w / (2 b_H) and b as the Hertz
     half-width for (w, E_eff). For tests and estimates; the numerical solver is ``itvms.contact.ehl``.
+
+    Parameters
+    ----------
+    R : float
+        Equivalent radius of curvature, m.
+    u : float
+        Mean entrainment speed, m/s.
+    eta0 : float
+        Ambient viscosity, Pa s.
+    alpha : float
+        Pressure-viscosity coefficient, 1/Pa.
+
+    Returns
+    -------
+    callable
+        ``film(w N/m, E_eff Pa) -> (h_mean m, p_mean Pa, b m)``.
     """
 
     def film(w: float, E_eff: float) -> tuple[float, float, float]:

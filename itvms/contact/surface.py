@@ -396,6 +396,17 @@ def surface_stats(surface: WMSurface) -> SurfaceStats:
 
     independent of the seed. m0 is the areal (and, up to the ridge normal to x, the profile) height variance.
     Ra assumes Gaussian heights.
+
+    Parameters
+    ----------
+    surface : WMSurface
+        The Weierstrass–Mandelbrot surface (G, L in m; D dimensionless).
+
+    Returns
+    -------
+    SurfaceStats
+        Spectral moments (m^2, dimensionless, 1/m^2), summit density (1/m^2), radius (m), height
+        deviation (m), Ra (m).
     """
     C2 = surface.amplitude**2
     a2 = surface.weights**2
@@ -480,5 +491,15 @@ def composite_stats(a: SurfaceStats, b: SurfaceStats) -> SurfaceStats:
     The composite of two uncorrelated surfaces against a flat is the usual reduction of a rough-on-rough
     contact (Greenwood & Tripp 1970/71): the spectral moments add, m_i = m_i^(a) + m_i^(b), and the
     asperity parameters follow from :func:`stats_from_moments` (Ra from the Gaussian relation).
+
+    Parameters
+    ----------
+    a, b : SurfaceStats
+        The two surfaces' statistics (SI).
+
+    Returns
+    -------
+    SurfaceStats
+        The composite surface's statistics (SI).
     """
     return stats_from_moments(a.m0 + b.m0, a.m2 + b.m2, a.m4 + b.m4)
