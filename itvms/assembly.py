@@ -249,7 +249,18 @@ def _gear(cfg: Config) -> GearInputs:
 
 
 def assemble(cfg: Config) -> Assembly:
-    """Turn a validated :class:`~itvms.config.Config` into the SI parameter objects of one run."""
+    """Turn a validated :class:`~itvms.config.Config` into the SI parameter objects of one run.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration. (config units).
+
+    Returns
+    -------
+    Assembly
+        The SI parameters (m, Pa, N m, rad/s, rad ...).
+    """
     mat, lub, op, s, c, e, m, t = (
         cfg.material,
         cfg.lubricant,

@@ -61,6 +61,17 @@ def atomic_write(path, write: Callable, *, binary: bool, error: type[Exception] 
     """Call ``write(fh)`` on a temporary file beside ``path`` and move it into place.
 
     ``error`` is raised (naming the directory) when the target directory does not exist.
+
+    Parameters
+    ----------
+    path : path
+        Target file.
+    write : callable
+        ``write(fh)`` writes the content to the open file.
+    binary : bool
+        Open the temporary file in binary mode.
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
     """
     path, directory = _target(path, error)
     fd, tmp = _mkstemp(path, prefix=f".{path.name}.", suffix=".tmp", dir=directory)
@@ -83,17 +94,49 @@ def atomic_write(path, write: Callable, *, binary: bool, error: type[Exception] 
 
 
 def atomic_write_bytes(path, data: bytes, *, error: type[Exception] = ItvmsError) -> None:
-    """Write ``data`` to ``path`` atomically."""
+    """Write ``data`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : path
+        Target file.
+    data : bytes
+        Content.
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
+    """
     atomic_write(path, lambda fh: fh.write(data), binary=True, error=error)
 
 
 def atomic_write_text(path, text: str, *, error: type[Exception] = ItvmsError) -> None:
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    """Write ``text`` (UTF-8) to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : path
+        Target file.
+    text : str
+        Content (UTF-8).
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
+    """
     atomic_write(path, lambda fh: fh.write(text), binary=False, error=error)
 
 
 def atomic_savetxt(path, columns, header: str, *, error: type[Exception] = ItvmsError) -> None:
-    """Write equal-length 1-D arrays as comma-separated columns (full precision) with a ``#`` header."""
+    """Write equal-length 1-D arrays as comma-separated columns (full precision) with a ``#`` header.
+
+    Parameters
+    ----------
+    path : path
+        Target CSV file.
+    columns : sequence of array_like
+        Equal-length 1-D columns (units as named in the header).
+    header : str
+        Comma-separated column names.
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
+    """
     data = np.column_stack(columns)
     atomic_write(
         path,
@@ -109,6 +152,18 @@ def unique_temp_path(path, *, error: type[Exception] = ItvmsError) -> Path:
     The name is ``.<name>.<pid>.<random>.partial``: hidden, same directory (so that ``os.replace`` is
     atomic), never shared by two writers, and recognisably unfinished if its writer dies.
     ``error`` is raised (naming the directory) when the target directory does not exist.
+
+    Parameters
+    ----------
+    path : path
+        The target file.
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
+
+    Returns
+    -------
+    pathlib.Path
+        The created temporary file.
     """
     path, directory = _target(path, error)
     fd, tmp = _mkstemp(path, prefix=f".{path.name}.{os.getpid()}.", suffix=".partial", dir=directory)
@@ -117,7 +172,15 @@ def unique_temp_path(path, *, error: type[Exception] = ItvmsError) -> Path:
 
 
 def commit_temp(tmp, path) -> None:
-    """Make the finished file ``tmp`` durable (fsync) and move it to ``path`` atomically (last one wins)."""
+    """Make the finished file ``tmp`` durable (fsync) and move it to ``path`` atomically (last one wins).
+
+    Parameters
+    ----------
+    tmp : path
+        The finished temporary file.
+    path : path
+        The target file.
+    """
     tmp, path = Path(tmp), Path(path)
     with open(tmp, "rb+") as fh:
         os.fsync(fh.fileno())
@@ -130,6 +193,18 @@ def atomic_path(path, *, error: type[Exception] = ItvmsError) -> Iterator[Path]:
     """Yield a unique temporary path beside ``path`` to write to; on success move it into place.
 
     When the body raises (or is interrupted) the temporary file is removed and ``path`` is untouched.
+
+    Parameters
+    ----------
+    path : path
+        The target file.
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary path to write to.
     """
     tmp = unique_temp_path(path, error=error)
     try:
@@ -148,6 +223,22 @@ def atomic_savefig(fig, path, *, error: type[Exception] = ItvmsError, **savefig_
 
     The image format follows the suffix of ``path`` (``.png`` when it has none), since the temporary
     name ends in ``.partial``. Returns ``path``; the figure is left open.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : path
+        Target image file.
+    error : type of Exception
+        Raised (naming the directory) when the target directory does not exist.
+    **savefig_kwargs
+        Passed to ``fig.savefig`` (e.g. ``dpi``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
     """
     path = Path(path)
     fmt = savefig_kwargs.pop("format", None) or (path.suffix[1:].lower() or "png")

@@ -11,7 +11,22 @@ __all__ = ["positive", "in_range"]
 
 
 def positive(name: str, value: Any, unit: str = "") -> float:
-    """``float(value)`` if it is finite and > 0, else :class:`ConfigError` ``"<name> must be in (0, inf) ..."``."""
+    """``float(value)`` if it is finite and > 0, else :class:`ConfigError` ``"<name> must be in (0, inf) ..."``.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the message.
+    value : Any
+        The value.
+    unit : str
+        Its unit (for the message).
+
+    Returns
+    -------
+    float
+        The value.
+    """
     u = f" {unit}" if unit else ""
     try:
         v = float(value)
@@ -23,7 +38,24 @@ def positive(name: str, value: Any, unit: str = "") -> float:
 
 
 def in_range(name: str, value: Any, lo: float, hi: float, unit: str = "") -> float:
-    """``float(value)`` if it is finite and in [lo, hi], else :class:`ConfigError` naming the range."""
+    """``float(value)`` if it is finite and in [lo, hi], else :class:`ConfigError` naming the range.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name for the message.
+    value : Any
+        The value.
+    lo, hi : float
+        Closed range, in ``unit``.
+    unit : str
+        Its unit (for the message).
+
+    Returns
+    -------
+    float
+        The value.
+    """
     u = f" {unit}" if unit else ""
     try:
         v = float(value)

@@ -61,7 +61,20 @@ class FoundationRangeWarning(UserWarning):
 
 
 def sainsot_coefficients(h_f: float, theta_f: float) -> dict[str, float]:
-    """The four coefficients L*, M*, P*, Q* for ``h_f = r_f/r_int`` and root half-angle ``theta_f``."""
+    """The four coefficients L*, M*, P*, Q* for ``h_f = r_f/r_int`` and root half-angle ``theta_f``.
+
+    Parameters
+    ----------
+    h_f : float
+        r_f / r_int (dimensionless).
+    theta_f : float
+        Root half-angle, rad.
+
+    Returns
+    -------
+    dict
+        ``{"L", "M", "P", "Q"}`` (dimensionless).
+    """
     out = {}
     for name, (A, B, C, D, E, F) in _SAINSOT.items():
         out[name] = A / theta_f**2 + B * h_f**2 + C * h_f / theta_f + D / theta_f + E * h_f + F
@@ -84,6 +97,11 @@ def beam_integrals(weights, X, Y, dX, xb, yb, beta, E: float, nu: float, b: floa
     h : array or None
         Effective section height for bending and shear (cracked tooth); None = healthy ``2 Y``.
         The axial term always uses the healthy section (paper section 2.5).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Bending, shear and axial compliances of the P contact points, m/N.
     """
     G = E / (2.0 * (1.0 + nu))
     h_healthy = 2.0 * Y

@@ -162,6 +162,18 @@ def crack_length(spec, y_E: float) -> float:
 
     ``size = "depth_pct"``: penetration q sin(υ) = depth × y_E (half-thickness reference) or depth × 2 y_E
     (full-thickness reference); ``"depth_mm"``: q sin(υ) = ``depth_length``; ``"length_mm"``: q = ``length``.
+
+    Parameters
+    ----------
+    spec : itvms.assembly.CrackSpec
+        The crack (SI).
+    y_E : float
+        Half-thickness of the tooth at the crack start, m.
+
+    Returns
+    -------
+    float
+        q, m.
     """
     ups = float(spec.angle)
     if spec.size == "length_mm":
@@ -201,6 +213,18 @@ def build_crack(gear: GearGeometry, spec) -> CrackGeometry | None:
     (fraction), ``path``. A crack whose tip passes the centre line (more than 100 % of the half-thickness)
     keeps the limit-line section rule with the tip on the far side; it is refused where the tooth ends:
     the tip in the rim or the bore, or the limit line leaving the tooth through the opposite flank.
+
+    Parameters
+    ----------
+    gear : GearGeometry
+        The cracked gear.
+    spec : itvms.assembly.CrackSpec
+        The crack (SI).
+
+    Returns
+    -------
+    CrackGeometry or None
+        The crack (SI).
     """
     kind = spec.type
     if kind == "none" or _size_zero(spec):

@@ -53,6 +53,18 @@ QUANTILES: tuple[float, float] = (5.0, 95.0)
 def ensemble_seeds(cfg: Config, n: int) -> tuple[int, ...]:
     """Seeds ``surface.seed ... surface.seed + n - 1`` of an ``n``-realisation ensemble.
 
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    n : int
+        Ensemble size, >= 1.
+
+    Returns
+    -------
+    tuple of int
+        The seeds.
+
     Raises
     ------
     ConfigError
@@ -69,12 +81,38 @@ def ensemble_seeds(cfg: Config, n: int) -> tuple[int, ...]:
 
 
 def realisation_config(cfg: Config, seed: int) -> Config:
-    """``cfg`` with ``surface.seed = seed`` (one realisation of the rough surface)."""
+    """``cfg`` with ``surface.seed = seed`` (one realisation of the rough surface).
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    seed : int
+        Seed of the W–M surface phases.
+
+    Returns
+    -------
+    itvms.config.Config
+        The realisation's configuration.
+    """
     return cfg.with_(surface={"seed": int(seed)})
 
 
 def band(values, axis: int = 0) -> dict[str, Any]:
-    """``{"mean", "p05", "p95"}`` of ``values`` along ``axis`` (floats for 1-D input, arrays otherwise)."""
+    """``{"mean", "p05", "p95"}`` of ``values`` along ``axis`` (floats for 1-D input, arrays otherwise).
+
+    Parameters
+    ----------
+    values : array_like
+        Realisations (any unit).
+    axis : int
+        Axis of the realisations.
+
+    Returns
+    -------
+    dict
+        ``{"mean", "p05", "p95"}`` in the unit of ``values``.
+    """
     v = np.asarray(values, dtype=float)
     lo, hi = np.percentile(v, QUANTILES, axis=axis)
     mean = np.mean(v, axis=axis)
@@ -88,6 +126,16 @@ def band_of_summaries(summaries: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
 
     Strings (model label, angle gear) are left out; a list of numbers gives a list of bands; a key
     missing from some realisation (a figure that exists only for some surfaces) is left out.
+
+    Parameters
+    ----------
+    summaries : sequence of mapping
+        The stiffness summaries of the realisations.
+
+    Returns
+    -------
+    dict
+        The same nesting with a :func:`band` at every numerical leaf (units of the summaries).
     """
     first = summaries[0]
     out: dict[str, Any] = {}
@@ -201,6 +249,11 @@ def run_ensemble(
     table, loads_N
         Also compute the raw table curves over the load axis ``loads_N`` (N) of each realisation
         (for :func:`ensemble_table`); without a load axis the table curve is the cracked/healthy curve.
+
+    Returns
+    -------
+    EnsembleResult
+        The seeds, summaries and curves (k in N/m over the angle in rad) of the realisations.
     """
     if not isinstance(cfg, Config):
         raise TypeError(f"run_ensemble needs a Config (it sets surface.seed); got {type(cfg).__name__}")
@@ -244,6 +297,20 @@ def ensemble_table(
     revolution-mean stiffness ``mean_k_N_per_m`` and the largest pointwise half-width of the 5–95 %
     band relative to the mean ``max_band_halfwidth_pct`` (both over the curves stored in the table),
     and the band of every summary figure (``summary``), see :meth:`EnsembleResult.summary`.
+
+    Parameters
+    ----------
+    ens : EnsembleResult
+        The ensemble (computed with ``table=True``).
+    healthy : bool
+        The healthy curves instead of the cracked ones.
+    regularise_deg : float, optional
+        Regularisation width, deg (default: the configuration's).
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The mean-curve table (k in N/m).
     """
     which = "healthy" if healthy else "cracked"
     if ens.k_table is not None:

@@ -74,6 +74,18 @@ def storage_error(exc: OSError, path: os.PathLike | str | None = None) -> Storag
     The message names the file (``path``, else the exception's file name), the fault, and for a full
     device the free space left there, e.g. ``cannot write out/t.npz: no space left on the device
     (0.0 MiB free in out; free some space or write elsewhere)``.
+
+    Parameters
+    ----------
+    exc : OSError
+        The fault.
+    path : path, optional
+        The file being written.
+
+    Returns
+    -------
+    StorageError or None
+        The error, None for an OS error that is not a storage fault.
     """
     what = STORAGE_ERRNOS.get(exc.errno) if exc.errno is not None else None
     if what is None:

@@ -39,12 +39,34 @@ __all__ = [
 
 
 def inv(alpha):
-    """Involute function inv(a) = tan(a) - a."""
+    """Involute function inv(a) = tan(a) - a.
+
+    Parameters
+    ----------
+    alpha : float or array_like
+        Pressure angle, rad.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        inv(alpha), rad.
+    """
     return np.tan(alpha) - alpha
 
 
 def inv_inverse(value: float) -> float:
-    """Inverse of the involute function on [0, pi/2) (Newton from Cheng's start value)."""
+    """Inverse of the involute function on [0, pi/2) (Newton from Cheng's start value).
+
+    Parameters
+    ----------
+    value : float
+        inv(alpha), >= 0.
+
+    Returns
+    -------
+    float
+        The angle, rad.
+    """
     if value < 0:
         raise GeometryError(f"involute function value must be >= 0; got {value!r}")
     a = (3.0 * value) ** (1.0 / 3.0)  # small-angle start: inv(a) ~ a^3/3
@@ -65,6 +87,20 @@ def working_pressure_angle(alpha: float, x1: float, x2: float, z1: int, z2: int)
     """Working (operating) pressure angle of a zero-backlash pair, rad (ISO 21771:2007).
 
     inv α_w = inv α + 2 tan α (x1 + x2)/(z1 + z2); α_w = α (to rounding) without profile shift.
+
+    Parameters
+    ----------
+    alpha : float
+        Pressure angle of the basic rack, rad.
+    x1, x2 : float
+        Profile shift coefficients.
+    z1, z2 : int
+        Tooth numbers.
+
+    Returns
+    -------
+    float
+        α_w, rad.
     """
     val = float(inv(alpha)) + 2.0 * (x1 + x2) * math.tan(alpha) / (z1 + z2)
     return inv_inverse(val)
@@ -476,7 +512,28 @@ class GearPair:
 
 
 def build_gear(z, module, pressure_angle, x, ha, hf, rho_f, bore_radius) -> GearGeometry:
-    """One gear (SI: module m, pressure angle rad, bore radius m; rack coefficients in modules)."""
+    """One gear (SI: module m, pressure angle rad, bore radius m; rack coefficients in modules).
+
+    Parameters
+    ----------
+    z : int
+        Tooth number.
+    module : float
+        Module, m.
+    pressure_angle : float
+        Pressure angle, rad.
+    x : float
+        Profile shift coefficient.
+    ha, hf, rho_f : float
+        Basic-rack addendum, dedendum and cutter tip radius, in modules.
+    bore_radius : float
+        Bore radius, m.
+
+    Returns
+    -------
+    GearGeometry
+        The gear (SI).
+    """
     return GearGeometry(
         z=int(z),
         module=float(module),
@@ -508,6 +565,28 @@ def build_pair(
 
     ``ha``, ``hf``, ``rho_f``: basic-rack addendum, dedendum and cutter tip radius in units of the
     module. :func:`itvms.assembly.assemble` derives these from a configuration.
+
+    Parameters
+    ----------
+    z1, z2 : int
+        Tooth numbers.
+    module : float
+        Module, m.
+    pressure_angle : float
+        Pressure angle, rad.
+    face_width : float
+        Face width, m.
+    x1, x2 : float
+        Profile shift coefficients.
+    bore_radius1, bore_radius2 : float
+        Bore radii, m.
+    ha, hf, rho_f : float
+        Basic-rack addendum, dedendum and cutter tip radius, in modules.
+
+    Returns
+    -------
+    GearPair
+        The pair (SI).
     """
     pair = GearPair(
         pinion=build_gear(z1, module, pressure_angle, x1, ha, hf, rho_f, bore_radius1),

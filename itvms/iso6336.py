@@ -106,6 +106,18 @@ def iso6336_basic_rack_factor(hfp_over_m: float = 1.25, alpha_pn_deg: float = 20
 
     h_fP is the dedendum of the basic rack of the gear (the cutter addendum), α_Pn its pressure angle in
     degrees. ISO 53 profile A (h_fP = 1.25 m_n, 20°) gives 0.975.
+
+    Parameters
+    ----------
+    hfp_over_m : float
+        h_fP / m_n.
+    alpha_pn_deg : float
+        α_Pn, deg.
+
+    Returns
+    -------
+    float
+        C_B (dimensionless).
     """
     return (1.0 + 0.5 * (1.2 - hfp_over_m)) * (1.0 - 0.02 * (20.0 - alpha_pn_deg))
 
@@ -114,6 +126,16 @@ def iso6336_validity(x1: float, x2: float) -> list[str]:
     """Conditions of ISO 6336-1 method B for c′_th that (x1, x2) violate (empty list = within them).
 
     The coefficient fit holds for external steel gears with x1 ≥ x2 and −0.5 ≤ x1 + x2 ≤ 2.0.
+
+    Parameters
+    ----------
+    x1, x2 : float
+        Profile shift coefficients.
+
+    Returns
+    -------
+    list of str
+        The violated conditions.
     """
     bad = []
     if x1 < x2:
@@ -121,6 +143,22 @@ def iso6336_validity(x1: float, x2: float) -> list[str]:
     if not -0.5 <= x1 + x2 <= 2.0:
         bad.append(f"-0.5 <= x1 + x2 <= 2.0 required; got {x1 + x2!r}")
     return bad
+
+
+def _q_prime(x1: float, x2: float, zn1: float, zn2: float) -> float:
+    """q′ of ISO 6336-1 method B (table of the coefficients C1..C9), mm µm/N."""
+    c = ISO6336_C
+    return (
+        c["C1"]
+        + c["C2"] / zn1
+        + c["C3"] / zn2
+        + c["C4"] * x1
+        + c["C5"] * x1 / zn1
+        + c["C6"] * x2
+        + c["C7"] * x2 / zn2
+        + c["C8"] * x1**2
+        + c["C9"] * x2**2
+    )
 
 
 def iso6336_stiffness(
@@ -155,6 +193,21 @@ def iso6336_stiffness(
         Transverse contact ratio ε_α.
     face_width_m : float
         Face width b, m.
+    hfp_over_m : float
+        Basic-rack dedendum h_fP / m_n.
+    alpha_pn_deg : float
+        Basic-rack pressure angle, deg.
+    beta_deg : float
+        Helix angle, deg.
+    C_R : float
+        Gear blank factor (1: solid).
+    line_load_N_mm : float, optional
+        F_t K_A / b, N/mm (None: at least 100 N/mm).
+
+    Returns
+    -------
+    ISO6336Stiffness
+        q′ (mm µm/N), c′ and c_γα (N/(mm µm)), the factors; ``single_N_m`` / ``mesh_N_m``: times the face width, N/m.
     """
     if z1 < 1 or z2 < 1:
         raise ConfigError(f"z1, z2 (tooth numbers) must be positive; got {z1!r}, {z2!r}")
@@ -162,18 +215,7 @@ def iso6336_stiffness(
         raise ConfigError(f"face_width_m must be > 0 m; got {face_width_m!r}")
     cb = math.cos(math.radians(beta_deg))
     zn1, zn2 = z1 / cb**3, z2 / cb**3
-    c = ISO6336_C
-    q = (
-        c["C1"]
-        + c["C2"] / zn1
-        + c["C3"] / zn2
-        + c["C4"] * x1
-        + c["C5"] * x1 / zn1
-        + c["C6"] * x2
-        + c["C7"] * x2 / zn2
-        + c["C8"] * x1**2
-        + c["C9"] * x2**2
-    )
+    q = _q_prime(x1, x2, zn1, zn2)
     c_th = 1.0 / q
     c_b = iso6336_basic_rack_factor(hfp_over_m, alpha_pn_deg)
     c_f = 1.0 if line_load_N_mm is None or line_load_N_mm >= 100.0 else (line_load_N_mm / 100.0) ** 0.25

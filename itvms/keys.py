@@ -251,6 +251,30 @@ def key(
 
     The section and field name and the type are filled in by :func:`section_keys` from the
     dataclass the field belongs to.
+
+    Parameters
+    ----------
+    default : Any
+        Default value (config units).
+    unit : str
+        Unit of the value in the config.
+    doc : str
+        Meaning.
+    table : str
+        Whether the key changes the stiffness table.
+    lo, hi : float, optional
+        Range bounds (config units).
+    lo_open, hi_open : bool
+        Open bounds.
+    choices : tuple of str, optional
+        The allowed values of a string key.
+    stem_unit : bool
+        Whether the SI name carries the unit.
+
+    Returns
+    -------
+    dataclasses.Field
+        The field, its :class:`Key` in the metadata.
     """
     if unit not in UNITS:
         raise ValueError(f"unknown config unit {unit!r}; known: {', '.join(UNITS)}")
@@ -283,7 +307,20 @@ def _type_of(f: dataclasses.Field) -> str:
 
 
 def section_keys(section: str, cls: type) -> Iterator[Key]:
-    """The :class:`Key` of every field of the section dataclass ``cls`` named ``section``."""
+    """The :class:`Key` of every field of the section dataclass ``cls`` named ``section``.
+
+    Parameters
+    ----------
+    section : str
+        Section name.
+    cls : type
+        The section dataclass.
+
+    Yields
+    ------
+    Key
+        One per field.
+    """
     for f in dataclasses.fields(cls):
         spec = f.metadata.get("key")
         if spec is None:
@@ -292,7 +329,18 @@ def section_keys(section: str, cls: type) -> Iterator[Key]:
 
 
 def markdown_table(keys: Iterator[Key] | list[Key]) -> str:
-    """The documentation table of ``keys``: key, default, unit, valid range, table, meaning."""
+    """The documentation table of ``keys``: key, default, unit, valid range, table, meaning.
+
+    Parameters
+    ----------
+    keys : iterable of Key
+        The keys.
+
+    Returns
+    -------
+    str
+        The Markdown table.
+    """
     rows = [
         "| key | default | unit | valid range | changes the table | meaning |",
         "|---|---|---|---|---|---|",

@@ -67,6 +67,22 @@ def iso_ratio(k_mean: float, gear, contact_ratio: float, youngs_modulus: float) 
 
     ``gear``: :class:`itvms.assembly.GearInputs`. ISO's c′ is for steel (E_st = 206 GPa); other
     materials scale with E / E_st (ISO 6336-1, clause 9). The light-load factor C_F is not applied.
+
+    Parameters
+    ----------
+    k_mean : float
+        Revolution-mean healthy mesh stiffness, N/m.
+    gear : itvms.assembly.GearInputs
+        The pair's gear data (tooth numbers, profile shifts, face width m).
+    contact_ratio : float
+        Transverse contact ratio.
+    youngs_modulus : float
+        Young's modulus of the gears, Pa.
+
+    Returns
+    -------
+    tuple of float
+        ``(ratio, c_gamma_alpha_b)``: dimensionless ratio and the ISO mesh stiffness, N/m.
     """
     iso = iso6336_stiffness(gear.z1, gear.z2, gear.x1, gear.x2, contact_ratio, gear.face_width)
     ref = iso.mesh_N_m * youngs_modulus / E_STEEL_ISO_PA
@@ -77,6 +93,22 @@ def check_mesh_stiffness(k_mean: float, gear, contact_ratio: float, youngs_modul
     """Compare the revolution-mean healthy mesh stiffness with ISO 6336-1 (see the module notes).
 
     Returns the warning text (also issued as :class:`PlausibilityWarning`) or None.
+
+    Parameters
+    ----------
+    k_mean : float
+        Revolution-mean healthy mesh stiffness, N/m.
+    gear : itvms.assembly.GearInputs
+        The pair's gear data.
+    contact_ratio : float
+        Transverse contact ratio.
+    youngs_modulus : float
+        Young's modulus of the gears, Pa.
+
+    Returns
+    -------
+    str or None
+        The warning text (also issued as :class:`PlausibilityWarning`), None when plausible.
 
     Raises
     ------
@@ -109,6 +141,24 @@ def pitch_point_pressure(torque: float, r_b1: float, r_b2: float, alpha_w: float
     """Maximum Hertz pressure at the pitch point with the whole normal load on one pair, Pa.
 
     F_n = T / r_b1, w = F_n / b, R = R1 R2 / (R1 + R2) with R_i = r_bi tan α_w (Johnson 1985, eq. 4.45).
+
+    Parameters
+    ----------
+    torque : float
+        Pinion torque, N m.
+    r_b1, r_b2 : float
+        Base radii, m.
+    alpha_w : float
+        Working pressure angle, rad.
+    face_width : float
+        Face width, m.
+    E, nu : float
+        Young's modulus, Pa, and Poisson's ratio.
+
+    Returns
+    -------
+    float
+        p_H, Pa.
     """
     w = torque / r_b1 / face_width
     R1, R2 = r_b1 * math.tan(alpha_w), r_b2 * math.tan(alpha_w)
@@ -116,7 +166,20 @@ def pitch_point_pressure(torque: float, r_b1: float, r_b2: float, alpha_w: float
 
 
 def check_contact_pressure(p_max: float, torque: float) -> str | None:
-    """Warning text (also issued) when the Hertz pressure ``p_max`` exceeds :data:`MAX_CONTACT_PRESSURE_PA`."""
+    """Warning text (also issued) when the Hertz pressure ``p_max`` exceeds :data:`MAX_CONTACT_PRESSURE_PA`.
+
+    Parameters
+    ----------
+    p_max : float
+        Maximum Hertz pressure, Pa.
+    torque : float
+        Pinion torque, N m (named in the message).
+
+    Returns
+    -------
+    str or None
+        The warning text, None below the limit.
+    """
     if p_max > MAX_CONTACT_PRESSURE_PA:
         msg = (
             f"maximum Hertz contact pressure {p_max / 1e9:.3g} GPa at operating.torque_Nm = {torque:g} N·m "
@@ -129,7 +192,24 @@ def check_contact_pressure(p_max: float, torque: float) -> str | None:
 
 
 def check_ehl_fallbacks(fallbacks: Sequence, n_solves: int, max_iter: int, tol: float) -> str | None:
-    """Warning text (also issued) when some EHL solves fell back to the Pan-Hamrock film formula."""
+    """Warning text (also issued) when some EHL solves fell back to the Pan-Hamrock film formula.
+
+    Parameters
+    ----------
+    fallbacks : sequence
+        The EHL solves that fell back (position m, load N).
+    n_solves : int
+        EHL solves of the contact map.
+    max_iter : int
+        Newton iterations allowed (``ehl.max_iter``).
+    tol : float
+        Tolerance (``ehl.tol``).
+
+    Returns
+    -------
+    str or None
+        The warning text, None without fallbacks.
+    """
     n = len(fallbacks)
     if n == 0:
         return None
@@ -144,6 +224,13 @@ def check_ehl_fallbacks(fallbacks: Sequence, n_solves: int, max_iter: int, tol: 
 
 def check_ehl_work(nodes: int, lubrication: bool) -> None:
     """Refuse an EHL grid whose dense Jacobian does not fit :data:`EHL_MEMORY_LIMIT_BYTES`.
+
+    Parameters
+    ----------
+    nodes : int
+        EHL grid nodes (``ehl.nodes``).
+    lubrication : bool
+        Whether the EHL solver runs at all (``model.lubrication``).
 
     Raises
     ------

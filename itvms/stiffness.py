@@ -41,7 +41,18 @@ __all__ = [
 
 
 def model_label(cfg: Config) -> str:
-    """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``."""
+    """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     return assemble(cfg).model.label
 
 
@@ -51,6 +62,18 @@ def contact_model_for(cfg: Config, load: float | None = None) -> ContactModel | 
     ``load``: the total normal mesh force the contact map is built around, N (default: that of the
     operating torque). The contact does not depend on the crack, so the map is cached per set of
     contact inputs (healthy and cracked curves, and studies over crack parameters, share it).
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    load : float, optional
+        Total normal mesh force the contact map is built around, N (default: that of the operating torque).
+
+    Returns
+    -------
+    ContactModel or None
+        The lubricated contact model (contact map), None for the dry Hertz contact.
     """
     return _contact_model(assemble(cfg), load)
 
@@ -154,6 +177,18 @@ def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray) -> dict[s
     samples of ``single | double`` (the cracked tooth's meshing interval); ``single_region_mean`` /
     ``double_region_mean``: the means over ``single`` / ``double``
     (:meth:`itvms.mesh.MeshCurve.region_masks`). Apply the same masks to healthy and cracked curves.
+
+    Parameters
+    ----------
+    k : numpy.ndarray
+        Mesh stiffness over one revolution, N/m.
+    single, double : numpy.ndarray of bool
+        Samples of the single- and double-contact regions of the cracked tooth's meshing interval.
+
+    Returns
+    -------
+    dict
+        ``{name: value}`` of :data:`CURVE_STATS_KEYS`, N/m.
     """
     k = np.asarray(k, dtype=float)
     interval = single | double
@@ -186,7 +221,22 @@ FILM_DEFINITIONS = {
 
 def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) -> dict:
     """The ``film`` entry of the summary: which film, its definition and its range (m) over every
-    tooth pair in contact during the revolution, healthy and cracked."""
+    tooth pair in contact during the revolution, healthy and cracked.
+
+    Parameters
+    ----------
+    contact : ContactModel
+        The lubricated contact model of the run.
+    healthy, cracked : itvms.mesh.MeshCurve
+        The two curves over one revolution.
+    label : str
+        Model label (:func:`model_label`).
+
+    Returns
+    -------
+    dict
+        Film name, definition and its range, m, healthy and cracked.
+    """
     quantity, definition = FILM_DEFINITIONS[label]
     lo_c, hi_c = contact.film_range(cracked)
     lo_h, hi_h = contact.film_range(healthy)
@@ -201,7 +251,20 @@ def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) ->
 
 
 def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshModel:
-    """:func:`itvms.mesh.build_mesh_model` of ``cfg``, dry unless ``contact`` is given."""
+    """:func:`itvms.mesh.build_mesh_model` of ``cfg``, dry unless ``contact`` is given.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    contact : ContactModel, optional
+        The lubricated contact model (None: dry Hertz).
+
+    Returns
+    -------
+    itvms.mesh.MeshModel
+        The mesh model (geometry, compliance, crack and contact; SI).
+    """
     return _mesh_model(assemble(cfg), contact)
 
 
@@ -291,6 +354,18 @@ def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str,
     the contact load and thins the oil film. Here it follows from the load sharing: at the same angle
     the healthy partner of the (softer) cracked pair carries more load than in the healthy mesh, so its
     film is thinner. Returned: the largest relative load increase and film change of the partner (%).
+
+    Parameters
+    ----------
+    healthy, cracked : itvms.mesh.MeshCurve
+        The two curves over one revolution.
+    contact : ContactModel or None
+        The lubricated contact model (None: dry, no film).
+
+    Returns
+    -------
+    dict
+        The largest relative load increase and film change of the partner pair, %.
     """
     ph, pc = healthy.extras["pairs"], cracked.extras["pairs"]
     ct = cracked.crack_tooth
@@ -353,7 +428,18 @@ def _table_metadata(a: Assembly, pair, label: str) -> dict:
 
 
 def healthy_of(cfg: Config) -> Config:
-    """The same run without the crack (``crack.type = "none"``)."""
+    """The same run without the crack (``crack.type = "none"``).
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+
+    Returns
+    -------
+    itvms.config.Config
+        The configuration with ``crack.type = "none"``.
+    """
     return cfg.with_(crack={"type": "none"})
 
 
@@ -369,6 +455,22 @@ def raw_table_curves(
     ``curve`` is the curve at the operating torque (angle grid and discontinuities), ``k_raw`` its k
     (shape (M,)) or, with a load axis ``loads_N`` (N; default ``cfg.table.loads_N``), one curve per
     load (shape (n_loads, M)); ``load_axis`` is None without a load axis.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    healthy : bool
+        The healthy pair instead of the cracked one.
+    loads_N : sequence of float, optional
+        Load axis, total normal mesh force, N (default ``cfg.table.loads_N``).
+    result : StiffnessResult, optional
+        A result of ``cfg`` already computed (reused for the curve at the operating torque).
+
+    Returns
+    -------
+    tuple
+        ``(curve, k_raw, load_axis, pair)``: the MeshCurve, k in N/m, the load axis in N (or None), the GearPair.
     """
     if healthy:
         cfg = healthy_of(cfg)
@@ -398,6 +500,26 @@ def table_from_curves(
     ``k_raw`` has the shape :func:`raw_table_curves` returns for the same ``loads_N``; the angle grid,
     discontinuities and metadata are those of ``cfg`` (healthy if ``healthy``), ``extra_metadata``
     is merged into the metadata.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    k_raw : array_like
+        Raw mesh stiffness, N/m, shape (M,) or (n_loads, M).
+    healthy : bool
+        Use the healthy pair's grid and metadata.
+    loads_N : sequence of float, optional
+        Load axis, N.
+    regularise_deg : float, optional
+        Width of the regularisation of the discontinuities, deg (default ``cfg.table.regularise_deg``).
+    extra_metadata : dict, optional
+        Merged into the table's metadata.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table (k in N/m over the angle of the angle gear, rad).
     """
     if healthy:
         cfg = healthy_of(cfg)
@@ -447,6 +569,25 @@ def build_table(
     ``cfg`` is the run configuration. ``loads_N`` (total normal mesh force
     values, N) adds a load axis; default ``cfg.table.loads_N``, empty = one curve at the operating
     torque. ``regularise_deg`` defaults to ``cfg.table.regularise_deg``.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Run configuration.
+    healthy : bool
+        The healthy pair instead of the cracked one.
+    loads_N : sequence of float, optional
+        Total normal mesh force values, N, of a load axis (default ``cfg.table.loads_N``; empty: one
+        curve at the operating torque).
+    regularise_deg : float, optional
+        Regularisation width, deg (default ``cfg.table.regularise_deg``).
+    result : StiffnessResult, optional
+        A result of ``cfg`` already computed.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table (k in N/m over the angle of the angle gear, rad; load axis in N).
     """
     curve, k_raw, load_axis, pair = raw_table_curves(cfg, healthy=healthy, loads_N=loads_N, result=result)
     a = assemble(healthy_of(cfg) if healthy else cfg)

@@ -20,6 +20,18 @@ numpydoc_validate = pytest.importorskip("numpydoc.validate")
 
 #: modules whose public functions are all documented (Parameters with units, Returns)
 CHECKED = (
+    "itvms.assembly",
+    "itvms.atomic",
+    "itvms.checks",
+    "itvms.compliance",
+    "itvms.crack",
+    "itvms.ensemble",
+    "itvms.errors",
+    "itvms.geometry",
+    "itvms.iso6336",
+    "itvms.keys",
+    "itvms.plausibility",
+    "itvms.stiffness",
     "itvms.pipeline.simulation",
     "itvms.pipeline.guards",
     "itvms.pipeline.job",
