@@ -58,6 +58,18 @@ def machine_background_density(velocity_rms: float, band: tuple[float, float] = 
 
     A white acceleration ``S_a`` has the velocity density ``S_a / (2 pi f)``, so
     ``v^2 = S_a^2 (1/f1 - 1/f2) / (4 pi^2)`` and ``S_a = 2 pi v / sqrt(1/f1 - 1/f2)``.
+
+    Parameters
+    ----------
+    velocity_rms : float
+        Velocity RMS over ``band``, m/s.
+    band : tuple of float
+        Frequency band, Hz.
+
+    Returns
+    -------
+    float
+        S_a, (m/s^2)/sqrt(Hz).
     """
     f1, f2 = band
     if not (0.0 < f1 < f2):
@@ -278,7 +290,20 @@ class Measurement:
 
 def displacement_channel(result, chain: SensorChain) -> str:
     """Name of the dense channel of the measured signal in ``result.dense`` (the acceleration's name:
-    the channel holds its displacement, :func:`dynamics.dense.channels_for`)."""
+    the channel holds its displacement, :func:`dynamics.dense.channels_for`).
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation (SI).
+    chain : SensorChain
+        The measurement chain.
+
+    Returns
+    -------
+    str
+        The channel name.
+    """
     return chain.signal_for(result.params.model)
 
 
@@ -321,6 +346,11 @@ def measure(result, chain: SensorChain | None = None, key: str = "record") -> Me
         Default :class:`SensorChain()`.
     key : str
         Text key of the record; with ``chain.seed`` it fixes the background realisation.
+
+    Returns
+    -------
+    Measurement
+        The measured record (m/s^2 at the DAQ rate) and how it was made.
     """
     chain = chain or SensorChain()
     name = displacement_channel(result, chain)
@@ -338,7 +368,26 @@ def filtered_stream(
     source, name: str, fs: float, n: int, chain: SensorChain
 ) -> tuple[np.ndarray, int, list[str]]:
     """Stages 1-3 of the chain: the noiseless acceleration at the DAQ rate, ``n + 2 margin``
-    samples at ``(k - margin) / fs`` (arguments as :func:`measure_channel`)."""
+    samples at ``(k - margin) / fs`` (arguments as :func:`measure_channel`).
+
+    Parameters
+    ----------
+    source : DenseRecord
+        Dense displacement record (m; time in s).
+    name : str
+        The measured acceleration.
+    fs : float
+        DAQ rate, Hz.
+    n : int
+        Samples of the record proper.
+    chain : SensorChain
+        The measurement chain.
+
+    Returns
+    -------
+    tuple
+        ``(clean, margin, warnings)``: acceleration m/s^2, margin samples, the warning texts.
+    """
     aa = chain.antialias(fs)
     M, D = aa.oversample, aa.delay
     m = chain.margin(fs)
@@ -356,7 +405,30 @@ def digitise(
     clean: np.ndarray, margin: int, fs: float, chain: SensorChain, key: str, name: str, *, peak: float = 0.0
 ) -> Measurement:
     """Stages 4-5 of the chain: background and ADC on the filtered stream ``clean`` (its record
-    proper ``clean[margin:-margin]``); ``peak`` the unfiltered acceleration's peak, m/s^2."""
+    proper ``clean[margin:-margin]``); ``peak`` the unfiltered acceleration's peak, m/s^2.
+
+    Parameters
+    ----------
+    clean : numpy.ndarray
+        Filtered acceleration at the DAQ rate, m/s^2, with margins.
+    margin : int
+        Margin samples on each side.
+    fs : float
+        DAQ rate, Hz.
+    chain : SensorChain
+        The measurement chain.
+    key : str
+        Seed key of the background.
+    name : str
+        The measured acceleration.
+    peak : float
+        Peak of the unfiltered acceleration, m/s^2.
+
+    Returns
+    -------
+    Measurement
+        The measured record, m/s^2.
+    """
     m = margin
     n = clean.size - 2 * m
     noise, noise_rec = _background(clean[m : m + n], clean.size, fs, chain, key)
@@ -410,6 +482,11 @@ def measure_channel(
         Seed key of the background.
     peak : float
         Peak of the unfiltered acceleration, m/s^2 (overload check, auto range).
+
+    Returns
+    -------
+    Measurement
+        The measured record, m/s^2 at ``fs``.
     """
     clean, m, warns = filtered_stream(source, name, fs, n, chain)
     meas = digitise(clean, m, fs, chain, key, name, peak=peak)
@@ -433,7 +510,18 @@ def _background(
 
 
 def auto_range(peak: float) -> float:
-    """The smallest range of the 1-2-5 series in g (1, 2, 5, 10, 20, ... g) holding ``1.25 peak``, m/s^2."""
+    """The smallest range of the 1-2-5 series in g (1, 2, 5, 10, 20, ... g) holding ``1.25 peak``, m/s^2.
+
+    Parameters
+    ----------
+    peak : float
+        Peak acceleration, m/s^2.
+
+    Returns
+    -------
+    float
+        The range, m/s^2.
+    """
     need = max(1.25 * abs(peak), 1e-9) / G0
     decade = 10.0 ** math.floor(math.log10(need))
     for m in (1.0, 2.0, 5.0, 10.0):

@@ -49,6 +49,18 @@ def channels_for(model, names: Sequence[str]) -> tuple[Channel, ...]:
     signal whose second integral is recorded (``"ay1"`` -> the ``y1`` channel, ``"dte_acceleration"``
     -> ``dte``; the channel keeps the acceleration's name) or ``"angle"`` (unwrapped angle of the
     angle gear, rad).
+
+    Parameters
+    ----------
+    model : dynamics.models.GearModel
+        The vibration model.
+    names : sequence of str
+        Signal names.
+
+    Returns
+    -------
+    tuple of Channel
+        The channels (name, SI unit, weights of the states).
     """
     spec = model.spec
     Ti = np.linalg.inv(spec.transform)
@@ -91,6 +103,24 @@ def quintic_hermite(
     ``c = (value, first, second derivative)`` at ``t0``, ``d`` the same at ``t0 + h`` (arrays of the
     shape of ``s``). Evaluated as ``p(s) = y0 + v0 s + a0 s^2 / 2 + c3 s^3 + c4 s^4 + c5 s^5`` (Horner),
     ``v = h c'``, ``a = h^2 c''``, with ``c3, c4, c5`` solved from the three conditions at ``s = 1``.
+
+    Parameters
+    ----------
+    t0 : numpy.ndarray
+        Interval starts, s.
+    h : numpy.ndarray
+        Interval lengths, s.
+    c : tuple of numpy.ndarray
+        Value, first and second derivative at ``t0`` (unit, unit/s, unit/s^2).
+    d : tuple of numpy.ndarray
+        The same at ``t0 + h``.
+    s : numpy.ndarray
+        Position in the interval, in [0, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        The interpolated values (unit of the value).
     """
     y0, v0, a0 = c[0], c[1] * h, c[2] * h * h
     y1, v1, a1 = d[0], d[1] * h, d[2] * h * h

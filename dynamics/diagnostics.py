@@ -55,13 +55,35 @@ def _signal(x, name: str = "x") -> np.ndarray:
 
 
 def rms(x) -> float:
-    """Root mean square of the zero-mean signal."""
+    """Root mean square of the zero-mean signal.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal samples (any unit).
+
+    Returns
+    -------
+    float
+        RMS (unit of ``x``).
+    """
     a = _signal(x)
     return float(np.sqrt(np.mean((a - a.mean()) ** 2)))
 
 
 def peak_to_peak(x) -> float:
-    """``max(x) - min(x)``."""
+    """``max(x) - min(x)``.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal samples (any unit).
+
+    Returns
+    -------
+    float
+        Peak-to-peak (unit of ``x``).
+    """
     a = _signal(x)
     return float(a.max() - a.min())
 
@@ -70,6 +92,16 @@ def kurtosis(x) -> float:
     """Normalised fourth moment ``N sum (x - xbar)^4 / (sum (x - xbar)^2)^2`` (3 for a Gaussian).
 
     A constant signal has no defined kurtosis: returns 0.0.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal samples (any unit).
+
+    Returns
+    -------
+    float
+        Kurtosis (dimensionless).
     """
     a = _signal(x)
     d = a - a.mean()
@@ -80,7 +112,18 @@ def kurtosis(x) -> float:
 
 
 def crest_factor(x) -> float:
-    """``max |x - xbar| / RMS`` (0.0 for a constant signal)."""
+    """``max |x - xbar| / RMS`` (0.0 for a constant signal).
+
+    Parameters
+    ----------
+    x : array_like
+        Signal samples (any unit).
+
+    Returns
+    -------
+    float
+        Crest factor (dimensionless).
+    """
     a = _signal(x)
     d = a - a.mean()
     r = math.sqrt(float(np.mean(d * d)))
@@ -124,6 +167,22 @@ def spectral_markers(mesh_hz: float, shaft_hz: float, fmax: float, *, sidebands:
     """Frequencies of the mesh harmonics and their shaft-order sidebands up to ``fmax``, Hz.
 
     Returns ``{"harmonics": [n f_m], "sidebands": [n f_m +- j f_s for j = 1..sidebands]}``.
+
+    Parameters
+    ----------
+    mesh_hz : float
+        Mesh frequency f_m, Hz.
+    shaft_hz : float
+        Shaft frequency f_s, Hz.
+    fmax : float
+        Upper frequency, Hz.
+    sidebands : int
+        Sidebands on each side of a harmonic.
+
+    Returns
+    -------
+    dict
+        ``{"harmonics": [...], "sidebands": [...]}``, Hz.
     """
     if not (mesh_hz > 0 and shaft_hz > 0 and fmax > 0):
         raise ConfigError(f"mesh_hz, shaft_hz, fmax must be > 0; got {mesh_hz!r}, {shaft_hz!r}, {fmax!r}")
@@ -218,7 +277,20 @@ def _mesh_orders(n: int, z: int) -> list[int]:
 
 
 def difference_signal(tsa, z: int) -> np.ndarray:
-    """TSA minus DC, shaft order 1, mesh orders ``n z`` and their first-order sidebands (Lebold 2000)."""
+    """TSA minus DC, shaft order 1, mesh orders ``n z`` and their first-order sidebands (Lebold 2000).
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    numpy.ndarray
+        The difference signal (unit of the TSA).
+    """
     a = _signal(tsa, "tsa")
     orders = {0, 1}
     for m in _mesh_orders(a.size, z):
@@ -227,13 +299,39 @@ def difference_signal(tsa, z: int) -> np.ndarray:
 
 
 def residual_signal(tsa, z: int) -> np.ndarray:
-    """TSA minus DC, shaft order 1 and the mesh orders ``n z`` (Lebold 2000)."""
+    """TSA minus DC, shaft order 1 and the mesh orders ``n z`` (Lebold 2000).
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    numpy.ndarray
+        The residual signal (unit of the TSA).
+    """
     a = _signal(tsa, "tsa")
     return _remove_orders(a, {0, 1, *_mesh_orders(a.size, z)})
 
 
 def fm0(tsa, z: int) -> float:
-    """``FM0 = PP(TSA) / sum_n A(n z)``, A = amplitude of the TSA spectrum at the mesh orders."""
+    """``FM0 = PP(TSA) / sum_n A(n z)``, A = amplitude of the TSA spectrum at the mesh orders.
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    float
+        FM0 (dimensionless).
+    """
     a = _signal(tsa, "tsa")
     X = np.fft.rfft(a)
     amp = 2.0 * np.abs(X[_mesh_orders(a.size, z)]) / a.size
@@ -242,13 +340,39 @@ def fm0(tsa, z: int) -> float:
 
 
 def fm4(tsa, z: int) -> float:
-    """``FM4`` = kurtosis of the difference signal (3 for a healthy, Gaussian-like remainder)."""
+    """``FM4`` = kurtosis of the difference signal (3 for a healthy, Gaussian-like remainder).
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    float
+        FM4 (dimensionless).
+    """
     return kurtosis(difference_signal(tsa, z))
 
 
 def regular_signal(tsa, z: int) -> np.ndarray:
     """The regular meshing components of the TSA: mesh orders ``n z`` and their first-order sidebands
-    ``n z +- 1`` only (Lebold 2000, the part the energy ratio compares the difference signal with)."""
+    ``n z +- 1`` only (Lebold 2000, the part the energy ratio compares the difference signal with).
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    numpy.ndarray
+        The regular components (unit of the TSA).
+    """
     a = _signal(tsa, "tsa")
     keep: set[int] = set()
     for m in _mesh_orders(a.size, z):
@@ -261,7 +385,20 @@ def regular_signal(tsa, z: int) -> np.ndarray:
 
 def energy_ratio(tsa, z: int) -> float:
     """``ER = RMS(d) / RMS(regular meshing components)`` (Swansson 1980; Lebold 2000); 0.0 when the
-    regular part vanishes."""
+    regular part vanishes.
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    float
+        ER (dimensionless).
+    """
     reg = rms(regular_signal(tsa, z))
     return 0.0 if reg == 0.0 else rms(difference_signal(tsa, z)) / reg
 
@@ -271,6 +408,18 @@ def nb4(tsa, z: int) -> float:
     (orders ``z/2 < k < 3z/2``), one record (Zakrajsek, Handschuh & Decker 1994; Lebold 2000).
 
     The envelope is the modulus of the analytic signal (positive orders of the band, doubled).
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    float
+        NB4 (dimensionless).
     """
     a = _signal(tsa, "tsa")
     X = np.fft.fft(a - a.mean())
@@ -285,6 +434,20 @@ def na4(tsa, z: int, *, baseline_residuals: Sequence | None = None) -> float:
 
     ``baseline_residuals``: residual signals of the earlier records of the run ensemble (their
     variances join the average in the denominator); without them NA4 is the kurtosis of ``r``.
+
+    Parameters
+    ----------
+    tsa : array_like
+        Time-synchronous average over one revolution of the cracked gear (signal unit).
+    z : int
+        Teeth of the cracked gear.
+    baseline_residuals : sequence of array_like, optional
+        Residual signals of the earlier records (unit of the TSA).
+
+    Returns
+    -------
+    float
+        NA4 (dimensionless).
     """
     r = residual_signal(tsa, z)
     d = r - r.mean()
@@ -306,6 +469,20 @@ def indicators(x, angle, z: int) -> dict[str, float | int | None]:
     ``difference_rms_ratio`` = RMS(d) / RMS(TSA): for a healthy simulated pair the difference
     signal is only integration error (ratio ~1e-6) and its kurtosis (FM4) carries no information;
     measured signals have noise there (FM4 ~ 3).
+
+    Parameters
+    ----------
+    x : array_like
+        Signal samples (any unit).
+    angle : array_like
+        Angle of the cracked gear at the samples, rad.
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    dict
+        ``{name: value}``: rms and peak_to_peak in the unit of ``x``, the others dimensionless.
     """
     a = _signal(x)
     out: dict[str, float | int | None] = {
@@ -335,7 +512,20 @@ def compare(
     cracked: Mapping[str, float],
     keys: Sequence[str] = ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4"),
 ) -> str:
-    """Side-by-side text table of healthy vs cracked indicators (with the ratio)."""
+    """Side-by-side text table of healthy vs cracked indicators (with the ratio).
+
+    Parameters
+    ----------
+    healthy, cracked : mapping
+        ``{name: value}`` of the two runs.
+    keys : sequence of str
+        Indicators shown, in order.
+
+    Returns
+    -------
+    str
+        The table.
+    """
     w = max([14] + [len(k) + 2 for k in keys])
     lines = [f"{'indicator':<{w}}{'healthy':>14}{'cracked':>14}{'ratio':>10}"]
     for k in keys:

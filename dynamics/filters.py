@@ -47,7 +47,18 @@ __all__ = [
 
 def second_derivative_weights(p: int) -> np.ndarray:
     """Weights ``c_{-p..p}`` of the central difference of order ``2p`` for the second derivative
-    (``f''(0) ~ sum_j c_j f(j) / T^2``), from ``sum_j c_j j^k = 2 delta_{k,2}``, ``k = 0..2p``."""
+    (``f''(0) ~ sum_j c_j f(j) / T^2``), from ``sum_j c_j j^k = 2 delta_{k,2}``, ``k = 0..2p``.
+
+    Parameters
+    ----------
+    p : int
+        Half-width of the stencil.
+
+    Returns
+    -------
+    numpy.ndarray
+        The ``2p + 1`` weights (dimensionless).
+    """
     if not (isinstance(p, int) and 1 <= p <= 10):
         raise ConfigError(f"finite-difference half-width p must be an integer in [1, 10]; got {p!r}")
     j = np.arange(-p, p + 1, dtype=float)
@@ -157,6 +168,11 @@ def design_antialias(
         Stop-band attenuation, dB (>= 80).
     fd_order : int
         Order ``2p`` of the central difference (even, 2..20).
+
+    Returns
+    -------
+    AntiAliasFilter
+        Rates (Hz), band edges (Hz), the low-pass FIR taps and the achieved attenuation and ripple (dB).
     """
     if not (isinstance(fs, int | float) and math.isfinite(fs) and fs > 0.0):
         raise ConfigError(f"DAQ rate must be in (0, inf) Hz; got {fs!r}")
@@ -203,7 +219,24 @@ def design_antialias(
 def sdof_path(x: np.ndarray, fs: float, fn: float, zeta: float) -> np.ndarray:
     """``x`` (uniform at ``fs`` Hz) through the single-DOF transmissibility with natural frequency
     ``fn`` Hz and damping ratio ``zeta`` (bilinear transform pre-warped at ``fn``); the filter starts
-    in the steady state of the first sample."""
+    in the steady state of the first sample.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Input samples (any unit).
+    fs : float
+        Sampling rate, Hz.
+    fn : float
+        Natural frequency, Hz.
+    zeta : float
+        Damping ratio.
+
+    Returns
+    -------
+    numpy.ndarray
+        The filtered signal (unit of ``x``).
+    """
     if not (0.0 < fn < 0.5 * fs):
         raise ConfigError(f"sensor.path_frequency_hz must be in (0, {0.5 * fs:g}) Hz; got {fn!r}")
     if not (0.0 < zeta <= 1.0):
@@ -265,7 +298,22 @@ def interpolation_kernel(
 ) -> InterpolationKernel:
     """The reconstruction kernel for a record at ``fs`` whose content ends at ``stopband_ratio fs``:
     pass band to ``passband_ratio fs``, images (``>= (1 - stopband_ratio) fs >= fs / 2``) rejected
-    by ``attenuation_db`` (Kaiser's length estimate for the transition ``stop - pass``)."""
+    by ``attenuation_db`` (Kaiser's length estimate for the transition ``stop - pass``).
+
+    Parameters
+    ----------
+    fs : float
+        Sampling rate, Hz.
+    passband_ratio, stopband_ratio : float
+        Pass- and stop-band edges as fractions of ``fs``.
+    attenuation_db : float
+        Image rejection, dB.
+
+    Returns
+    -------
+    InterpolationKernel
+        The Kaiser-windowed sinc kernel (cut-off Hz, half-width in samples, Kaiser beta).
+    """
     width = 2.0 * (stopband_ratio - passband_ratio)  # normalised to the Nyquist rate fs / 2
     n, beta = kaiserord(attenuation_db, width)
     K = max(4, (n + 1) // 2 + 1)

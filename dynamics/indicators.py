@@ -183,7 +183,18 @@ INDICATORS: Mapping[str, Indicator] = {e.name: e for e in _ENTRIES}
 
 
 def names(domains: Iterable[str] = ("record", "tsa", "dte")) -> tuple[str, ...]:
-    """Indicator names of the given domains, in registry order."""
+    """Indicator names of the given domains, in registry order.
+
+    Parameters
+    ----------
+    domains : iterable of str
+        Of ``"record"``, ``"tsa"``, ``"dte"``.
+
+    Returns
+    -------
+    tuple of str
+        The names.
+    """
     d = set(domains)
     return tuple(k for k, e in INDICATORS.items() if e.domain in d)
 
@@ -202,6 +213,26 @@ def evaluate(
     ``tsa`` None or empty (less than one revolution): the TSA indicators are None; ``dte`` None: the
     DTE indicators are None; ``noiseless``: the ``needs_background`` indicators are None.
     Non-finite results are returned as None.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The record (signal unit).
+    tsa : numpy.ndarray or None
+        Its time-synchronous average.
+    z : int
+        Teeth of the cracked gear.
+    dte : numpy.ndarray, optional
+        Dynamic transmission error, m.
+    noiseless : bool
+        The record has no background.
+    which : iterable of str, optional
+        Indicators to compute (default all).
+
+    Returns
+    -------
+    dict
+        ``{name: value or None}`` in each indicator's unit.
     """
     out: dict[str, float | None] = {}
     have_tsa = tsa is not None and np.size(tsa) >= 2
@@ -224,7 +255,24 @@ def record(
     values: Mapping[str, float | None], signal: str, unit: str, *, noiseless: bool = False
 ) -> dict[str, dict[str, object]]:
     """``{name: {"value", "unit", "signal"}}`` of computed indicators (JSON-ready; the DTE ones name
-    ``dte``); with ``noiseless`` the ``needs_background`` entries carry ``"undefined"`` (the reason)."""
+    ``dte``); with ``noiseless`` the ``needs_background`` entries carry ``"undefined"`` (the reason).
+
+    Parameters
+    ----------
+    values : mapping
+        ``{name: value}`` of :func:`evaluate`.
+    signal : str
+        Name of the signal.
+    unit : str
+        Its unit.
+    noiseless : bool
+        Mark the ``needs_background`` indicators undefined.
+
+    Returns
+    -------
+    dict
+        ``{name: {"value", "unit", "signal"}}``.
+    """
     out: dict[str, dict[str, object]] = {}
     for name, v in values.items():
         e = INDICATORS[name]
@@ -237,7 +285,20 @@ def record(
 
 
 def order_columns(harmonics: int, sidebands: int) -> list[str]:
-    """Names of the TSA order amplitudes: ``mesh_h{n}_amp`` and ``sb_h{n}_{m|p}{j}_amp``."""
+    """Names of the TSA order amplitudes: ``mesh_h{n}_amp`` and ``sb_h{n}_{m|p}{j}_amp``.
+
+    Parameters
+    ----------
+    harmonics : int
+        Mesh harmonics.
+    sidebands : int
+        Sidebands on each side.
+
+    Returns
+    -------
+    list of str
+        The column names.
+    """
     cols = []
     for n in range(1, harmonics + 1):
         cols.append(f"mesh_h{n}_amp")
@@ -250,7 +311,24 @@ def order_amplitudes(
     tsa: np.ndarray | None, z: int, harmonics: int, sidebands: int
 ) -> dict[str, float | None]:
     """Amplitudes of the mesh orders ``n z`` and their sidebands ``n z -+ j`` in the TSA spectrum
-    (``2 |X_k| / n``, signal unit); None without a TSA or beyond its orders."""
+    (``2 |X_k| / n``, signal unit); None without a TSA or beyond its orders.
+
+    Parameters
+    ----------
+    tsa : numpy.ndarray or None
+        Time-synchronous average (signal unit).
+    z : int
+        Teeth of the cracked gear.
+    harmonics : int
+        Mesh harmonics.
+    sidebands : int
+        Sidebands on each side.
+
+    Returns
+    -------
+    dict
+        ``{column: amplitude or None}`` (signal unit).
+    """
     amp = None if tsa is None or np.size(tsa) < 2 else 2.0 * np.abs(np.fft.rfft(tsa)) / np.size(tsa)
 
     def a(order: int) -> float | None:

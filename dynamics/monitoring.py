@@ -82,7 +82,22 @@ class ConditionReport:
 
 def order_tracked(source, meas: Measurement, chain: SensorChain) -> tuple[Revolutions, np.ndarray]:
     """The measured stream resampled per revolution of the angle gear, and the tachometer pulses
-    (from the ``"angle"`` channel of ``source``, a dense record)."""
+    (from the ``"angle"`` channel of ``source``, a dense record).
+
+    Parameters
+    ----------
+    source : DenseRecord
+        Dense record with the ``"angle"`` channel (rad).
+    meas : Measurement
+        The measured stream.
+    chain : SensorChain
+        The measurement chain.
+
+    Returns
+    -------
+    tuple
+        ``(revolutions, pulses)``: the resampled stream (m/s^2) and the pulse times, s.
+    """
     t_stream = meas.t0 + np.arange(meas.stream.size) / meas.fs
     lo, hi = source.span  # the tachometer sees the simulated span (a short warm-up ends it early)
     t_stream = t_stream[(t_stream >= lo) & (t_stream <= hi)]
@@ -101,7 +116,32 @@ def condition(
 ) -> ConditionReport:
     """Measurement, order tracking and the measured indicators of a dense record ``source`` with the
     displacement channel of the acceleration ``name`` and the angle channel ``"angle"`` (no DTE, no
-    ideal indicators); see :func:`dynamics.acquisition.measure_channel` for the arguments."""
+    ideal indicators); see :func:`dynamics.acquisition.measure_channel` for the arguments.
+
+    Parameters
+    ----------
+    source : DenseRecord
+        Dense displacement record (m) with the angle channel (rad).
+    name : str
+        The measured acceleration.
+    fs : float
+        DAQ rate, Hz.
+    n : int
+        Samples of the record.
+    z : int
+        Teeth of the angle gear.
+    chain : SensorChain
+        The measurement chain.
+    key : str
+        Seed key of the background.
+    peak : float
+        Peak of the unfiltered acceleration, m/s^2.
+
+    Returns
+    -------
+    ConditionReport
+        Measurement, revolutions and indicators.
+    """
     meas = measure_channel(source, name, fs, n, chain, key, peak=peak)
     revs, pulses = order_tracked(source, meas, chain)
     tsa = revs.tsa()
@@ -111,7 +151,20 @@ def condition(
 
 def ideal_indicators(result, signal: str | None = None) -> dict[str, float | None]:
     """Indicators of the simulated signal as it is (noiseless, point-sampled at the output rate,
-    TSA by :func:`dynamics.diagnostics.time_synchronous_average`); ``needs_background`` ones None."""
+    TSA by :func:`dynamics.diagnostics.time_synchronous_average`); ``needs_background`` ones None.
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation (SI).
+    signal : str, optional
+        Signal name (default the vibration signal).
+
+    Returns
+    -------
+    dict
+        ``{name: value or None}`` in each indicator's unit.
+    """
     name = signal or result.vibration_signal
     return evaluate(
         result[name], ideal_tsa(result, name), result.params.z_a, dte=result["dte"], noiseless=True
@@ -120,7 +173,20 @@ def ideal_indicators(result, signal: str | None = None) -> dict[str, float | Non
 
 def ideal_tsa(result, signal: str) -> np.ndarray | None:
     """TSA of the simulated signal as it is (:func:`dynamics.diagnostics.time_synchronous_average`),
-    None without a complete revolution."""
+    None without a complete revolution.
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation (SI).
+    signal : str
+        Signal name.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The TSA (signal unit).
+    """
     x = result[signal]
     if x.size < 2:
         return None
@@ -140,6 +206,11 @@ def analyse(result, chain: SensorChain | None = None, key: str = "record") -> Co
         The measurement chain (default :class:`SensorChain()`).
     key : str
         Seed key of the background (e.g. ``"healthy"``, a sweep case key).
+
+    Returns
+    -------
+    ConditionReport
+        Measurement, order tracking, measured and ideal indicators.
     """
     chain = chain or SensorChain()
     if result.t.size < 2:
@@ -179,7 +250,18 @@ def _snr_warning(meas: Measurement, chain: SensorChain) -> list[str]:
 
 def summary_record(report: ConditionReport) -> dict[str, Any]:
     """The JSON-ready summary of a report: measured indicators, ideal indicators (noiseless ones
-    flagged), the chain and the order tracking (what ``itvms simulate --json`` prints)."""
+    flagged), the chain and the order tracking (what ``itvms simulate --json`` prints).
+
+    Parameters
+    ----------
+    report : ConditionReport
+        The report of :func:`analyse`.
+
+    Returns
+    -------
+    dict
+        The summary (indicators in their units, rates in Hz).
+    """
     m = report.measurement
     return {
         "signal": m.signal,

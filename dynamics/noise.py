@@ -32,7 +32,20 @@ __all__ = ["NoiseModel", "seed_from", "noise_for", "add_noise", "snr_db"]
 
 
 def seed_from(key: str, base_seed: int = 0) -> int:
-    """64-bit seed from a text key: the first 8 bytes of ``sha256(f"{base_seed}:{key}")`` (big-endian)."""
+    """64-bit seed from a text key: the first 8 bytes of ``sha256(f"{base_seed}:{key}")`` (big-endian).
+
+    Parameters
+    ----------
+    key : str
+        Text key.
+    base_seed : int
+        Base seed.
+
+    Returns
+    -------
+    int
+        The seed.
+    """
     if isinstance(base_seed, bool) or not isinstance(base_seed, int) or base_seed < 0:
         raise ConfigError(f"noise seed must be a non-negative integer; got {base_seed!r}")
     digest = hashlib.sha256(f"{base_seed}:{key}".encode()).digest()
@@ -83,7 +96,18 @@ class NoiseModel:
 
 
 def snr_db(signal, noise) -> float:
-    """``10 log10(var(signal) / mean((noise - mean(noise))^2))``, dB (the definition used here)."""
+    """``10 log10(var(signal) / mean((noise - mean(noise))^2))``, dB (the definition used here).
+
+    Parameters
+    ----------
+    signal, noise : array_like
+        The two signals (same unit).
+
+    Returns
+    -------
+    float
+        SNR, dB.
+    """
     x = np.asarray(signal, dtype=float)
     n = np.asarray(noise, dtype=float)
     px = float(np.mean((x - x.mean()) ** 2))
@@ -105,6 +129,11 @@ def noise_for(x, fs: float, model: NoiseModel, key: str) -> np.ndarray:
     model : NoiseModel
     key : str
         Text key of the record (e.g. the sweep case); with ``model.seed`` it fixes the realisation.
+
+    Returns
+    -------
+    numpy.ndarray
+        The noise (unit of ``x``).
     """
     a = np.asarray(x, dtype=float)
     if a.ndim != 1 or a.size < 2 or not np.all(np.isfinite(a)):
@@ -129,7 +158,24 @@ def noise_for(x, fs: float, model: NoiseModel, key: str) -> np.ndarray:
 
 
 def add_noise(x, fs: float, model: NoiseModel | None, key: str) -> np.ndarray:
-    """``x`` plus the seeded sensor noise of ``model`` (a copy of ``x`` when ``model`` is None)."""
+    """``x`` plus the seeded sensor noise of ``model`` (a copy of ``x`` when ``model`` is None).
+
+    Parameters
+    ----------
+    x : array_like
+        Noiseless signal.
+    fs : float
+        Sampling rate, Hz.
+    model : NoiseModel or None
+        The noise (None: none).
+    key : str
+        Text key of the record.
+
+    Returns
+    -------
+    numpy.ndarray
+        The noisy signal (unit of ``x``).
+    """
     a = np.asarray(x, dtype=float)
     if model is None:
         return a.copy()

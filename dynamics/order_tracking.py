@@ -34,6 +34,20 @@ def tacho_pulses(theta: np.ndarray, t: np.ndarray, refine=None) -> np.ndarray:
 
     The crossing is located by linear interpolation between samples, then, if ``refine(t) -> theta``
     is given (e.g. the dense angle channel), by three secant steps on it.
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        Unwrapped angle, rad.
+    t : numpy.ndarray
+        Sample times, s (increasing).
+    refine : callable, optional
+        ``refine(t) -> theta`` (rad) for the secant refinement.
+
+    Returns
+    -------
+    numpy.ndarray
+        Pulse times, s.
     """
     th = np.asarray(theta, dtype=float)
     tt = np.asarray(t, dtype=float)
@@ -102,6 +116,20 @@ def angle_map(
     With fewer than 2 pulses (a record shorter than about two revolutions) the speed cannot come from
     the tachometer: the map is then linear with the mean speed of the angle ``theta`` sampled at
     ``t`` (its first and last values) and, with one pulse, the pulse's phase.
+
+    Parameters
+    ----------
+    pulses : numpy.ndarray
+        Tachometer pulse times, s.
+    k0 : int
+        Revolution number of the first pulse.
+    t, theta : numpy.ndarray, optional
+        Sampled angle (s, rad) for a record with fewer than 2 pulses.
+
+    Returns
+    -------
+    AngleMap
+        The map (time s -> angle rad).
     """
     p = np.asarray(pulses, dtype=float)
     if p.size >= 2:
@@ -174,6 +202,11 @@ def resample_revolutions(
     n_per_rev : int, optional
         Points per revolution; default the power of two >= the samples per revolution at the slowest
         speed of the record.
+
+    Returns
+    -------
+    Revolutions
+        ``samples[r, i]`` (unit of ``x``) and the revolutions' start times, s.
     """
     lo, hi = record[0] - 0.5 / fs, record[1] + 0.5 / fs
     th_lo, th_hi = (float(v) for v in amap(np.array([lo, hi])))

@@ -85,6 +85,22 @@ def shaft_torsional_stiffness(diameter: float, length: float, youngs_modulus: fl
     """Torsional stiffness ``G pi d^4 / (32 L)`` of a solid round shaft, N m/rad.
 
     ``G = E / (2 (1 + nu))``. Diameter and length in m, E in Pa.
+
+    Parameters
+    ----------
+    diameter : float
+        Shaft diameter, m.
+    length : float
+        Shaft length, m.
+    youngs_modulus : float
+        E, Pa.
+    poisson : float
+        Poisson's ratio.
+
+    Returns
+    -------
+    float
+        Torsional stiffness, N m/rad.
     """
     d = _positive("shaft diameter", diameter)
     L = _positive("shaft_length", length)

@@ -41,6 +41,11 @@ def baseline_geometry() -> dict:
     Radii of the standard (unshifted) pair from the module, tooth counts and the basic rack; the contact
     ratio is that of the baseline pair (1.55, computed by ``itvms.geometry``: the dynamics layer does
     not build gear geometry).
+
+    Returns
+    -------
+    dict
+        The geometry metadata (radii m, tooth counts, contact ratio).
     """
     m, z1, z2, alpha = (
         _si("gear.module_mm"),
@@ -75,7 +80,22 @@ def baseline_geometry() -> dict:
 
 
 def baseline_metadata(torque_Nm: float = 100.0, speed_rpm: float = 1200.0, **extra) -> dict:
-    """Table metadata with the baseline geometry and operating point."""
+    """Table metadata with the baseline geometry and operating point.
+
+    Parameters
+    ----------
+    torque_Nm : float
+        Pinion torque, N m.
+    speed_rpm : float
+        Pinion speed, rpm.
+    **extra
+        Extra metadata keys.
+
+    Returns
+    -------
+    dict
+        The table metadata.
+    """
     md = {
         "angle_gear": "pinion",
         "mesh_period_rad": 2 * math.pi / 16,
@@ -94,13 +114,47 @@ def _make(angle, k, discontinuities=(), metadata=None):
 
 
 def constant_table(k: float = 3.5e8, n: int = 1024, **meta):
-    """A constant mesh stiffness ``k`` (N/m), no breakpoints."""
+    """A constant mesh stiffness ``k`` (N/m), no breakpoints.
+
+    Parameters
+    ----------
+    k : float
+        Mesh stiffness, N/m.
+    n : int
+        Samples per revolution.
+    **meta
+        Extra table metadata.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table.
+    """
     ang = np.arange(n) * (2 * math.pi / n)
     return _make(ang, np.full(n, float(k)), metadata=baseline_metadata(**meta))
 
 
 def sine_table(k0: float = 3.6e8, rel: float = 0.15, z: int = 16, n: int = 2048, **meta):
-    """Smooth ``k0 (1 + rel sin(z theta))`` (N/m): exact derivative for energy checks."""
+    """Smooth ``k0 (1 + rel sin(z theta))`` (N/m): exact derivative for energy checks.
+
+    Parameters
+    ----------
+    k0 : float
+        Mean mesh stiffness, N/m.
+    rel : float
+        Relative amplitude.
+    z : int
+        Periods per revolution.
+    n : int
+        Samples per revolution.
+    **meta
+        Extra table metadata.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table.
+    """
     ang = np.arange(n) * (2 * math.pi / n)
     return _make(ang, k0 * (1.0 + rel * np.sin(z * ang)), metadata=baseline_metadata(**meta))
 
@@ -119,6 +173,26 @@ def square_wave_table(
     In each mesh period ``2 pi / z`` the first ``contact_ratio - 1`` fraction is double contact.
     ``dip``: relative stiffness reduction (e.g. 0.15) while the cracked tooth (entering at angle 0)
     is in contact, i.e. over ``[0, contact_ratio 2 pi / z)``.
+
+    Parameters
+    ----------
+    k_single, k_double : float
+        Single- and double-contact stiffness, N/m.
+    contact_ratio : float
+        Contact ratio.
+    z : int
+        Teeth of the angle gear.
+    points_per_mesh : int
+        Samples per mesh period.
+    dip : float
+        Relative reduction on the cracked tooth.
+    **meta
+        Extra table metadata.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table (with its breakpoints).
     """
     n = z * points_per_mesh
     ang = np.arange(n) * (2 * math.pi / n)
@@ -141,14 +215,46 @@ def square_wave_table(
 
 
 def baseline_like_table(dip: float = 0.15, **meta):
-    """Baseline-like table: 3.0e8 / 4.2e8 N/m, contact ratio 1.55, 15 % dip on the cracked tooth."""
+    """Baseline-like table: 3.0e8 / 4.2e8 N/m, contact ratio 1.55, 15 % dip on the cracked tooth.
+
+    Parameters
+    ----------
+    dip : float
+        Relative reduction on the cracked tooth.
+    **meta
+        Extra table metadata.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table.
+    """
     return square_wave_table(3.0e8, 4.2e8, 1.55, 16, 64, dip=dip, **meta)
 
 
 def square_wave_cracked_table(n: int, z: int, *, loads=None, regularise_deg: float = 0.0, metadata=None):
     """Synthetic cracked-pair table: single/double-contact square wave (5.2e8 / 3.1e8 N/m, 55 % double)
     with a 5 % cosine ripple, a 20 % dip over the first 0.3 mesh periods (a surface-crack jump) and,
-    with ``loads``, a load axis ``k (F / F_0)^0.1``; ``n`` samples per revolution, ``z`` teeth."""
+    with ``loads``, a load axis ``k (F / F_0)^0.1``; ``n`` samples per revolution, ``z`` teeth.
+
+    Parameters
+    ----------
+    n : int
+        Samples per revolution.
+    z : int
+        Teeth.
+    loads : sequence of float, optional
+        Load axis, N.
+    regularise_deg : float
+        Regularisation width, deg.
+    metadata : dict, optional
+        Table metadata.
+
+    Returns
+    -------
+    itvms.table.StiffnessTable
+        The table.
+    """
     i = np.arange(n)
     th = i * (TWO_PI / n)
     phase = (i * z % n) / n
@@ -217,6 +323,34 @@ def mesh_harmonics_record(
     harmonic: the exact double integral at a constant speed; under a ramp (slowly varying
     ``Omega``) it is exact to first order, so a ramped record is angle-locked content for the order
     tracking, not an exact acceleration.
+
+    Parameters
+    ----------
+    z : int
+        Teeth of the angle gear.
+    rpm : float
+        Start speed, rpm.
+    amplitude : float
+        Amplitude per mesh order, m/s^2.
+    f_max : float
+        Highest mesh-order frequency, Hz.
+    span : tuple of float
+        Time span of the record, s.
+    rpm_end : float, optional
+        End speed of a ramp, rpm.
+    duration : float
+        Ramp duration, s.
+    impulse : float
+        Impulse peak, m/s^2.
+    impulse_width_rad : float
+        Impulse width, rad.
+    name : str
+        Name of the acceleration.
+
+    Returns
+    -------
+    AnalyticRecord
+        The record (displacement m, angle rad over time s).
     """
     om = 2.0 * math.pi * rpm / 60.0
     alpha = 0.0 if rpm_end is None else 2.0 * math.pi * (rpm_end - rpm) / 60.0 / duration
