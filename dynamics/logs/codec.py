@@ -321,7 +321,18 @@ CODECS: dict[str, Codec] = {c.name: c for c in (CDR, JSON)}
 
 
 def codec(name: str) -> Codec:
-    """The codec called ``name`` (``"cdr"`` or ``"json"``)."""
+    """The codec called ``name`` (``"cdr"`` or ``"json"``).
+
+    Parameters
+    ----------
+    name : str
+        ``"cdr"`` or ``"json"``.
+
+    Returns
+    -------
+    Codec
+        The message codec.
+    """
     try:
         return CODECS[name]
     except (KeyError, TypeError):

@@ -42,7 +42,18 @@ _SIDEBAND = "#c8c81e"
 
 
 def layout_path(mcap_path: str | os.PathLike) -> Path:
-    """Layout file written beside an MCAP file: ``<stem>.layout.json``."""
+    """Layout file written beside an MCAP file: ``<stem>.layout.json``.
+
+    Parameters
+    ----------
+    mcap_path : path
+        The MCAP file.
+
+    Returns
+    -------
+    pathlib.Path
+        The layout file.
+    """
     p = Path(mcap_path)
     return p.with_name(f"{p.stem}.layout.json")
 
@@ -348,7 +359,18 @@ class _Builder:
 
 
 def layout_dict(rec: Recording) -> dict[str, Any]:
-    """The layout of a recording (see the module docstring); JSON-serialisable."""
+    """The layout of a recording (see the module docstring); JSON-serialisable.
+
+    Parameters
+    ----------
+    rec : Recording
+        The recording (cases and views).
+
+    Returns
+    -------
+    dict
+        The layout.
+    """
     b = _Builder(rec)
     b.tab("Crack", [b.spectrum(), b.delta(), b.average("tsa", "Synchronous average"), b.case_text()])
     b.tab(
@@ -381,7 +403,18 @@ def layout_dict(rec: Recording) -> dict[str, Any]:
 
 
 def layout_paths(layout: dict[str, Any]) -> list[str]:
-    """Every message path a layout references (series, custom x axes, log topics), reference lines excluded."""
+    """Every message path a layout references (series, custom x axes, log topics), reference lines excluded.
+
+    Parameters
+    ----------
+    layout : dict
+        A layout of :func:`layout_dict`.
+
+    Returns
+    -------
+    list of str
+        The message paths.
+    """
     out = []
     for pid, cfg in layout["configById"].items():
         if pid.startswith("Plot!"):
@@ -398,7 +431,20 @@ def layout_paths(layout: dict[str, Any]) -> list[str]:
 
 
 def write_layout(path: str | os.PathLike, rec: Recording) -> Path:
-    """Write :func:`layout_dict` to ``path`` atomically (UTF-8 JSON) and return the path."""
+    """Write :func:`layout_dict` to ``path`` atomically (UTF-8 JSON) and return the path.
+
+    Parameters
+    ----------
+    path : path
+        The layout file.
+    rec : Recording
+        The recording.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     text = json.dumps(layout_dict(rec), indent=1, ensure_ascii=False) + "\n"
     atomic_write_text(path, text, error=LogError)
     return Path(path)

@@ -34,7 +34,13 @@ _SEQ_MOD = 1 << 32
 
 
 def package_version() -> str:
-    """The installed itvms version (``"unknown"`` when not installed)."""
+    """The installed itvms version (``"unknown"`` when not installed).
+
+    Returns
+    -------
+    str
+        The version.
+    """
     try:
         from importlib.metadata import version
 
@@ -44,7 +50,18 @@ def package_version() -> str:
 
 
 def incomplete_path(path: str | os.PathLike) -> Path:
-    """Where an interrupted or failed write of ``path`` is left: ``<stem>.incomplete.mcap``."""
+    """Where an interrupted or failed write of ``path`` is left: ``<stem>.incomplete.mcap``.
+
+    Parameters
+    ----------
+    path : path
+        The MCAP file.
+
+    Returns
+    -------
+    pathlib.Path
+        The incomplete file's path.
+    """
     p = Path(path)
     return p.with_name(f"{p.stem}.incomplete{p.suffix or '.mcap'}")
 
@@ -228,5 +245,16 @@ class McapFile:
 
 
 def json_record(values: Mapping[str, Any]) -> dict[str, str]:
-    """A metadata record: each value JSON-encoded."""
+    """A metadata record: each value JSON-encoded.
+
+    Parameters
+    ----------
+    values : mapping
+        The metadata values (JSON-serialisable).
+
+    Returns
+    -------
+    dict
+        ``{key: JSON text}``.
+    """
     return {k: json.dumps(v) for k, v in values.items()}

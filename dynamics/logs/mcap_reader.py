@@ -29,12 +29,34 @@ _MAGIC = b"\x89MCAP0\r\n"
 
 
 def state_topic(case: str) -> str:
-    """Topic of the per-sample state messages of formats 1-2 (``/<case>/state``)."""
+    """Topic of the per-sample state messages of formats 1-2 (``/<case>/state``).
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+
+    Returns
+    -------
+    str
+        The topic.
+    """
     return f"/{case}/state"
 
 
 def table_topic(case: str) -> str:
-    """Topic of the stiffness-table message of format 2 (``/<case>/stiffness_table``)."""
+    """Topic of the stiffness-table message of format 2 (``/<case>/stiffness_table``).
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+
+    Returns
+    -------
+    str
+        The topic.
+    """
     return f"/{case}/stiffness_table"
 
 
@@ -57,7 +79,18 @@ def _check_complete(path: Path) -> None:
 
 @decoding("MCAP")
 def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
-    """Metadata records of a finished MCAP file (name -> key/value strings; a repeated name keeps its last)."""
+    """Metadata records of a finished MCAP file (name -> key/value strings; a repeated name keeps its last).
+
+    Parameters
+    ----------
+    path : path
+        The MCAP file.
+
+    Returns
+    -------
+    dict
+        ``{record name: {key: value}}`` (strings).
+    """
     from mcap.reader import make_reader
 
     p = Path(path)
@@ -71,6 +104,18 @@ def read_mcap_table_npz(path: str | os.PathLike, case: str | None = None) -> byt
     """Bytes of the stiffness-table attachment (of ``case`` when the file holds several), or ``None``.
 
     Load it with ``numpy.load(io.BytesIO(data), allow_pickle=False)`` or ``StiffnessTable.load``.
+
+    Parameters
+    ----------
+    path : path
+        The MCAP file.
+    case : str, optional
+        Case name (None: the only or first one).
+
+    Returns
+    -------
+    bytes or None
+        The ``.npz`` bytes of the table.
     """
     from mcap.reader import make_reader
 
@@ -94,7 +139,18 @@ def _signal_channels(summary) -> list:
 
 @decoding("MCAP")
 def list_cases(path: str | os.PathLike) -> list[str]:
-    """Case names of the time histories in an MCAP log, in file order."""
+    """Case names of the time histories in an MCAP log, in file order.
+
+    Parameters
+    ----------
+    path : path
+        The MCAP file.
+
+    Returns
+    -------
+    list of str
+        The case names.
+    """
     from mcap.reader import make_reader
 
     p = Path(path)

@@ -55,17 +55,52 @@ MARKERS = {"spectrum": "/markers/spectrum", "average": "/markers/average", "stif
 
 
 def signals_topic(case: str) -> str:
-    """Topic of the signal blocks of a case, e.g. ``/cracked/signals``."""
+    """Topic of the signal blocks of a case, e.g. ``/cracked/signals``.
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+
+    Returns
+    -------
+    str
+        The topic.
+    """
     return f"/{case}/signals"
 
 
 def delta_topic(case: str) -> str:
-    """Topic of ΔDTE (this case minus the reference case), e.g. ``/cracked/delta_dte``."""
+    """Topic of ΔDTE (this case minus the reference case), e.g. ``/cracked/delta_dte``.
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+
+    Returns
+    -------
+    str
+        The topic.
+    """
     return f"/{case}/delta_dte"
 
 
 def view_topic(case: str, view: str) -> str:
-    """Topic of a diagnostic view of a case, e.g. ``/cracked/spectrum``."""
+    """Topic of a diagnostic view of a case, e.g. ``/cracked/spectrum``.
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+    view : str
+        View name.
+
+    Returns
+    -------
+    str
+        The topic.
+    """
     return f"/{case}/{view}"
 
 
@@ -100,12 +135,36 @@ LOG_INFO = 2
 
 
 def signals_def(case: CaseLog, type_name: str = "Signals") -> MessageDef:
-    """Message of a signal block: ``t_s`` and one display-unit array per logged signal."""
+    """Message of a signal block: ``t_s`` and one display-unit array per logged signal.
+
+    Parameters
+    ----------
+    case : CaseLog
+        The case.
+    type_name : str
+        ROS 2 type name.
+
+    Returns
+    -------
+    MessageDef
+        The message definition (fields in display units).
+    """
     return _arrays(type_name, ["t_s", *(c.field for c in case.channels)])
 
 
 def block_len(t: np.ndarray) -> int:
-    """Samples per signal block: :data:`BLOCK_S` of simulated time (at least 1)."""
+    """Samples per signal block: :data:`BLOCK_S` of simulated time (at least 1).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times, s.
+
+    Returns
+    -------
+    int
+        Samples per block.
+    """
     if t.size < 2:
         return max(1, t.size)
     dt = float(t[-1] - t[0]) / (t.size - 1)
@@ -113,7 +172,24 @@ def block_len(t: np.ndarray) -> int:
 
 
 def spike_series(x: np.ndarray, marks: Sequence[float], height: float, base: float = 0.0) -> np.ndarray:
-    """``base`` over the axis ``x`` with ``height`` at the sample nearest each mark inside it."""
+    """``base`` over the axis ``x`` with ``height`` at the sample nearest each mark inside it.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The axis (e.g. angle, deg).
+    marks : sequence of float
+        Mark positions on the axis.
+    height : float
+        Value at the marks.
+    base : float
+        Value elsewhere.
+
+    Returns
+    -------
+    numpy.ndarray
+        The series (unit of ``height``).
+    """
     out = np.full(x.size, float(base))
     if x.size == 0:
         return out
@@ -127,7 +203,24 @@ def window_series(
     x: np.ndarray, window: tuple[float, float], lo: float, hi: float, period: float = 360.0
 ) -> np.ndarray:
     """A bracket over the window of ``x`` (deg, mod ``period``): ``hi`` inside, ``lo`` at the two samples
-    just outside it (the bracket's legs), NaN elsewhere (not drawn)."""
+    just outside it (the bracket's legs), NaN elsewhere (not drawn).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Angle axis, deg.
+    window : tuple of float
+        Window start and end, deg.
+    lo, hi : float
+        Values of the legs and inside.
+    period : float
+        Period of the axis, deg.
+
+    Returns
+    -------
+    numpy.ndarray
+        The bracket series (NaN where not drawn).
+    """
     a, b = window
     inside = np.mod(x - a, period) <= (b - a)
     out = np.where(inside, hi, np.nan)
@@ -139,7 +232,18 @@ def window_series(
 
 
 def suffix(case: CaseLog) -> str:
-    """Field suffix of the vibration signal's unit (``m_s2``), with a leading ``_`` (or ``""``)."""
+    """Field suffix of the vibration signal's unit (``m_s2``), with a leading ``_`` (or ``""``).
+
+    Parameters
+    ----------
+    case : CaseLog
+        The case.
+
+    Returns
+    -------
+    str
+        The suffix.
+    """
     v = case.views
     assert v is not None
     d = display_unit(v.unit)
@@ -147,7 +251,18 @@ def suffix(case: CaseLog) -> str:
 
 
 def view_messages(rec: Recording) -> list[tuple[str, MessageDef, dict[str, np.ndarray]]]:
-    """Every view message of a recording as ``(topic, type, values)`` (display units; axes first)."""
+    """Every view message of a recording as ``(topic, type, values)`` (display units; axes first).
+
+    Parameters
+    ----------
+    rec : Recording
+        The recording.
+
+    Returns
+    -------
+    list of tuple
+        ``(topic, MessageDef, values)``.
+    """
     out: list[tuple[str, MessageDef, dict[str, np.ndarray]]] = []
     cases = [c for c in rec.cases if c.views is not None]
     axes_done: set[str] = set()
@@ -268,6 +383,17 @@ def _stiffness(cases, out, axis, window) -> None:
 
 
 def type_name(case: str) -> str:
-    """A ROS 2 type-name part (CamelCase alphanumerics) from a case name."""
+    """A ROS 2 type-name part (CamelCase alphanumerics) from a case name.
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+
+    Returns
+    -------
+    str
+        The type-name part.
+    """
     parts = [p for p in re.split(r"[^A-Za-z0-9]+", case) if p]
     return "".join(p[:1].upper() + p[1:] for p in parts) or "Case"

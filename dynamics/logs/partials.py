@@ -88,7 +88,18 @@ def find_partials(directory: str | os.PathLike, *, target: str | os.PathLike | N
 
 
 def remove_stale_partials(target: str | os.PathLike) -> list[Path]:
-    """Remove the stale partials of ``target`` (writer no longer running); returns the removed paths."""
+    """Remove the stale partials of ``target`` (writer no longer running); returns the removed paths.
+
+    Parameters
+    ----------
+    target : path
+        The file whose partials are looked for.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The removed files.
+    """
     t = Path(target)
     removed = []
     for part in find_partials(t.parent, target=t):
@@ -102,7 +113,18 @@ def remove_stale_partials(target: str | os.PathLike) -> list[Path]:
 
 
 def partials_warning(*directories: str | os.PathLike) -> str | None:
-    """One line naming the left-over partials of ``directories`` (``None`` when there are none)."""
+    """One line naming the left-over partials of ``directories`` (``None`` when there are none).
+
+    Parameters
+    ----------
+    *directories : path
+        Directories to look in.
+
+    Returns
+    -------
+    str or None
+        The warning text.
+    """
     parts = [p for d in directories for p in find_partials(d)]
     if not parts:
         return None
@@ -118,7 +140,18 @@ def partials_warning(*directories: str | os.PathLike) -> str | None:
 
 
 def warn_partials(*directories: str | os.PathLike) -> str | None:
-    """Emit :func:`partials_warning` of ``directories`` as a :class:`PartialFileWarning`; returns it."""
+    """Emit :func:`partials_warning` of ``directories`` as a :class:`PartialFileWarning`; returns it.
+
+    Parameters
+    ----------
+    *directories : path
+        Directories to look in.
+
+    Returns
+    -------
+    str or None
+        The warning text.
+    """
     import warnings
 
     text = partials_warning(*directories)

@@ -109,7 +109,18 @@ class Recording:
 
 
 def check_epoch(start_epoch_ns: Any) -> int:
-    """Check a start epoch (ns since 1970, int in [0, 2**62)); ``None`` = now."""
+    """Check a start epoch (ns since 1970, int in [0, 2**62)); ``None`` = now.
+
+    Parameters
+    ----------
+    start_epoch_ns : int or None
+        Start of the record, ns since 1970 (None: now).
+
+    Returns
+    -------
+    int
+        The epoch, ns.
+    """
     if start_epoch_ns is None:
         return time.time_ns()
     if isinstance(start_epoch_ns, bool) or not isinstance(start_epoch_ns, int | np.integer):
@@ -269,6 +280,11 @@ def describe_run(
         How the vibration signal was obtained (signal, sensor, rate, noise, filter).
     extra : sequence of (str, str)
         Further lines, appended.
+
+    Returns
+    -------
+    list of tuple of str
+        The ``(key, text)`` lines.
     """
     lines: list[tuple[str, str]] = []
     flat = _flat(config or {})

@@ -27,13 +27,39 @@ SIDEBAND_RGB = (200, 200, 30)
 
 
 def case_color(i: int, alpha: int = 255) -> tuple[int, int, int, int]:
-    """Colour of case ``i`` (reference first) in the overlay views."""
+    """Colour of case ``i`` (reference first) in the overlay views.
+
+    Parameters
+    ----------
+    i : int
+        Case index (0: the reference).
+    alpha : int
+        Opacity, 0-255.
+
+    Returns
+    -------
+    tuple of int
+        RGBA, 0-255.
+    """
     r, g, b = _CASE_RGB[i % len(_CASE_RGB)]
     return (r, g, b, alpha)
 
 
 def entity(case: str, *parts: str) -> str:
-    """Entity path of a case's item, e.g. ``entity("cracked", "spectrum")`` -> ``/cracked/spectrum``."""
+    """Entity path of a case's item, e.g. ``entity("cracked", "spectrum")`` -> ``/cracked/spectrum``.
+
+    Parameters
+    ----------
+    case : str
+        Case name.
+    *parts : str
+        Path parts below the case.
+
+    Returns
+    -------
+    str
+        The entity path.
+    """
     return "/" + "/".join([case, *parts])
 
 

@@ -88,7 +88,18 @@ def _check(p: Path, props: dict[str, Any], status: dict[str, Any]) -> int:
 
 @decoding(".rrd")
 def rrd_cases(path: str | os.PathLike) -> list[str]:
-    """Case names of a (complete) format-3 ``.rrd`` log, in order."""
+    """Case names of a (complete) format-3 ``.rrd`` log, in order.
+
+    Parameters
+    ----------
+    path : path
+        The ``.rrd`` file.
+
+    Returns
+    -------
+    list of str
+        The case names.
+    """
     p = Path(path)
     chunks = _chunks(p)
     props, status = _properties(chunks)

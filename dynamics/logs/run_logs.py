@@ -42,6 +42,22 @@ def run_recording(
     """The :class:`~dynamics.logs.recording.Recording` of the cases, with their diagnostic views.
 
     The first case is the reference of ΔDTE: give the healthy pair first.
+
+    Parameters
+    ----------
+    cases : sequence of RunCase
+        The runs (the reference first).
+    description : sequence of (str, str)
+        Lines describing the run.
+    start_epoch_ns : int, optional
+        Start of the record, ns since 1970.
+    title : str
+        Title of the recording.
+
+    Returns
+    -------
+    Recording
+        The recording (signals in display units, views).
     """
     logs = []
     for c in cases:
@@ -80,7 +96,18 @@ def _indicator_lines(logs) -> list[tuple[str, str]]:
 
 
 def measurement_chain(result: Any) -> str:
-    """How the vibration signal of ``result`` was obtained (signal, sensor, rate, noise, filter)."""
+    """How the vibration signal of ``result`` was obtained (signal, sensor, rate, noise, filter).
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation.
+
+    Returns
+    -------
+    str
+        The description.
+    """
     from dynamics.result import SIGNAL_CATALOGUE
 
     sensor = getattr(result, "sensor", None)

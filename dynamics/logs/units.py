@@ -85,6 +85,18 @@ def field_name(name: str, unit: DisplayUnit) -> str:
     Lower case, runs of ``_`` collapsed, no leading/trailing ``_`` and a leading letter (``s_``
     prepended otherwise): a valid ROS 2 field name. Two signals may map to one field (``X`` and
     ``x``); the writers refuse that.
+
+    Parameters
+    ----------
+    name : str
+        Signal name.
+    unit : DisplayUnit
+        Its display unit.
+
+    Returns
+    -------
+    str
+        The field name.
     """
     raw = f"{name}_{unit.suffix}" if unit.suffix else name
     out = re.sub(r"_+", "_", raw.lower()).strip("_")
@@ -106,6 +118,18 @@ def level_db(amplitude, si_unit: str):
 
     ``A_ref`` from :data:`DB_REFERENCES` (ISO 1683:2015); amplitudes below 1e-6 of the largest (and
     zeros) are shown at that floor (-120 dB below the peak) instead of -inf.
+
+    Parameters
+    ----------
+    amplitude : array_like
+        Amplitudes, in ``si_unit``.
+    si_unit : str
+        Their SI unit.
+
+    Returns
+    -------
+    tuple
+        ``(levels, label)``: dB re A_ref and the label.
     """
     import numpy as np
 

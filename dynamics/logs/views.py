@@ -255,6 +255,22 @@ def views_of_result(
     *measured* signal (:func:`dynamics.monitoring.analyse`, background seeded by ``key``: the case
     name, as the run summary uses) and the record's indicators are the summary's (order-tracked TSA);
     without one, the simulated signal, point-sampled.
+
+    Parameters
+    ----------
+    result : dynamics.result.SimulationResult
+        The simulation.
+    table : itvms.table.StiffnessTable, optional
+        Its stiffness table (the k(θ) view).
+    crack_window_deg : tuple of float, optional
+        The cracked tooth's meshing interval, deg.
+    key : str
+        Seed key of the measurement background.
+
+    Returns
+    -------
+    CaseViews
+        The diagnostic views (display units).
     """
     measured = _measured(result, key)
     name = result.vibration_signal if measured is None else measured[0]

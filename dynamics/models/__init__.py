@@ -66,6 +66,16 @@ MODELS: dict[str, type[GearModel]] = {
 def model_class(name: str) -> type[GearModel]:
     """The class registered as ``name`` in :data:`MODELS`.
 
+    Parameters
+    ----------
+    name : str
+        A key of :data:`MODELS`.
+
+    Returns
+    -------
+    type
+        The model class.
+
     Raises
     ------
     ConfigError
@@ -80,7 +90,18 @@ def model_class(name: str) -> type[GearModel]:
 
 
 def model_spec(p: DynamicsParameters) -> ModelSpec:
-    """The description of the model named by ``p.model`` (its class's ``describe(p)``)."""
+    """The description of the model named by ``p.model`` (its class's ``describe(p)``).
+
+    Parameters
+    ----------
+    p : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+
+    Returns
+    -------
+    ModelSpec
+        The description (matrices in SI).
+    """
     return model_class(p.model).describe(p)
 
 
@@ -109,5 +130,17 @@ def linear_natural_frequencies(params: DynamicsParameters, k: float | None = Non
     The same numbers as :meth:`GearModel.natural_frequencies` without a stiffness table: the linear
     mass and stiffness matrices depend on the parameters only (mesh stiffness ``k`` N/m, default
     ``params.k_mean``). Used to mark the modes on spectra.
+
+    Parameters
+    ----------
+    params : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    k : float, optional
+        Mesh stiffness, N/m (default ``params.k_mean``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The natural frequencies, Hz.
     """
     return model_spec(params).natural_frequencies(params.k_mean if k is None else k)

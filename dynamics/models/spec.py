@@ -185,6 +185,26 @@ class ModelSpec:
         return np.sqrt(np.clip(w2, 0.0, None)) / (2.0 * math.pi)
 
 
+def _support_matrices(idx: Mapping[str, int], supports) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness (N/m or N m/rad) and damping matrices of the spring-dampers ``(i, j, k, c)``."""
+    n = len(idx)
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    for i, j, k, c in supports:
+        a = idx[i]
+        if j is None:
+            K[a, a] += k
+            C[a, a] += c
+            continue
+        b = idx[j]
+        for X, v in ((K, k), (C, c)):
+            X[a, a] += v
+            X[b, b] += v
+            X[a, b] -= v
+            X[b, a] -= v
+    return K, C
+
+
 def assemble(
     name: str,
     dofs: tuple[Dof, ...],
@@ -201,25 +221,34 @@ def assemble(
     ``dofs``: ``(name, unit, inertia)``; ``supports``: ``(i, j, k, c)`` spring-damper between
     coordinates ``i`` and ``j`` (``j=None``: to ground); ``mesh``, ``loads``, ``rigid``: coefficients
     by coordinate; ``states``: ``(name, unit, row of T)``.
+
+    Parameters
+    ----------
+    name : str
+        Model name.
+    dofs : tuple of Dof
+        Coordinates.
+    supports : tuple of Support
+        Spring-dampers.
+    mesh, loads, rigid : mapping
+        Coefficients by coordinate.
+    states : tuple
+        Integration states.
+    signals : tuple of Signal
+        Recorded signals.
+    drive : str
+        The driven coordinate.
+
+    Returns
+    -------
+    ModelSpec
+        The description.
     """
     names = tuple(d[0] for d in dofs)
     idx = {s: i for i, s in enumerate(names)}
     n = len(names)
     M = np.diag([float(d[2]) for d in dofs])
-    K = np.zeros((n, n))
-    C = np.zeros((n, n))
-    for i, j, k, c in supports:
-        a = idx[i]
-        if j is None:
-            K[a, a] += k
-            C[a, a] += c
-            continue
-        b = idx[j]
-        for X, v in ((K, k), (C, c)):
-            X[a, a] += v
-            X[b, b] += v
-            X[a, b] -= v
-            X[b, a] -= v
+    K, C = _support_matrices(idx, supports)
 
     def vec(d: Mapping[str, float]) -> np.ndarray:
         out = np.zeros(n)
@@ -254,12 +283,36 @@ def _mesh_signal(name: str, unit: str) -> Signal:
 
 
 def transmission_error(p: DynamicsParameters) -> dict[str, float]:
-    """``q = r_b1 phi1 - r_b2 phi2`` (m) as coefficients of the gear rotations (section 4.1)."""
+    """``q = r_b1 phi1 - r_b2 phi2`` (m) as coefficients of the gear rotations (section 4.1).
+
+    Parameters
+    ----------
+    p : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+
+    Returns
+    -------
+    dict
+        ``{coordinate: coefficient}`` (m/rad).
+    """
     return {"phi1": p.rb1, "phi2": -p.rb2}
 
 
 def position_state(name: str, unit: str) -> tuple[str, str, Mapping[str, float]]:
-    """An integration state equal to one physical coordinate (a row of ``T``)."""
+    """An integration state equal to one physical coordinate (a row of ``T``).
+
+    Parameters
+    ----------
+    name : str
+        Coordinate name.
+    unit : str
+        Its unit.
+
+    Returns
+    -------
+    tuple
+        ``(name, unit, row of T)``.
+    """
     return (name, unit, {name: 1.0})
 
 
@@ -281,7 +334,18 @@ SHAFT_SIGNAL_NAMES = ("speed_motor", "speed_load", "shaft_torque1", "shaft_torqu
 
 
 def pair_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
-    """The signals every model records first, in output order (``CONTACT_SIGNAL`` goes last)."""
+    """The signals every model records first, in output order (``CONTACT_SIGNAL`` goes last).
+
+    Parameters
+    ----------
+    p : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+
+    Returns
+    -------
+    tuple of Signal
+        The signals.
+    """
     q = transmission_error(p)
     return (
         _mesh_signal("angle", "rad"),
@@ -302,26 +366,69 @@ CONTACT_SIGNAL = _mesh_signal("contact", "1")
 
 def bearing_dofs(i: int, mass: float) -> tuple[Dof, Dof]:
     """The centre of gear ``i`` (1 pinion, 2 wheel): ``x_i`` normal to and ``y_i`` along the line of
-    action, m, both with the gear's mass ``mass`` kg (section 4.2)."""
+    action, m, both with the gear's mass ``mass`` kg (section 4.2).
+
+    Parameters
+    ----------
+    i : int
+        Gear (1 pinion, 2 wheel).
+    mass : float
+        Gear mass, kg.
+
+    Returns
+    -------
+    tuple of Dof
+        ``(x_i, y_i)``.
+    """
     return (f"x{i}", "m", mass), (f"y{i}", "m", mass)
 
 
 def bearing_supports(p: DynamicsParameters, i: int) -> tuple[Support, Support]:
     """The isotropic bearing of gear ``i``: ``k_b`` (N/m) and ``c_b`` (N s/m) from ``x_i`` and
-    ``y_i`` to ground."""
+    ``y_i`` to ground.
+
+    Parameters
+    ----------
+    p : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    i : int
+        Gear (1 pinion, 2 wheel).
+
+    Returns
+    -------
+    tuple of Support
+        The two spring-dampers.
+    """
     k, c = p.bearing_stiffness_N_m, p.bearing_damping_N_s_m
     return (f"x{i}", None, k, c), (f"y{i}", None, k, c)
 
 
 def bearing_signals() -> tuple[Signal, ...]:
-    """Bearing displacements ``x1 .. y2`` (m), then accelerations ``ax1 .. ay2`` (m/s^2)."""
+    """Bearing displacements ``x1 .. y2`` (m), then accelerations ``ax1 .. ay2`` (m/s^2).
+
+    Returns
+    -------
+    tuple of Signal
+        The signals.
+    """
     xy = BEARING_SIGNAL_NAMES[:4]
     disp = tuple(Signal(s, "m", u={s: 1.0}) for s in xy)
     return disp + tuple(Signal("a" + s, "m/s^2", udd={s: 1.0}) for s in xy)
 
 
 def shaft_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
-    """Motor and load speeds (rad/s) and the torques of the two shafts (N m, section 4.3)."""
+    """Motor and load speeds (rad/s) and the torques of the two shafts (N m, section 4.3).
+
+    Parameters
+    ----------
+    p : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+
+    Returns
+    -------
+    tuple of Signal
+        The signals.
+    """
     k1, k2 = p.shaft_stiffness1_Nm_rad, p.shaft_stiffness2_Nm_rad
     c1, c2 = p.shaft_damping1, p.shaft_damping2
     return (
