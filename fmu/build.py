@@ -53,6 +53,20 @@ def start_values(
     state of :func:`dynamics.models.make_model` (static equilibrium at t = 0). ``overrides`` replaces
     values by FMU variable name.
 
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m.
+    params : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    overrides : mapping, optional
+        ``{FMU variable: value}`` (SI).
+
+    Returns
+    -------
+    dict
+        ``{FMU variable: value}`` (SI).
+
     Raises
     ------
     ConfigError

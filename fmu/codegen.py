@@ -43,6 +43,16 @@ _GENERIC = (
 def model_source(model: str) -> Path:
     """The C file of the equations of ``model``: ``fmu/c/models/<model>.c``.
 
+    Parameters
+    ----------
+    model : str
+        A key of :data:`dynamics.models.MODELS`.
+
+    Returns
+    -------
+    pathlib.Path
+        The C file.
+
     Raises
     ------
     FMUBuildError
@@ -79,7 +89,18 @@ def _c_array(values: np.ndarray) -> str:
 
 def c_name(name: str) -> str:
     """C identifier of a variable name (``der(x)`` -> ``der_x``, ``dynamics.backlash_m`` ->
-    ``dynamics_backlash_m``)."""
+    ``dynamics_backlash_m``).
+
+    Parameters
+    ----------
+    name : str
+        FMU variable name.
+
+    Returns
+    -------
+    str
+        The C identifier.
+    """
     return name.replace("(", "_").replace(")", "").replace(".", "_")
 
 

@@ -34,7 +34,13 @@ class Target:
 
 
 def host_target() -> Target:
-    """Linux x86-64 with the system gcc."""
+    """Linux x86-64 with the system gcc.
+
+    Returns
+    -------
+    Target
+        Compiler, platform folder and library suffix.
+    """
     import fmpy
 
     gcc = shutil.which("gcc") or "/usr/bin/gcc"
@@ -42,7 +48,13 @@ def host_target() -> Target:
 
 
 def windows_target() -> Target | None:
-    """64-bit Windows with ``x86_64-w64-mingw32-gcc``, or None if it is not installed."""
+    """64-bit Windows with ``x86_64-w64-mingw32-gcc``, or None if it is not installed.
+
+    Returns
+    -------
+    Target or None
+        The cross target.
+    """
     cc = shutil.which("x86_64-w64-mingw32-gcc")
     if cc is None:
         return None
@@ -50,7 +62,13 @@ def windows_target() -> Target | None:
 
 
 def fmi_include_dir() -> Path:
-    """Directory of the FMI 2.0/3.0 headers shipped with fmpy (``fmpy/c-code``)."""
+    """Directory of the FMI 2.0/3.0 headers shipped with fmpy (``fmpy/c-code``).
+
+    Returns
+    -------
+    pathlib.Path
+        The directory.
+    """
     import fmpy
 
     d = Path(fmpy.__file__).parent / "c-code"
@@ -72,6 +90,26 @@ def compile_shared(
 
     ``-O2 -shared -std=c99 -Wall -Wextra``, the FMI headers on the include path, ``-lm``; with
     ``hidden`` only the FMI functions are exported.
+
+    Parameters
+    ----------
+    src_dir : path
+        Directory of the sources.
+    source : str
+        The translation unit (file name in ``src_dir``).
+    out : path
+        The shared library to write.
+    target : Target, optional
+        Compiler and platform (default :func:`host_target`).
+    hidden : bool
+        Export only the FMI functions.
+    extra : tuple of str
+        Further compiler flags.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out``.
 
     Raises
     ------

@@ -14,7 +14,18 @@ __all__ = ["zip_tree", "write_fmu"]
 
 
 def zip_tree(root: str | os.PathLike) -> bytes:
-    """The deflated zip of every file under ``root`` (POSIX member names, sorted)."""
+    """The deflated zip of every file under ``root`` (POSIX member names, sorted).
+
+    Parameters
+    ----------
+    root : path
+        The directory.
+
+    Returns
+    -------
+    bytes
+        The zip archive.
+    """
     root = Path(root)
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
@@ -25,7 +36,20 @@ def zip_tree(root: str | os.PathLike) -> bytes:
 
 
 def write_fmu(data: bytes, path: str | os.PathLike) -> Path:
-    """Write the ``.fmu`` bytes to ``path`` atomically; return ``path``."""
+    """Write the ``.fmu`` bytes to ``path`` atomically; return ``path``.
+
+    Parameters
+    ----------
+    data : bytes
+        The FMU archive.
+    path : path
+        The ``.fmu`` file.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     atomic_write_bytes(path, data, error=FMUBuildError)
     return path

@@ -44,6 +44,16 @@ class TableArrays:
 def table_arrays(table: StiffnessTable) -> TableArrays:
     """The arrays of ``table`` that the FMU embeds (regularised ``k``; the load axis if L > 1).
 
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m over rad.
+
+    Returns
+    -------
+    TableArrays
+        Angle (rad), k (N/m), breakpoints (rad), load axis (N).
+
     Raises
     ------
     TableError
@@ -71,7 +81,18 @@ def table_arrays(table: StiffnessTable) -> TableArrays:
 
 
 def fnv1a64(data: bytes) -> int:
-    """64-bit FNV-1a hash of ``data`` (the table file checksum)."""
+    """64-bit FNV-1a hash of ``data`` (the table file checksum).
+
+    Parameters
+    ----------
+    data : bytes
+        The bytes.
+
+    Returns
+    -------
+    int
+        The hash.
+    """
     h = 14695981039346656037
     for b in data:  # a plain loop is fast enough for table sizes (a few 10 kB)
         h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
@@ -79,7 +100,18 @@ def fnv1a64(data: bytes) -> int:
 
 
 def encode_table(table: StiffnessTable) -> bytes:
-    """The bytes of the table file of ``table``."""
+    """The bytes of the table file of ``table``.
+
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m over rad.
+
+    Returns
+    -------
+    bytes
+        The table file.
+    """
     a = table_arrays(table)
     n, nb, nl = a.angle_rad.size, a.breakpoints_rad.size, a.load_N.size
     hash_bytes = a.content_hash.encode("ascii")[:HASH_LEN].ljust(HASH_LEN, b"\0")
@@ -96,7 +128,20 @@ def encode_table(table: StiffnessTable) -> bytes:
 
 
 def write_table_file(table: StiffnessTable, path: str | os.PathLike) -> Path:
-    """Write the table file of ``table`` to ``path`` atomically; return ``path``."""
+    """Write the table file of ``table`` to ``path`` atomically; return ``path``.
+
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m over rad.
+    path : path
+        The table file.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     atomic_write_bytes(path, encode_table(table), error=FMUBuildError)
     return path

@@ -33,7 +33,19 @@ def _own_checks(path: Path, identifier: str, platforms: list[str], suffixes: lis
 
 
 def validate(path: str | os.PathLike, identifier: str, platforms: list[str], suffixes: list[str]) -> None:
-    """Raise :class:`FMUBuildError` listing every problem found in the FMU at ``path``."""
+    """Raise :class:`FMUBuildError` listing every problem found in the FMU at ``path``.
+
+    Parameters
+    ----------
+    path : path
+        The ``.fmu`` file.
+    identifier : str
+        Expected modelIdentifier.
+    platforms : list of str
+        Binary platform folders expected.
+    suffixes : list of str
+        Their library suffixes.
+    """
     from fmpy.validation import validate_fmu
 
     path = Path(path)

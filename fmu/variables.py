@@ -327,25 +327,69 @@ def _present(needs: str, positions: tuple[str, ...]) -> bool:
 
 
 def parameter_names(model: str = "6dof") -> tuple[str, ...]:
-    """Names of the Real parameters of ``model`` (a key of :data:`dynamics.models.MODELS`)."""
+    """Names of the Real parameters of ``model`` (a key of :data:`dynamics.models.MODELS`).
+
+    Parameters
+    ----------
+    model : str
+        A key of :data:`dynamics.models.MODELS`.
+
+    Returns
+    -------
+    tuple of str
+        The names.
+    """
     pos = _positions(model)
     return tuple(r[0] for r in _rows(_PARAMETERS) if _present(r[5], pos))
 
 
 def input_names(model: str = "6dof") -> tuple[str, ...]:
-    """Names of the inputs (the same for every model)."""
+    """Names of the inputs (the same for every model).
+
+    Parameters
+    ----------
+    model : str
+        A key of :data:`dynamics.models.MODELS`.
+
+    Returns
+    -------
+    tuple of str
+        The names.
+    """
     _positions(model)
     return tuple(r[0] for r in _rows(_INPUTS))
 
 
 def state_names(model: str = "6dof") -> tuple[str, ...]:
-    """Continuous states of ``model``: positions, then their velocities (FMU names)."""
+    """Continuous states of ``model``: positions, then their velocities (FMU names).
+
+    Parameters
+    ----------
+    model : str
+        A key of :data:`dynamics.models.MODELS`.
+
+    Returns
+    -------
+    tuple of str
+        The names.
+    """
     pos = [_POSITIONS[p][0] for p in _positions(model)]
     return tuple(pos + [_VELOCITY[p][0] for p in pos])
 
 
 def output_names(model: str = "6dof") -> tuple[str, ...]:
-    """Names of the variables with causality output (output states first)."""
+    """Names of the variables with causality output (output states first).
+
+    Parameters
+    ----------
+    model : str
+        A key of :data:`dynamics.models.MODELS`.
+
+    Returns
+    -------
+    tuple of str
+        The names.
+    """
     return tuple(v.name for v in variables(model) if v.causality == "output")
 
 

@@ -194,7 +194,20 @@ def _jobs(cases: Sequence[Case], seeds: Sequence[int], prefix: str = "") -> tupl
 
 
 def write_curves_csv(path: str | Path, result: StudyResult) -> Path:
-    """``angle_deg`` + ``<type>:<case>:healthy`` and ``<type>:<case>:cracked`` columns (N/m)."""
+    """``angle_deg`` + ``<type>:<case>:healthy`` and ``<type>:<case>:cracked`` columns (N/m).
+
+    Parameters
+    ----------
+    path : path
+        CSV file.
+    result : StudyResult
+        The study.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     ref = next(iter(result.curves.values()))
     cols, data = ["angle_deg"], [np.degrees(ref.angle)]
     for c in result.cases:
@@ -211,6 +224,20 @@ def write_curves_csv(path: str | Path, result: StudyResult) -> Path:
 
 
 def with_files(result: StudyResult, files: Iterable[Path]) -> StudyResult:
+    """The study result with the written ``files`` recorded.
+
+    Parameters
+    ----------
+    result : StudyResult
+        The study.
+    files : iterable of pathlib.Path
+        Its written files.
+
+    Returns
+    -------
+    StudyResult
+        A copy with ``files`` set.
+    """
     return replace(result, files=tuple(files))
 
 
@@ -241,6 +268,11 @@ def run_study(
     ensemble : int, optional
         Number of roughness realisations per case (seeds ``surface.seed ... + ensemble - 1``, see
         :mod:`itvms.ensemble`): the curves are their mean, the reduction table gets 5-95 % bands.
+
+    Returns
+    -------
+    StudyResult
+        Cases, curves (N/m over rad) and tables of the study.
     """
     study = get_study(name)
     cases = build_cases(name, cfg)
@@ -263,6 +295,26 @@ def run_all(
 
     Computation only; :func:`itvms.app.cmd_studies.run_all` also writes the files. ``ensemble`` as in
     :func:`run_study`.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        Baseline configuration.
+    executor : concurrent.futures.Executor, optional
+        Where the cases run (default: a process pool made here).
+    workers : int, optional
+        Worker count of the default pool.
+    names : sequence of str
+        Studies to run.
+    chunk : int, optional
+        Most cases per work item.
+    ensemble : int, optional
+        Roughness realisations per case.
+
+    Returns
+    -------
+    dict
+        ``{name: StudyResult}``.
     """
     studies = [get_study(n) for n in names]
     per = [build_cases(s.name, cfg) for s in studies]
@@ -284,7 +336,20 @@ def run_all(
 
 
 def mesh_window_deg(curves: CaseCurves, periods: float = 3.0) -> tuple[float, float]:
-    """Plot window (deg) of ``periods`` mesh periods centred on the cracked tooth's meshing interval."""
+    """Plot window (deg) of ``periods`` mesh periods centred on the cracked tooth's meshing interval.
+
+    Parameters
+    ----------
+    curves : CaseCurves
+        Curves of a case (mesh period, meshing interval).
+    periods : float
+        Mesh periods shown.
+
+    Returns
+    -------
+    tuple of float
+        ``(start, end)``, deg.
+    """
     T = math.degrees(curves.mesh_period)
     mid = 0.5 * math.degrees(curves.meshing_interval)
     return (mid - 0.5 * periods * T, mid + 0.5 * periods * T)

@@ -201,6 +201,22 @@ def case_config(base: Config, study: StudyDef, crack_type: str, value: Any) -> C
     section 3.7): only ``gear.module_mm`` is set. The variant ``module_scaled_bores``
     (``StudyDef.scale_bores = True``) also scales both bore radii by ``module / base module``, so the whole
     gear body is geometrically similar. Face width, material and surface roughness stay as in ``base``.
+
+    Parameters
+    ----------
+    base : itvms.config.Config
+        Baseline configuration.
+    study : StudyDef
+        The study.
+    crack_type : str
+        ``"root"`` or ``"surface"``.
+    value : Any
+        The swept value (in the key's config unit).
+
+    Returns
+    -------
+    itvms.config.Config
+        The case's configuration.
     """
     section, key = study.key
     changes: dict[str, dict[str, Any]] = {"crack": {"type": crack_type}}
@@ -221,6 +237,18 @@ def case_config(base: Config, study: StudyDef, crack_type: str, value: Any) -> C
 def build_cases(name: str, cfg: Config) -> tuple[Case, ...]:
     """All cases of study ``name`` about the baseline ``cfg`` (root cases first, then surface).
 
+    Parameters
+    ----------
+    name : str
+        Study name.
+    cfg : itvms.config.Config
+        Baseline configuration.
+
+    Returns
+    -------
+    tuple of Case
+        The cases.
+
     Raises
     ------
     ConfigError
@@ -235,7 +263,18 @@ def build_cases(name: str, cfg: Config) -> tuple[Case, ...]:
 
 
 def get_study(name: str) -> StudyDef:
-    """The :class:`StudyDef` called ``name``; :class:`ConfigError` naming the valid names otherwise."""
+    """The :class:`StudyDef` called ``name``; :class:`ConfigError` naming the valid names otherwise.
+
+    Parameters
+    ----------
+    name : str
+        Study name.
+
+    Returns
+    -------
+    StudyDef
+        The study.
+    """
     try:
         return STUDIES[name]
     except KeyError:

@@ -36,7 +36,18 @@ __all__ = [
 
 def contact_key(cfg: Config) -> Config:
     """``cfg`` without its crack (type ``none``, same cracked gear): what the healthy curve and the
-    contact model depend on. Cases with equal keys share one contact model and one healthy curve."""
+    contact model depend on. Cases with equal keys share one contact model and one healthy curve.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        A case's configuration.
+
+    Returns
+    -------
+    itvms.config.Config
+        The key.
+    """
     return replace(cfg, crack=CrackConfig(type="none", gear=cfg.crack.gear))
 
 
@@ -129,7 +140,20 @@ def _compute_group(key: Config, jobs, shared_rec) -> list[dict[str, Any]]:
 
 
 def compute_case(cfg: Config, label: str = "") -> dict[str, Any]:
-    """Curves of one case as plain arrays (:func:`compute_cases` of a one-job group)."""
+    """Curves of one case as plain arrays (:func:`compute_cases` of a one-job group).
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        The case's configuration.
+    label : str
+        Case label.
+
+    Returns
+    -------
+    dict
+        Angle (rad), healthy and cracked k (N/m), region masks, wall times (s).
+    """
     return compute_cases([(cfg, label)])[0]
 
 
@@ -196,6 +220,20 @@ def plan_groups(
     with the integrated model (a contact map costs ~1-2 s, a cracked curve on it ~0.04 s). Smaller
     chunks spread a large group (the baseline's) over more workers at the price of rebuilding its
     contact model and healthy curve once per chunk. Items are returned biggest first.
+
+    Parameters
+    ----------
+    cfgs : sequence of Config
+        The cases' configurations.
+    labels : sequence of str
+        Their labels.
+    chunk : int, optional
+        Most cases per item.
+
+    Returns
+    -------
+    list of list of tuple
+        The work items ``[(cfg, label), ...]``.
     """
     unique: dict[Config, str] = {}
     for c, lab in zip(cfgs, labels, strict=True):
@@ -219,7 +257,28 @@ def run_jobs(
     desc: str,
     chunk: int | None = None,
 ) -> list[dict[str, Any]]:
-    """Run :func:`compute_cases` over ``cfgs`` (deduplicated, grouped) on ``executor``; input order."""
+    """Run :func:`compute_cases` over ``cfgs`` (deduplicated, grouped) on ``executor``; input order.
+
+    Parameters
+    ----------
+    cfgs : sequence of Config
+        The cases' configurations.
+    labels : sequence of str
+        Their labels.
+    executor : concurrent.futures.Executor or None
+        Where to run (None: a process pool of :func:`itvms.pool.run_pool`).
+    workers : int or None
+        Worker count of that pool.
+    desc : str
+        Label of the progress bar.
+    chunk : int, optional
+        Most cases per work item.
+
+    Returns
+    -------
+    list of dict
+        The curves of every case (:func:`compute_case`), in input order.
+    """
     items = plan_groups(cfgs, labels, chunk)
     outs = run_pool(compute_cases, items, workers=workers, executor=executor, desc=desc, weights=len)
     done: dict[Config, dict[str, Any]] = {}

@@ -151,6 +151,26 @@ def reduction_table(
     tooth model refuses (its numbers are NaN). With ``realisations`` (an ensemble over roughness
     seeds) the statistics are the means over the realisations and :data:`BAND_COLUMNS` add their
     5 % / 95 % quantiles.
+
+    Parameters
+    ----------
+    study : StudyDef
+        The study.
+    cases : sequence of Case
+        The study's cases.
+    curves : mapping
+        ``{case id: CaseCurves}`` (N/m).
+    model : str
+        Model label.
+    refused : mapping, optional
+        ``{case id: reason}`` of refused cases.
+    realisations : mapping, optional
+        ``{case id: [CaseCurves, ...]}`` of an ensemble.
+
+    Returns
+    -------
+    Table
+        Reduction ratios (%), region means and peaks (N/m).
     """
     refused = refused or {}
     rows = []
@@ -200,7 +220,18 @@ SENSITIVITY_COLUMNS = (
 
 
 def relative_variation(k_high: float, k_low: float) -> float:
-    """(k_high - k_low) / k_low * 100 (the paper's Tables 5-6 measure)."""
+    """(k_high - k_low) / k_low * 100 (the paper's Tables 5-6 measure).
+
+    Parameters
+    ----------
+    k_high, k_low : float
+        The two stiffness values, N/m.
+
+    Returns
+    -------
+    float
+        The variation, %.
+    """
     return (k_high - k_low) / k_low * 100.0
 
 
@@ -216,6 +247,24 @@ def sensitivity_table(
 
     The ends are the first and last computed cases (refused cases are left out); in an ensemble the
     region statistics are the means over the realisations.
+
+    Parameters
+    ----------
+    study : StudyDef
+        The study.
+    cases : sequence of Case
+        The study's cases.
+    curves : mapping
+        ``{case id: CaseCurves}`` (N/m).
+    model : str
+        Model label.
+    realisations : mapping, optional
+        ``{case id: [CaseCurves, ...]}`` of an ensemble.
+
+    Returns
+    -------
+    Table
+        Relative variations, %.
     """
 
     def stats(key: str) -> dict[str, float]:
@@ -267,6 +316,20 @@ def path_table(cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: s
     The wall times are those of the cracked curve (cracked-tooth compliance + load-shared mesh
     stiffness, the part the path changes), measured once in the worker: noisy when other cases run
     on the same cores (``benchmarks/bench_studies.py`` times them in isolation).
+
+    Parameters
+    ----------
+    cases : sequence of Case
+        The study's cases.
+    curves : mapping
+        ``{case id: CaseCurves}`` (N/m).
+    model : str
+        Model label.
+
+    Returns
+    -------
+    Table
+        Differences (N/m, %) and wall times (s).
     """
     rows = []
     for ct in CRACK_TYPES:

@@ -28,7 +28,13 @@ STIFFNESS_LABEL = "mesh stiffness (10$^8$ N/m)"
 
 
 def pyplot():
-    """matplotlib.pyplot on the non-interactive Agg backend."""
+    """matplotlib.pyplot on the non-interactive Agg backend.
+
+    Returns
+    -------
+    module
+        ``matplotlib.pyplot``.
+    """
     # matplotlib is heavy and optional: imported on first use, Agg because figures go to files only
     import matplotlib
 
@@ -40,7 +46,22 @@ def pyplot():
 
 def save_figure(fig, path, *, return_figure: bool = False):
     """Save ``fig`` to ``path`` (creating the directory); close it and return the path, or with
-    ``return_figure`` leave it open and return ``(path, fig)``."""
+    ``return_figure`` leave it open and return ``(path, fig)``.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : path
+        Image file (PNG).
+    return_figure : bool
+        Leave the figure open and return it too.
+
+    Returns
+    -------
+    pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_savefig(fig, path)
@@ -54,6 +75,18 @@ def wrapped_deg(angle_rad, *values):
     """Angles wrapped to (-180, 180] deg and sorted, with each of ``values`` in the same order.
 
     The cracked tooth enters contact at angle 0, so a window around 0 shows it with its neighbours.
+
+    Parameters
+    ----------
+    angle_rad : array_like
+        Angles, rad.
+    *values : array_like
+        Arrays over the same angles (any unit).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        The sorted angles, deg, then each of ``values`` in their order.
     """
     a = np.degrees(np.asarray(angle_rad, dtype=float))
     a = np.where(a > 180.0, a - 360.0, a)
@@ -62,13 +95,39 @@ def wrapped_deg(angle_rad, *values):
 
 
 def family_colors(n: int, cmap: str = "viridis"):
-    """``n`` distinct colours in sweep order from a sequential colour map (its light end left out)."""
+    """``n`` distinct colours in sweep order from a sequential colour map (its light end left out).
+
+    Parameters
+    ----------
+    n : int
+        Number of colours.
+    cmap : str
+        Matplotlib colour map name.
+
+    Returns
+    -------
+    list
+        ``n`` RGBA colours.
+    """
     cm = pyplot().get_cmap(cmap)
     return [cm(0.85 * i / max(n - 1, 1)) for i in range(n)]
 
 
 def legend_outside(ax, **kw):
-    """Legend to the right of ``ax``, outside its data area."""
+    """Legend to the right of ``ax``, outside its data area.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes.
+    **kw
+        Passed to ``ax.legend``.
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+        The legend.
+    """
     kw = {"fontsize": 7, "loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0.0} | kw
     return ax.legend(**kw)
 
@@ -82,6 +141,19 @@ def shade_contact(ax, mesh_period_deg: float, meshing_interval_deg: float, windo
     The cracked tooth's interval is a dark bar along the top edge of the axes (the y range is extended
     so that it stays clear of the curves; call after plotting). Legend entries are added when
     ``labels``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes over the angle, deg.
+    mesh_period_deg : float
+        Mesh period T, deg.
+    meshing_interval_deg : float
+        Meshing interval of the cracked tooth, deg.
+    window : tuple of float
+        The shown angle range, deg.
+    labels : bool
+        Add legend entries.
     """
     y0, y1 = ax.get_ylim()
     ax.set_ylim(y0, y1 + 0.07 * (y1 - y0))

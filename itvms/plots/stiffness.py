@@ -44,6 +44,32 @@ def plot_curves(
     contact spans are shaded and the cracked tooth's meshing interval is marked (see
     :func:`itvms.plots.shade_contact`); otherwise thin lines mark the mesh periods. The legend sits to
     the right of the axes. Returns the path (and the open figure when ``return_figure``).
+
+    Parameters
+    ----------
+    path : path
+        Image file (PNG).
+    curves : mapping
+        ``{label: (angle_rad, k_N_per_m)}``.
+    title : str
+        Figure title.
+    mesh_period_deg : float, optional
+        Mesh period, deg.
+    window_deg : tuple of float, optional
+        Shown angle range, deg.
+    styles : sequence of str, optional
+        Line styles per curve.
+    ylabel : str
+        Y-axis label.
+    meshing_interval_deg : float, optional
+        The cracked tooth's meshing interval, deg.
+    return_figure : bool
+        Leave the figure open and return it too.
+
+    Returns
+    -------
+    pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
     fig, ax = plt.subplots(figsize=(9.0, 4.0), dpi=130, layout="constrained")
@@ -77,6 +103,22 @@ def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_fi
 
     Shades the double-tooth contact spans and marks the cracked tooth's meshing interval. Returns the
     path (and the open figure when ``return_figure``).
+
+    Parameters
+    ----------
+    path : path
+        Image file (PNG).
+    result : itvms.stiffness.StiffnessResult
+        Healthy and cracked curves (N/m over rad).
+    window_periods : float
+        Shown mesh periods.
+    return_figure : bool
+        Leave the figure open and return it too.
+
+    Returns
+    -------
+    pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     h, c = result.healthy, result.cracked
     T = math.degrees(c.mesh_period)
@@ -101,6 +143,24 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
     narrow band is readable. ``result`` (a :class:`itvms.stiffness.StiffnessResult`, any realisation)
     gives the mesh period and the meshing interval; ``ensemble`` is an
     :class:`itvms.ensemble.EnsembleResult`. Returns the path (and the open figure when ``return_figure``).
+
+    Parameters
+    ----------
+    path : path
+        Image file (PNG).
+    result : itvms.stiffness.StiffnessResult
+        Any realisation (mesh period, meshing interval).
+    ensemble : itvms.ensemble.EnsembleResult
+        The ensemble (N/m).
+    window_periods : float
+        Shown mesh periods.
+    return_figure : bool
+        Leave the figure open and return it too.
+
+    Returns
+    -------
+    pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
     c = result.cracked
@@ -153,6 +213,22 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
     Double-tooth contact spans are shaded and the cracked tooth's meshing interval is marked in every
     panel; the legends are figure-level, below the panels. Returns the path (and the open figure when
     ``return_figure``).
+
+    Parameters
+    ----------
+    path : path
+        Image file (PNG).
+    results : mapping
+        ``{model label: StiffnessResult}``.
+    crack_type : str
+        ``"root"`` or ``"surface"``.
+    return_figure : bool
+        Leave the figure open and return it too.
+
+    Returns
+    -------
+    pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.2), dpi=120, sharex=True, layout="constrained")
@@ -199,6 +275,20 @@ def plot_contact_modes(path, results: Mapping[str, StiffnessResult], *, title: s
     ``results`` maps a legend label (e.g. ``"dry (Hertz)"``, ``"paper (default): k_r + k_o"``,
     ``"series: Hertz + (k_r + k_o)"``) to an :class:`itvms.stiffness.StiffnessResult`; the window spans one
     mesh period before to 2.5 after the cracked tooth enters contact. The legend sits below the panels.
+
+    Parameters
+    ----------
+    path : path
+        Image file (PNG).
+    results : mapping
+        ``{legend label: StiffnessResult}``.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
     """
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), dpi=120, sharey=True)

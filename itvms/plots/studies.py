@@ -37,6 +37,24 @@ def plot_study(
     centred on the cracked tooth's meshing interval, which is marked by a bar along the top edge;
     double-tooth contact spans are shaded (legend entries). Returns the path (and the open figure when
     ``return_figure``).
+
+    Parameters
+    ----------
+    path : path
+        PNG file.
+    result : itvms.studies.StudyResult
+        The study.
+    title : str
+        Figure title.
+    periods : float
+        Shown mesh periods.
+    return_figure : bool
+        Leave the figure open and return it too.
+
+    Returns
+    -------
+    pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = pyplot()
     try:

@@ -66,6 +66,11 @@ def plot_surfaces(out_dir: str | Path, *, seed: int = 0, n: int = 160, L: float 
         Grid points per side.
     L : float
         Sampling length, m.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The written PNG files.
     """
 
     plt = pyplot()
