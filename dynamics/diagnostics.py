@@ -22,6 +22,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.signal import resample
 
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -44,6 +45,18 @@ __all__ = [
     "compare",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "signal": """\
+x : array_like
+    Signal samples (any unit).""",
+    "tsa": """\
+tsa : array_like
+    Time-synchronous average over one revolution of the cracked gear (signal unit).
+z : int
+    Teeth of the cracked gear.""",
+}
+
 
 def _signal(x, name: str = "x") -> np.ndarray:
     a = np.asarray(x, dtype=float)
@@ -54,40 +67,41 @@ def _signal(x, name: str = "x") -> np.ndarray:
     return a
 
 
+@fill(_DOC)
 def rms(x) -> float:
     """Root mean square of the zero-mean signal.
 
     Parameters
     ----------
-    x : array_like
-        Signal samples (any unit).
+    %(signal)s
 
     Returns
     -------
-    float
+    rms : float
         RMS (unit of ``x``).
     """
     a = _signal(x)
     return float(np.sqrt(np.mean((a - a.mean()) ** 2)))
 
 
+@fill(_DOC)
 def peak_to_peak(x) -> float:
     """``max(x) - min(x)``.
 
     Parameters
     ----------
-    x : array_like
-        Signal samples (any unit).
+    %(signal)s
 
     Returns
     -------
-    float
+    pp : float
         Peak-to-peak (unit of ``x``).
     """
     a = _signal(x)
     return float(a.max() - a.min())
 
 
+@fill(_DOC)
 def kurtosis(x) -> float:
     """Normalised fourth moment ``N sum (x - xbar)^4 / (sum (x - xbar)^2)^2`` (3 for a Gaussian).
 
@@ -95,12 +109,11 @@ def kurtosis(x) -> float:
 
     Parameters
     ----------
-    x : array_like
-        Signal samples (any unit).
+    %(signal)s
 
     Returns
     -------
-    float
+    kurtosis : float
         Kurtosis (dimensionless).
     """
     a = _signal(x)
@@ -111,17 +124,17 @@ def kurtosis(x) -> float:
     return float(a.size * np.sum(d**4) / s2**2)
 
 
+@fill(_DOC)
 def crest_factor(x) -> float:
     """``max |x - xbar| / RMS`` (0.0 for a constant signal).
 
     Parameters
     ----------
-    x : array_like
-        Signal samples (any unit).
+    %(signal)s
 
     Returns
     -------
-    float
+    crest : float
         Crest factor (dimensionless).
     """
     a = _signal(x)
@@ -276,19 +289,17 @@ def _mesh_orders(n: int, z: int) -> list[int]:
     return list(range(z, n // 2 + 1, z))
 
 
+@fill(_DOC)
 def difference_signal(tsa, z: int) -> np.ndarray:
     """TSA minus DC, shaft order 1, mesh orders ``n z`` and their first-order sidebands (Lebold 2000).
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    numpy.ndarray
+    d : numpy.ndarray
         The difference signal (unit of the TSA).
     """
     a = _signal(tsa, "tsa")
@@ -298,38 +309,34 @@ def difference_signal(tsa, z: int) -> np.ndarray:
     return _remove_orders(a, orders)
 
 
+@fill(_DOC)
 def residual_signal(tsa, z: int) -> np.ndarray:
     """TSA minus DC, shaft order 1 and the mesh orders ``n z`` (Lebold 2000).
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    numpy.ndarray
+    r : numpy.ndarray
         The residual signal (unit of the TSA).
     """
     a = _signal(tsa, "tsa")
     return _remove_orders(a, {0, 1, *_mesh_orders(a.size, z)})
 
 
+@fill(_DOC)
 def fm0(tsa, z: int) -> float:
     """``FM0 = PP(TSA) / sum_n A(n z)``, A = amplitude of the TSA spectrum at the mesh orders.
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    float
+    fm0 : float
         FM0 (dimensionless).
     """
     a = _signal(tsa, "tsa")
@@ -339,38 +346,34 @@ def fm0(tsa, z: int) -> float:
     return 0.0 if s == 0.0 else peak_to_peak(a) / s
 
 
+@fill(_DOC)
 def fm4(tsa, z: int) -> float:
     """``FM4`` = kurtosis of the difference signal (3 for a healthy, Gaussian-like remainder).
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    float
+    fm4 : float
         FM4 (dimensionless).
     """
     return kurtosis(difference_signal(tsa, z))
 
 
+@fill(_DOC)
 def regular_signal(tsa, z: int) -> np.ndarray:
     """The regular meshing components of the TSA: mesh orders ``n z`` and their first-order sidebands
     ``n z +- 1`` only (Lebold 2000, the part the energy ratio compares the difference signal with).
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    numpy.ndarray
+    regular : numpy.ndarray
         The regular components (unit of the TSA).
     """
     a = _signal(tsa, "tsa")
@@ -383,26 +386,25 @@ def regular_signal(tsa, z: int) -> np.ndarray:
     return np.fft.irfft(np.where(mask, X, 0.0), n=a.size)
 
 
+@fill(_DOC)
 def energy_ratio(tsa, z: int) -> float:
     """``ER = RMS(d) / RMS(regular meshing components)`` (Swansson 1980; Lebold 2000); 0.0 when the
     regular part vanishes.
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    float
+    er : float
         ER (dimensionless).
     """
     reg = rms(regular_signal(tsa, z))
     return 0.0 if reg == 0.0 else rms(difference_signal(tsa, z)) / reg
 
 
+@fill(_DOC)
 def nb4(tsa, z: int) -> float:
     """``NB4``: kurtosis of the envelope of the TSA band-passed about the primary mesh order ``z``
     (orders ``z/2 < k < 3z/2``), one record (Zakrajsek, Handschuh & Decker 1994; Lebold 2000).
@@ -411,14 +413,11 @@ def nb4(tsa, z: int) -> float:
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
 
     Returns
     -------
-    float
+    nb4 : float
         NB4 (dimensionless).
     """
     a = _signal(tsa, "tsa")
@@ -429,6 +428,7 @@ def nb4(tsa, z: int) -> float:
     return kurtosis(env)
 
 
+@fill(_DOC)
 def na4(tsa, z: int, *, baseline_residuals: Sequence | None = None) -> float:
     """``NA4 = N sum (r - rbar)^4 / [mean_j var_j(r)]^2`` (Lebold 2000).
 
@@ -437,16 +437,13 @@ def na4(tsa, z: int, *, baseline_residuals: Sequence | None = None) -> float:
 
     Parameters
     ----------
-    tsa : array_like
-        Time-synchronous average over one revolution of the cracked gear (signal unit).
-    z : int
-        Teeth of the cracked gear.
+    %(tsa)s
     baseline_residuals : sequence of array_like, optional
         Residual signals of the earlier records (unit of the TSA).
 
     Returns
     -------
-    float
+    na4 : float
         NA4 (dimensionless).
     """
     r = residual_signal(tsa, z)
@@ -461,6 +458,7 @@ def na4(tsa, z: int, *, baseline_residuals: Sequence | None = None) -> float:
     return float(np.mean(d**4) / v**2)
 
 
+@fill(_DOC)
 def indicators(x, angle, z: int) -> dict[str, float | int | None]:
     """All indicators of one signal: rms, peak_to_peak, kurtosis, crest_factor, fm0, fm4, na4.
 
@@ -472,8 +470,7 @@ def indicators(x, angle, z: int) -> dict[str, float | int | None]:
 
     Parameters
     ----------
-    x : array_like
-        Signal samples (any unit).
+    %(signal)s
     angle : array_like
         Angle of the cracked gear at the samples, rad.
     z : int

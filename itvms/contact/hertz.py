@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 
 from itvms.checks import positive
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -24,6 +25,17 @@ __all__ = [
     "hertz_line_contact",
     "dry_hertz_stiffness",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "w_R_E_reduced": """\
+w : float
+    Load per unit face width, N/m.
+R : float
+    Equivalent radius of curvature, m.
+E_reduced : float
+    EHL reduced modulus E' (= 2 E*), Pa.""",
+}
 
 
 def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
@@ -43,7 +55,7 @@ def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float |
 
     Returns
     -------
-    float
+    reduced_modulus : float
         E', Pa.
     """
     E1 = positive("E1", E1, "Pa")
@@ -55,21 +67,17 @@ def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float |
     return 2.0 / ((1.0 - nu1**2) / E1 + (1.0 - nu2**2) / E2)
 
 
+@fill(_DOC)
 def hertz_half_width(w: float, R: float, E_reduced: float) -> float:
     """Hertz half-width of a line contact b_H = (8 w R / (π E'))^(1/2), m.
 
     Parameters
     ----------
-    w : float
-        Load per unit face width, N/m.
-    R : float
-        Equivalent radius of curvature, m.
-    E_reduced : float
-        EHL reduced modulus E' (= 2 E*), Pa.
+    %(w_R_E_reduced)s
 
     Returns
     -------
-    float
+    hertz_half_width : float
         b_H, m.
     """
     w = positive("w (load per unit length)", w, "N/m")
@@ -78,6 +86,7 @@ def hertz_half_width(w: float, R: float, E_reduced: float) -> float:
     return math.sqrt(8.0 * w * R / (math.pi * E_reduced))
 
 
+@fill(_DOC)
 def hertz_line_contact(w: float, R: float, E_reduced: float) -> tuple[float, float]:
     """Hertz half-width b_H and peak pressure p_H = 2 w / (π b_H) of a line contact, (m, Pa).
 
@@ -86,37 +95,28 @@ def hertz_line_contact(w: float, R: float, E_reduced: float) -> tuple[float, flo
 
     Parameters
     ----------
-    w : float
-        Load per unit face width, N/m.
-    R : float
-        Equivalent radius of curvature, m.
-    E_reduced : float
-        EHL reduced modulus E' (= 2 E*), Pa.
+    %(w_R_E_reduced)s
 
     Returns
     -------
-    tuple of float
+    hertz_line_contact : tuple of float
         ``(b_H, p_H)``: half-width, m, and peak pressure, Pa.
     """
     b = hertz_half_width(w, R, E_reduced)
     return b, 2.0 * w / (math.pi * b)
 
 
+@fill(_DOC)
 def hertz_max_pressure(w: float, R: float, E_reduced: float) -> float:
     """Maximum Hertz pressure p_H = 2 w / (π b_H), Pa (mean pressure over the zone is w / (2 b_H)).
 
     Parameters
     ----------
-    w : float
-        Load per unit face width, N/m.
-    R : float
-        Equivalent radius of curvature, m.
-    E_reduced : float
-        EHL reduced modulus E' (= 2 E*), Pa.
+    %(w_R_E_reduced)s
 
     Returns
     -------
-    float
+    hertz_max_pressure : float
         p_H, Pa.
     """
     return hertz_line_contact(w, R, E_reduced)[1]
@@ -138,7 +138,7 @@ def dry_hertz_stiffness(E: float, nu: float, face_width: float) -> float:
 
     Returns
     -------
-    float
+    dry_hertz_stiffness : float
         k_h, N/m.
     """
     E = positive("E (Young's modulus)", E, "Pa")
