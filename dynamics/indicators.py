@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynamics import diagnostics as dg
+from itvms.docstrings import fill
 
 __all__ = [
     "Indicator",
@@ -34,6 +35,15 @@ __all__ = [
     "order_columns",
     "UNDEFINED_NOISELESS",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "harmonics_sidebands": """\
+harmonics : int
+    Mesh harmonics.
+sidebands : int
+    Sidebands on each side.""",
+}
 
 #: reason recorded for a ``needs_background`` indicator of a noiseless signal
 UNDEFINED_NOISELESS = (
@@ -192,7 +202,7 @@ def names(domains: Iterable[str] = ("record", "tsa", "dte")) -> tuple[str, ...]:
 
     Returns
     -------
-    tuple of str
+    names : tuple of str
         The names.
     """
     d = set(domains)
@@ -231,7 +241,7 @@ def evaluate(
 
     Returns
     -------
-    dict
+    evaluate : dict
         ``{name: value or None}`` in each indicator's unit.
     """
     out: dict[str, float | None] = {}
@@ -270,7 +280,7 @@ def record(
 
     Returns
     -------
-    dict
+    record : dict
         ``{name: {"value", "unit", "signal"}}``.
     """
     out: dict[str, dict[str, object]] = {}
@@ -284,19 +294,17 @@ def record(
     return out
 
 
+@fill(_DOC)
 def order_columns(harmonics: int, sidebands: int) -> list[str]:
     """Names of the TSA order amplitudes: ``mesh_h{n}_amp`` and ``sb_h{n}_{m|p}{j}_amp``.
 
     Parameters
     ----------
-    harmonics : int
-        Mesh harmonics.
-    sidebands : int
-        Sidebands on each side.
+    %(harmonics_sidebands)s
 
     Returns
     -------
-    list of str
+    order_columns : list of str
         The column names.
     """
     cols = []
@@ -307,6 +315,7 @@ def order_columns(harmonics: int, sidebands: int) -> list[str]:
     return cols
 
 
+@fill(_DOC)
 def order_amplitudes(
     tsa: np.ndarray | None, z: int, harmonics: int, sidebands: int
 ) -> dict[str, float | None]:
@@ -319,14 +328,11 @@ def order_amplitudes(
         Time-synchronous average (signal unit).
     z : int
         Teeth of the cracked gear.
-    harmonics : int
-        Mesh harmonics.
-    sidebands : int
-        Sidebands on each side.
+    %(harmonics_sidebands)s
 
     Returns
     -------
-    dict
+    order_amplitudes : dict
         ``{column: amplitude or None}`` (signal unit).
     """
     amp = None if tsa is None or np.size(tsa) < 2 else 2.0 * np.abs(np.fft.rfft(tsa)) / np.size(tsa)

@@ -60,7 +60,7 @@ def unit_label(unit: str) -> str:
 
     Returns
     -------
-    str
+    unit_label : str
         The mathtext label, e.g. ``"m/s$^2$"``.
     """
     return _UNIT_TEX.get(unit, unit)
@@ -107,7 +107,7 @@ def natural_frequencies_hz(params) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray
+    natural_frequencies_hz : numpy.ndarray
         The natural frequencies, Hz, ascending.
     """
     f = linear_natural_frequencies(params)
@@ -196,7 +196,7 @@ def plot_signals(result, names=("dte", "mesh_force", "mesh_stiffness"), ax=None)
 
     Returns
     -------
-    matplotlib.figure.Figure
+    plot_signals : matplotlib.figure.Figure
         The figure drawn on.
     """
     fig, axes = _axes(None, len(names)) if ax is None else (ax[0].figure, ax)
@@ -233,7 +233,7 @@ def plot_revolutions(result, signal: str, ax=None, *, style: str = "band", title
 
     Returns
     -------
-    matplotlib.figure.Figure
+    plot_revolutions : matplotlib.figure.Figure
         The figure drawn on.
     """
     if style not in ("band", "lines"):
@@ -275,7 +275,7 @@ def plot_difference(healthy, cracked, signal: str = "dte", ax=None, *, style: st
 
     Returns
     -------
-    matplotlib.figure.Figure
+    plot_difference : matplotlib.figure.Figure
         The figure drawn on.
     """
     fig, ax = _axes(ax)

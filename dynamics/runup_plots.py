@@ -29,7 +29,7 @@ def pinion_speed(result, t=None) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray
+    pinion_speed : numpy.ndarray
         The speed, rad/s.
     """
     t = result.t if t is None else np.asarray(t, dtype=float)
@@ -77,7 +77,7 @@ def plot_spectrogram(
 
     Returns
     -------
-    matplotlib.figure.Figure
+    plot_spectrogram : matplotlib.figure.Figure
         The figure drawn on.
     """
     fig, ax = _axes(ax)

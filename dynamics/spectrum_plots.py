@@ -8,8 +8,25 @@ import numpy as np
 
 from dynamics.diagnostics import spectral_markers, spectrum
 from dynamics.plots import _C_HARM, _C_MODE, _C_SIDE, _axes, _display, _legend_outside, natural_frequencies_hz
+from itvms.docstrings import fill
 
 __all__ = ["default_fmax", "plot_spectrum", "plot_sidebands", "dominant_harmonic"]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "result_signal_ax": """\
+result : dynamics.result.SimulationResult
+    The simulation (SI time histories; time in s).
+signal : str
+    Signal name (amplitude in its display unit).
+ax : matplotlib.axes.Axes, optional
+    Axes to draw on (None: a new figure).""",
+    "legend_color": """\
+legend : bool
+    Draw the legend.
+color : str
+    Colour of the spectrum line.""",
+}
 
 
 def _spectrum_sel(result, signal, fmax):
@@ -31,7 +48,7 @@ def default_fmax(result, natural_hz=None) -> float:
 
     Returns
     -------
-    float
+    default_fmax : float
         The frequency, Hz.
     """
     p = result.params
@@ -40,6 +57,7 @@ def default_fmax(result, natural_hz=None) -> float:
     return min(0.5 * result.rate_hz, top)
 
 
+@fill(_DOC)
 def plot_spectrum(
     result,
     signal: str,
@@ -59,26 +77,18 @@ def plot_spectrum(
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
-    signal : str
-        Signal name (amplitude in its display unit).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on (None: a new figure).
+    %(result_signal_ax)s
     fmax : float, optional
         Upper frequency, Hz (default :func:`default_fmax`).
     label : str, optional
         Legend label of the spectrum line.
     natural_hz : array_like, optional
         Natural frequencies to mark, Hz (default :func:`natural_frequencies_hz`; empty: none).
-    legend : bool
-        Draw the legend.
-    color : str
-        Colour of the spectrum line.
+    %(legend_color)s
 
     Returns
     -------
-    matplotlib.figure.Figure
+    plot_spectrum : matplotlib.figure.Figure
         The figure drawn on.
     """
     fig, ax = _axes(ax)
@@ -134,6 +144,7 @@ def _spectrum_markers(ax, p, nat, fmax: float) -> None:
         top.tick_params(length=2, pad=1)
 
 
+@fill(_DOC)
 def plot_sidebands(
     result,
     signal: str,
@@ -152,26 +163,18 @@ def plot_sidebands(
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
-    signal : str
-        Signal name (amplitude in its display unit).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on (None: a new figure).
+    %(result_signal_ax)s
     harmonic : int, optional
         ``n`` of the mesh harmonic ``n f_m`` (default :func:`dominant_harmonic`).
     orders : int
         Sidebands marked on each side.
-    legend : bool
-        Draw the legend.
-    color : str
-        Colour of the spectrum line.
+    %(legend_color)s
     label : str, optional
         Legend label of the spectrum line.
 
     Returns
     -------
-    matplotlib.figure.Figure
+    plot_sidebands : matplotlib.figure.Figure
         The figure drawn on.
     """
     fig, ax = _axes(ax)
@@ -225,7 +228,7 @@ def dominant_harmonic(result, signal: str, fmax: float | None = None, orders: in
 
     Returns
     -------
-    int
+    dominant_harmonic : int
         ``n`` of the harmonic ``n f_m``.
     """
     p = result.params

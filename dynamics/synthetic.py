@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from itvms.config import KEYS
+from itvms.docstrings import fill
 from itvms.table import TWO_PI, make_table
 
 __all__ = [
@@ -28,6 +29,20 @@ __all__ = [
     "AnalyticRecord",
     "mesh_harmonics_record",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "dip_meta": """\
+dip : float
+    Relative reduction on the cracked tooth.
+**meta
+    Extra table metadata.""",
+    "n_meta": """\
+n : int
+    Samples per revolution.
+**meta
+    Extra table metadata.""",
+}
 
 
 def _si(name: str) -> float:
@@ -44,7 +59,7 @@ def baseline_geometry() -> dict:
 
     Returns
     -------
-    dict
+    baseline_geometry : dict
         The geometry metadata (radii m, tooth counts, contact ratio).
     """
     m, z1, z2, alpha = (
@@ -93,7 +108,7 @@ def baseline_metadata(torque_Nm: float = 100.0, speed_rpm: float = 1200.0, **ext
 
     Returns
     -------
-    dict
+    baseline_metadata : dict
         The table metadata.
     """
     md = {
@@ -113,6 +128,7 @@ def _make(angle, k, discontinuities=(), metadata=None):
     )
 
 
+@fill(_DOC)
 def constant_table(k: float = 3.5e8, n: int = 1024, **meta):
     """A constant mesh stiffness ``k`` (N/m), no breakpoints.
 
@@ -120,20 +136,18 @@ def constant_table(k: float = 3.5e8, n: int = 1024, **meta):
     ----------
     k : float
         Mesh stiffness, N/m.
-    n : int
-        Samples per revolution.
-    **meta
-        Extra table metadata.
+    %(n_meta)s
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    constant_table : itvms.table.StiffnessTable
         The table.
     """
     ang = np.arange(n) * (2 * math.pi / n)
     return _make(ang, np.full(n, float(k)), metadata=baseline_metadata(**meta))
 
 
+@fill(_DOC)
 def sine_table(k0: float = 3.6e8, rel: float = 0.15, z: int = 16, n: int = 2048, **meta):
     """Smooth ``k0 (1 + rel sin(z theta))`` (N/m): exact derivative for energy checks.
 
@@ -145,20 +159,18 @@ def sine_table(k0: float = 3.6e8, rel: float = 0.15, z: int = 16, n: int = 2048,
         Relative amplitude.
     z : int
         Periods per revolution.
-    n : int
-        Samples per revolution.
-    **meta
-        Extra table metadata.
+    %(n_meta)s
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    sine_table : itvms.table.StiffnessTable
         The table.
     """
     ang = np.arange(n) * (2 * math.pi / n)
     return _make(ang, k0 * (1.0 + rel * np.sin(z * ang)), metadata=baseline_metadata(**meta))
 
 
+@fill(_DOC)
 def square_wave_table(
     k_single: float = 3.0e8,
     k_double: float = 4.2e8,
@@ -184,14 +196,11 @@ def square_wave_table(
         Teeth of the angle gear.
     points_per_mesh : int
         Samples per mesh period.
-    dip : float
-        Relative reduction on the cracked tooth.
-    **meta
-        Extra table metadata.
+    %(dip_meta)s
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    square_wave_table : itvms.table.StiffnessTable
         The table (with its breakpoints).
     """
     n = z * points_per_mesh
@@ -214,19 +223,17 @@ def square_wave_table(
     return _make(ang, k, disc, md)
 
 
+@fill(_DOC)
 def baseline_like_table(dip: float = 0.15, **meta):
     """Baseline-like table: 3.0e8 / 4.2e8 N/m, contact ratio 1.55, 15 % dip on the cracked tooth.
 
     Parameters
     ----------
-    dip : float
-        Relative reduction on the cracked tooth.
-    **meta
-        Extra table metadata.
+    %(dip_meta)s
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    baseline_like_table : itvms.table.StiffnessTable
         The table.
     """
     return square_wave_table(3.0e8, 4.2e8, 1.55, 16, 64, dip=dip, **meta)
@@ -252,7 +259,7 @@ def square_wave_cracked_table(n: int, z: int, *, loads=None, regularise_deg: flo
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    square_wave_cracked_table : itvms.table.StiffnessTable
         The table.
     """
     i = np.arange(n)
@@ -349,7 +356,7 @@ def mesh_harmonics_record(
 
     Returns
     -------
-    AnalyticRecord
+    mesh_harmonics_record : AnalyticRecord
         The record (displacement m, angle rad over time s).
     """
     om = 2.0 * math.pi * rpm / 60.0

@@ -64,7 +64,7 @@ def start_values(
 
     Returns
     -------
-    dict
+    start_values : dict
         ``{FMU variable: value}`` (SI).
 
     Raises
@@ -177,7 +177,7 @@ def build_fmu(
 
     Returns
     -------
-    list of Path
+    build_fmu : list of Path
 
     Raises
     ------

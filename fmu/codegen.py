@@ -50,7 +50,7 @@ def model_source(model: str) -> Path:
 
     Returns
     -------
-    pathlib.Path
+    model_source : pathlib.Path
         The C file.
 
     Raises
@@ -98,7 +98,7 @@ def c_name(name: str) -> str:
 
     Returns
     -------
-    str
+    c_name : str
         The C identifier.
     """
     return name.replace("(", "_").replace(")", "").replace(".", "_")
@@ -167,7 +167,7 @@ def generate_sources(
 
     Returns
     -------
-    list of str
+    generate_sources : list of str
         The names in ``dest`` (``models`` for the model's folder).
     """
     dest = Path(dest)

@@ -51,7 +51,7 @@ def table_arrays(table: StiffnessTable) -> TableArrays:
 
     Returns
     -------
-    TableArrays
+    table_arrays : TableArrays
         Angle (rad), k (N/m), breakpoints (rad), load axis (N).
 
     Raises
@@ -90,7 +90,7 @@ def fnv1a64(data: bytes) -> int:
 
     Returns
     -------
-    int
+    fnv1a64 : int
         The hash.
     """
     h = 14695981039346656037
@@ -109,7 +109,7 @@ def encode_table(table: StiffnessTable) -> bytes:
 
     Returns
     -------
-    bytes
+    encode_table : bytes
         The table file.
     """
     a = table_arrays(table)
@@ -139,7 +139,7 @@ def write_table_file(table: StiffnessTable, path: str | os.PathLike) -> Path:
 
     Returns
     -------
-    pathlib.Path
+    write_table_file : pathlib.Path
         ``path``.
     """
     path = Path(path)

@@ -336,7 +336,7 @@ def parameter_names(model: str = "6dof") -> tuple[str, ...]:
 
     Returns
     -------
-    tuple of str
+    parameter_names : tuple of str
         The names.
     """
     pos = _positions(model)
@@ -353,7 +353,7 @@ def input_names(model: str = "6dof") -> tuple[str, ...]:
 
     Returns
     -------
-    tuple of str
+    input_names : tuple of str
         The names.
     """
     _positions(model)
@@ -370,7 +370,7 @@ def state_names(model: str = "6dof") -> tuple[str, ...]:
 
     Returns
     -------
-    tuple of str
+    state_names : tuple of str
         The names.
     """
     pos = [_POSITIONS[p][0] for p in _positions(model)]
@@ -387,7 +387,7 @@ def output_names(model: str = "6dof") -> tuple[str, ...]:
 
     Returns
     -------
-    tuple of str
+    output_names : tuple of str
         The names.
     """
     return tuple(v.name for v in variables(model) if v.causality == "output")
@@ -429,7 +429,7 @@ def variables(model: str = "6dof", start: Mapping[str, float] | None = None) -> 
 
     Returns
     -------
-    list of Var
+    variables : list of Var
         In value-reference order.
     """
     pos = _positions(model)

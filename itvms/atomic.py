@@ -14,6 +14,7 @@ from typing import IO, Any
 
 import numpy as np
 
+from itvms.docstrings import fill
 from itvms.errors import ItvmsError, storage_error
 
 __all__ = [
@@ -26,6 +27,15 @@ __all__ = [
     "atomic_path",
     "atomic_savefig",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "path_error": """\
+path : path
+    The target file.
+error : type of Exception
+    Raised (naming the directory) when the target directory does not exist.""",
+}
 
 
 def _file_mode(path: Path) -> int:
@@ -146,6 +156,7 @@ def atomic_savetxt(path, columns, header: str, *, error: type[Exception] = Itvms
     )
 
 
+@fill(_DOC)
 def unique_temp_path(path, *, error: type[Exception] = ItvmsError) -> Path:
     """Create an empty file with a unique name beside ``path`` and return its path.
 
@@ -155,14 +166,11 @@ def unique_temp_path(path, *, error: type[Exception] = ItvmsError) -> Path:
 
     Parameters
     ----------
-    path : path
-        The target file.
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(path_error)s
 
     Returns
     -------
-    pathlib.Path
+    unique_temp_path : pathlib.Path
         The created temporary file.
     """
     path, directory = _target(path, error)
@@ -188,6 +196,7 @@ def commit_temp(tmp, path) -> None:
     os.replace(tmp, path)
 
 
+@fill(_DOC)
 @contextlib.contextmanager
 def atomic_path(path, *, error: type[Exception] = ItvmsError) -> Iterator[Path]:
     """Yield a unique temporary path beside ``path`` to write to; on success move it into place.
@@ -196,10 +205,7 @@ def atomic_path(path, *, error: type[Exception] = ItvmsError) -> Iterator[Path]:
 
     Parameters
     ----------
-    path : path
-        The target file.
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(path_error)s
 
     Yields
     ------
@@ -237,7 +243,7 @@ def atomic_savefig(fig, path, *, error: type[Exception] = ItvmsError, **savefig_
 
     Returns
     -------
-    pathlib.Path
+    atomic_savefig : pathlib.Path
         ``path``.
     """
     path = Path(path)

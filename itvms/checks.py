@@ -5,26 +5,34 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = ["positive", "in_range"]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "name_value": """\
+name : str
+    Parameter name for the message.
+value : Any
+    The value.""",
+}
 
+
+@fill(_DOC)
 def positive(name: str, value: Any, unit: str = "") -> float:
     """``float(value)`` if it is finite and > 0, else :class:`ConfigError` ``"<name> must be in (0, inf) ..."``.
 
     Parameters
     ----------
-    name : str
-        Parameter name for the message.
-    value : Any
-        The value.
+    %(name_value)s
     unit : str
         Its unit (for the message).
 
     Returns
     -------
-    float
+    positive : float
         The value.
     """
     u = f" {unit}" if unit else ""
@@ -37,15 +45,13 @@ def positive(name: str, value: Any, unit: str = "") -> float:
     return v
 
 
+@fill(_DOC)
 def in_range(name: str, value: Any, lo: float, hi: float, unit: str = "") -> float:
     """``float(value)`` if it is finite and in [lo, hi], else :class:`ConfigError` naming the range.
 
     Parameters
     ----------
-    name : str
-        Parameter name for the message.
-    value : Any
-        The value.
+    %(name_value)s
     lo, hi : float
         Closed range, in ``unit``.
     unit : str
@@ -53,7 +59,7 @@ def in_range(name: str, value: Any, lo: float, hi: float, unit: str = "") -> flo
 
     Returns
     -------
-    float
+    in_range : float
         The value.
     """
     u = f" {unit}" if unit else ""

@@ -24,6 +24,7 @@ import warnings
 from collections.abc import Sequence
 
 from itvms.contact.hertz import hertz_max_pressure, reduced_modulus
+from itvms.docstrings import fill
 from itvms.errors import PlausibilityError, WorkLimitError
 from itvms.iso6336 import iso6336_stiffness
 
@@ -41,6 +42,15 @@ __all__ = [
     "check_ehl_fallbacks",
     "check_ehl_work",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "contact_ratio_youngs_modulus": """\
+contact_ratio : float
+    Transverse contact ratio.
+youngs_modulus : float
+    Young's modulus of the gears, Pa.""",
+}
 
 
 class PlausibilityWarning(UserWarning):
@@ -62,6 +72,7 @@ EHL_MEMORY_LIMIT_BYTES = 512 * 1024**2
 _EHL_DENSE_ARRAYS = 4
 
 
+@fill(_DOC)
 def iso_ratio(k_mean: float, gear, contact_ratio: float, youngs_modulus: float) -> tuple[float, float]:
     """Ratio of ``k_mean`` to the ISO 6336-1 mesh stiffness c_γα b of ``gear``, and that stiffness (N/m).
 
@@ -74,14 +85,11 @@ def iso_ratio(k_mean: float, gear, contact_ratio: float, youngs_modulus: float) 
         Revolution-mean healthy mesh stiffness, N/m.
     gear : itvms.assembly.GearInputs
         The pair's gear data (tooth numbers, profile shifts, face width m).
-    contact_ratio : float
-        Transverse contact ratio.
-    youngs_modulus : float
-        Young's modulus of the gears, Pa.
+    %(contact_ratio_youngs_modulus)s
 
     Returns
     -------
-    tuple of float
+    iso_ratio : tuple of float
         ``(ratio, c_gamma_alpha_b)``: dimensionless ratio and the ISO mesh stiffness, N/m.
     """
     iso = iso6336_stiffness(gear.z1, gear.z2, gear.x1, gear.x2, contact_ratio, gear.face_width)
@@ -89,6 +97,7 @@ def iso_ratio(k_mean: float, gear, contact_ratio: float, youngs_modulus: float) 
     return float(k_mean) / ref, ref
 
 
+@fill(_DOC)
 def check_mesh_stiffness(k_mean: float, gear, contact_ratio: float, youngs_modulus: float) -> str | None:
     """Compare the revolution-mean healthy mesh stiffness with ISO 6336-1 (see the module notes).
 
@@ -100,14 +109,11 @@ def check_mesh_stiffness(k_mean: float, gear, contact_ratio: float, youngs_modul
         Revolution-mean healthy mesh stiffness, N/m.
     gear : itvms.assembly.GearInputs
         The pair's gear data.
-    contact_ratio : float
-        Transverse contact ratio.
-    youngs_modulus : float
-        Young's modulus of the gears, Pa.
+    %(contact_ratio_youngs_modulus)s
 
     Returns
     -------
-    str or None
+    check_mesh_stiffness : str or None
         The warning text (also issued as :class:`PlausibilityWarning`), None when plausible.
 
     Raises
@@ -157,7 +163,7 @@ def pitch_point_pressure(torque: float, r_b1: float, r_b2: float, alpha_w: float
 
     Returns
     -------
-    float
+    pitch_point_pressure : float
         p_H, Pa.
     """
     w = torque / r_b1 / face_width
@@ -177,7 +183,7 @@ def check_contact_pressure(p_max: float, torque: float) -> str | None:
 
     Returns
     -------
-    str or None
+    check_contact_pressure : str or None
         The warning text, None below the limit.
     """
     if p_max > MAX_CONTACT_PRESSURE_PA:
@@ -207,7 +213,7 @@ def check_ehl_fallbacks(fallbacks: Sequence, n_solves: int, max_iter: int, tol: 
 
     Returns
     -------
-    str or None
+    check_ehl_fallbacks : str or None
         The warning text, None without fallbacks.
     """
     n = len(fallbacks)

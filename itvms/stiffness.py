@@ -20,6 +20,7 @@ from itvms.config import Config
 from itvms.contact.conjunction import SeriesContact
 from itvms.contact.contact_map import asperity_summary, build_contact_map
 from itvms.contact.hertz import dry_hertz_stiffness
+from itvms.docstrings import fill
 from itvms.geometry import GearPair
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
 from itvms.table import make_table
@@ -39,6 +40,15 @@ __all__ = [
     "table_from_curves",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "cfg_healthy": """\
+cfg : itvms.config.Config
+    Run configuration.
+healthy : bool
+    The healthy pair instead of the cracked one.""",
+}
+
 
 def model_label(cfg: Config) -> str:
     """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``.
@@ -50,7 +60,7 @@ def model_label(cfg: Config) -> str:
 
     Returns
     -------
-    str
+    model_label : str
         The label.
     """
     return assemble(cfg).model.label
@@ -72,7 +82,7 @@ def contact_model_for(cfg: Config, load: float | None = None) -> ContactModel | 
 
     Returns
     -------
-    ContactModel or None
+    contact_model_for : ContactModel or None
         The lubricated contact model (contact map), None for the dry Hertz contact.
     """
     return _contact_model(assemble(cfg), load)
@@ -187,7 +197,7 @@ def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray) -> dict[s
 
     Returns
     -------
-    dict
+    curve_stats : dict
         ``{name: value}`` of :data:`CURVE_STATS_KEYS`, N/m.
     """
     k = np.asarray(k, dtype=float)
@@ -234,7 +244,7 @@ def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) ->
 
     Returns
     -------
-    dict
+    film_summary : dict
         Film name, definition and its range, m, healthy and cracked.
     """
     quantity, definition = FILM_DEFINITIONS[label]
@@ -262,7 +272,7 @@ def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshMode
 
     Returns
     -------
-    itvms.mesh.MeshModel
+    mesh_model_for : itvms.mesh.MeshModel
         The mesh model (geometry, compliance, crack and contact; SI).
     """
     return _mesh_model(assemble(cfg), contact)
@@ -290,7 +300,7 @@ def compute_stiffness(
 
     Returns
     -------
-    StiffnessResult
+    compute_stiffness : StiffnessResult
         Curves in N/m; :meth:`StiffnessResult.summary` reduces them.
     """
     a = assemble(cfg)
@@ -364,7 +374,7 @@ def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str,
 
     Returns
     -------
-    dict
+    partner_effect : dict
         The largest relative load increase and film change of the partner pair, %.
     """
     ph, pc = healthy.extras["pairs"], cracked.extras["pairs"]
@@ -437,12 +447,13 @@ def healthy_of(cfg: Config) -> Config:
 
     Returns
     -------
-    itvms.config.Config
+    healthy_of : itvms.config.Config
         The configuration with ``crack.type = "none"``.
     """
     return cfg.with_(crack={"type": "none"})
 
 
+@fill(_DOC)
 def raw_table_curves(
     cfg: Config,
     *,
@@ -458,10 +469,7 @@ def raw_table_curves(
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
-    healthy : bool
-        The healthy pair instead of the cracked one.
+    %(cfg_healthy)s
     loads_N : sequence of float, optional
         Load axis, total normal mesh force, N (default ``cfg.table.loads_N``).
     result : StiffnessResult, optional
@@ -469,7 +477,7 @@ def raw_table_curves(
 
     Returns
     -------
-    tuple
+    raw_table_curves : tuple
         ``(curve, k_raw, load_axis, pair)``: the MeshCurve, k in N/m, the load axis in N (or None), the GearPair.
     """
     if healthy:
@@ -518,7 +526,7 @@ def table_from_curves(
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    table_from_curves : itvms.table.StiffnessTable
         The table (k in N/m over the angle of the angle gear, rad).
     """
     if healthy:
@@ -556,6 +564,7 @@ def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg,
     )
 
 
+@fill(_DOC)
 def build_table(
     cfg: Config,
     *,
@@ -572,10 +581,7 @@ def build_table(
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
-    healthy : bool
-        The healthy pair instead of the cracked one.
+    %(cfg_healthy)s
     loads_N : sequence of float, optional
         Total normal mesh force values, N, of a load axis (default ``cfg.table.loads_N``; empty: one
         curve at the operating torque).
@@ -586,7 +592,7 @@ def build_table(
 
     Returns
     -------
-    itvms.table.StiffnessTable
+    build_table : itvms.table.StiffnessTable
         The table (k in N/m over the angle of the angle gear, rad; load axis in N).
     """
     curve, k_raw, load_axis, pair = raw_table_curves(cfg, healthy=healthy, loads_N=loads_N, result=result)

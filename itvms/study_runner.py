@@ -19,6 +19,7 @@ import numpy as np
 
 from itvms.assembly import assemble
 from itvms.config import Config, CrackConfig
+from itvms.docstrings import fill
 from itvms.errors import CrackError
 from itvms.mesh import build_mesh_model, mesh_stiffness
 from itvms.pool import run_pool
@@ -33,6 +34,15 @@ __all__ = [
     "run_jobs",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "cfgs_labels": """\
+cfgs : sequence of Config
+    The cases' configurations.
+labels : sequence of str
+    Their labels.""",
+}
+
 
 def contact_key(cfg: Config) -> Config:
     """``cfg`` without its crack (type ``none``, same cracked gear): what the healthy curve and the
@@ -45,7 +55,7 @@ def contact_key(cfg: Config) -> Config:
 
     Returns
     -------
-    itvms.config.Config
+    contact_key : itvms.config.Config
         The key.
     """
     return replace(cfg, crack=CrackConfig(type="none", gear=cfg.crack.gear))
@@ -66,7 +76,7 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
 
     Returns
     -------
-    list of dict
+    compute_cases : list of dict
         Per job: ``label``, ``angle`` (rad), ``k_healthy``, ``k_cracked`` (N/m), ``single``/``double``
         (bool masks over the cracked tooth's meshing interval), ``mesh_period`` (rad), ``model``,
         ``wall_s`` (wall time of the cracked curve: cracked-tooth compliance + load-shared mesh
@@ -151,7 +161,7 @@ def compute_case(cfg: Config, label: str = "") -> dict[str, Any]:
 
     Returns
     -------
-    dict
+    compute_case : dict
         Angle (rad), healthy and cracked k (N/m), region masks, wall times (s).
     """
     return compute_cases([(cfg, label)])[0]
@@ -211,6 +221,7 @@ class CaseCurves:
         return out
 
 
+@fill(_DOC)
 def plan_groups(
     cfgs: Sequence[Config], labels: Sequence[str], chunk: int | None = None
 ) -> list[list[tuple[Config, str]]]:
@@ -223,16 +234,13 @@ def plan_groups(
 
     Parameters
     ----------
-    cfgs : sequence of Config
-        The cases' configurations.
-    labels : sequence of str
-        Their labels.
+    %(cfgs_labels)s
     chunk : int, optional
         Most cases per item.
 
     Returns
     -------
-    list of list of tuple
+    plan_groups : list of list of tuple
         The work items ``[(cfg, label), ...]``.
     """
     unique: dict[Config, str] = {}
@@ -249,6 +257,7 @@ def plan_groups(
     return sorted(items, key=len, reverse=True)
 
 
+@fill(_DOC)
 def run_jobs(
     cfgs: Sequence[Config],
     labels: Sequence[str],
@@ -261,10 +270,7 @@ def run_jobs(
 
     Parameters
     ----------
-    cfgs : sequence of Config
-        The cases' configurations.
-    labels : sequence of str
-        Their labels.
+    %(cfgs_labels)s
     executor : concurrent.futures.Executor or None
         Where to run (None: a process pool of :func:`itvms.pool.run_pool`).
     workers : int or None
@@ -276,7 +282,7 @@ def run_jobs(
 
     Returns
     -------
-    list of dict
+    run_jobs : list of dict
         The curves of every case (:func:`compute_case`), in input order.
     """
     items = plan_groups(cfgs, labels, chunk)

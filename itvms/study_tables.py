@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from itvms.atomic import atomic_write
+from itvms.docstrings import fill
 from itvms.ensemble import QUANTILES
 from itvms.study_defs import CRACK_TYPES, Case, StudyDef
 from itvms.study_runner import CaseCurves
@@ -30,6 +31,19 @@ __all__ = [
     "sensitivity_table",
     "path_table",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "study_cases_curves_model": """\
+study : StudyDef
+    The study.
+cases : sequence of Case
+    The study's cases.
+curves : mapping
+    ``{case id: CaseCurves}`` (N/m).
+model : str
+    Model label.""",
+}
 
 
 @dataclass(frozen=True)
@@ -136,6 +150,7 @@ def _notes(result_notes: Sequence[str]) -> str:
     return "; ".join(result_notes)
 
 
+@fill(_DOC)
 def reduction_table(
     study: StudyDef,
     cases: Sequence[Case],
@@ -154,14 +169,7 @@ def reduction_table(
 
     Parameters
     ----------
-    study : StudyDef
-        The study.
-    cases : sequence of Case
-        The study's cases.
-    curves : mapping
-        ``{case id: CaseCurves}`` (N/m).
-    model : str
-        Model label.
+    %(study_cases_curves_model)s
     refused : mapping, optional
         ``{case id: reason}`` of refused cases.
     realisations : mapping, optional
@@ -169,7 +177,7 @@ def reduction_table(
 
     Returns
     -------
-    Table
+    reduction_table : Table
         Reduction ratios (%), region means and peaks (N/m).
     """
     refused = refused or {}
@@ -229,12 +237,13 @@ def relative_variation(k_high: float, k_low: float) -> float:
 
     Returns
     -------
-    float
+    relative_variation : float
         The variation, %.
     """
     return (k_high - k_low) / k_low * 100.0
 
 
+@fill(_DOC)
 def sensitivity_table(
     study: StudyDef,
     cases: Sequence[Case],
@@ -250,20 +259,13 @@ def sensitivity_table(
 
     Parameters
     ----------
-    study : StudyDef
-        The study.
-    cases : sequence of Case
-        The study's cases.
-    curves : mapping
-        ``{case id: CaseCurves}`` (N/m).
-    model : str
-        Model label.
+    %(study_cases_curves_model)s
     realisations : mapping, optional
         ``{case id: [CaseCurves, ...]}`` of an ensemble.
 
     Returns
     -------
-    Table
+    sensitivity_table : Table
         Relative variations, %.
     """
 
@@ -328,7 +330,7 @@ def path_table(cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: s
 
     Returns
     -------
-    Table
+    path_table : Table
         Differences (N/m, %) and wall times (s).
     """
     rows = []

@@ -38,7 +38,7 @@ def package_version() -> str:
 
     Returns
     -------
-    str
+    package_version : str
         The version.
     """
     try:
@@ -59,7 +59,7 @@ def incomplete_path(path: str | os.PathLike) -> Path:
 
     Returns
     -------
-    pathlib.Path
+    incomplete_path : pathlib.Path
         The incomplete file's path.
     """
     p = Path(path)
@@ -254,7 +254,7 @@ def json_record(values: Mapping[str, Any]) -> dict[str, str]:
 
     Returns
     -------
-    dict
+    json_record : dict
         ``{key: JSON text}``.
     """
     return {k: json.dumps(v) for k, v in values.items()}

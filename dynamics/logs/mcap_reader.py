@@ -38,7 +38,7 @@ def state_topic(case: str) -> str:
 
     Returns
     -------
-    str
+    state_topic : str
         The topic.
     """
     return f"/{case}/state"
@@ -54,7 +54,7 @@ def table_topic(case: str) -> str:
 
     Returns
     -------
-    str
+    table_topic : str
         The topic.
     """
     return f"/{case}/stiffness_table"
@@ -88,7 +88,7 @@ def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
 
     Returns
     -------
-    dict
+    read_mcap_records : dict
         ``{record name: {key: value}}`` (strings).
     """
     from mcap.reader import make_reader
@@ -114,7 +114,7 @@ def read_mcap_table_npz(path: str | os.PathLike, case: str | None = None) -> byt
 
     Returns
     -------
-    bytes or None
+    read_mcap_table_npz : bytes or None
         The ``.npz`` bytes of the table.
     """
     from mcap.reader import make_reader
@@ -148,7 +148,7 @@ def list_cases(path: str | os.PathLike) -> list[str]:
 
     Returns
     -------
-    list of str
+    list_cases : list of str
         The case names.
     """
     from mcap.reader import make_reader

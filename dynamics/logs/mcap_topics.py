@@ -64,7 +64,7 @@ def signals_topic(case: str) -> str:
 
     Returns
     -------
-    str
+    signals_topic : str
         The topic.
     """
     return f"/{case}/signals"
@@ -80,7 +80,7 @@ def delta_topic(case: str) -> str:
 
     Returns
     -------
-    str
+    delta_topic : str
         The topic.
     """
     return f"/{case}/delta_dte"
@@ -98,7 +98,7 @@ def view_topic(case: str, view: str) -> str:
 
     Returns
     -------
-    str
+    view_topic : str
         The topic.
     """
     return f"/{case}/{view}"
@@ -146,7 +146,7 @@ def signals_def(case: CaseLog, type_name: str = "Signals") -> MessageDef:
 
     Returns
     -------
-    MessageDef
+    signals_def : MessageDef
         The message definition (fields in display units).
     """
     return _arrays(type_name, ["t_s", *(c.field for c in case.channels)])
@@ -162,7 +162,7 @@ def block_len(t: np.ndarray) -> int:
 
     Returns
     -------
-    int
+    block_len : int
         Samples per block.
     """
     if t.size < 2:
@@ -187,7 +187,7 @@ def spike_series(x: np.ndarray, marks: Sequence[float], height: float, base: flo
 
     Returns
     -------
-    numpy.ndarray
+    spike_series : numpy.ndarray
         The series (unit of ``height``).
     """
     out = np.full(x.size, float(base))
@@ -218,7 +218,7 @@ def window_series(
 
     Returns
     -------
-    numpy.ndarray
+    window_series : numpy.ndarray
         The bracket series (NaN where not drawn).
     """
     a, b = window
@@ -241,7 +241,7 @@ def suffix(case: CaseLog) -> str:
 
     Returns
     -------
-    str
+    suffix : str
         The suffix.
     """
     v = case.views
@@ -260,7 +260,7 @@ def view_messages(rec: Recording) -> list[tuple[str, MessageDef, dict[str, np.nd
 
     Returns
     -------
-    list of tuple
+    view_messages : list of tuple
         ``(topic, MessageDef, values)``.
     """
     out: list[tuple[str, MessageDef, dict[str, np.ndarray]]] = []
@@ -392,7 +392,7 @@ def type_name(case: str) -> str:
 
     Returns
     -------
-    str
+    type_name : str
         The type-name part.
     """
     parts = [p for p in re.split(r"[^A-Za-z0-9]+", case) if p]

@@ -72,7 +72,7 @@ def find_partials(directory: str | os.PathLike, *, target: str | os.PathLike | N
 
     Returns
     -------
-    list[Partial]
+    find_partials : list[Partial]
     """
     d = Path(directory)
     if not d.is_dir():
@@ -97,7 +97,7 @@ def remove_stale_partials(target: str | os.PathLike) -> list[Path]:
 
     Returns
     -------
-    list of pathlib.Path
+    remove_stale_partials : list of pathlib.Path
         The removed files.
     """
     t = Path(target)
@@ -122,7 +122,7 @@ def partials_warning(*directories: str | os.PathLike) -> str | None:
 
     Returns
     -------
-    str or None
+    partials_warning : str or None
         The warning text.
     """
     parts = [p for d in directories for p in find_partials(d)]
@@ -149,7 +149,7 @@ def warn_partials(*directories: str | os.PathLike) -> str | None:
 
     Returns
     -------
-    str or None
+    warn_partials : str or None
         The warning text.
     """
     import warnings

@@ -241,7 +241,7 @@ def assemble(
 
     Returns
     -------
-    ModelSpec
+    assemble : ModelSpec
         The description.
     """
     names = tuple(d[0] for d in dofs)
@@ -292,7 +292,7 @@ def transmission_error(p: DynamicsParameters) -> dict[str, float]:
 
     Returns
     -------
-    dict
+    transmission_error : dict
         ``{coordinate: coefficient}`` (m/rad).
     """
     return {"phi1": p.rb1, "phi2": -p.rb2}
@@ -310,7 +310,7 @@ def position_state(name: str, unit: str) -> tuple[str, str, Mapping[str, float]]
 
     Returns
     -------
-    tuple
+    position_state : tuple
         ``(name, unit, row of T)``.
     """
     return (name, unit, {name: 1.0})
@@ -343,7 +343,7 @@ def pair_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
 
     Returns
     -------
-    tuple of Signal
+    pair_signals : tuple of Signal
         The signals.
     """
     q = transmission_error(p)
@@ -377,7 +377,7 @@ def bearing_dofs(i: int, mass: float) -> tuple[Dof, Dof]:
 
     Returns
     -------
-    tuple of Dof
+    bearing_dofs : tuple of Dof
         ``(x_i, y_i)``.
     """
     return (f"x{i}", "m", mass), (f"y{i}", "m", mass)
@@ -396,7 +396,7 @@ def bearing_supports(p: DynamicsParameters, i: int) -> tuple[Support, Support]:
 
     Returns
     -------
-    tuple of Support
+    bearing_supports : tuple of Support
         The two spring-dampers.
     """
     k, c = p.bearing_stiffness_N_m, p.bearing_damping_N_s_m
@@ -408,7 +408,7 @@ def bearing_signals() -> tuple[Signal, ...]:
 
     Returns
     -------
-    tuple of Signal
+    bearing_signals : tuple of Signal
         The signals.
     """
     xy = BEARING_SIGNAL_NAMES[:4]
@@ -426,7 +426,7 @@ def shaft_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
 
     Returns
     -------
-    tuple of Signal
+    shaft_signals : tuple of Signal
         The signals.
     """
     k1, k2 = p.shaft_stiffness1_Nm_rad, p.shaft_stiffness2_Nm_rad

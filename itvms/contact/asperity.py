@@ -32,9 +32,26 @@ from scipy.special import pbdv
 from itvms.checks import positive
 from itvms.contact.elastoplastic import critical_interference, normal_density, plasticity_index, summit_nodes
 from itvms.contact.surface import SurfaceStats
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = ["gw_integral", "gw_load", "gw_stiffness", "gw_area_fraction", "GreenwoodWilliamson"]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "stats_E_star_A_n": """\
+stats : SurfaceStats
+    Composite surface statistics (n, β, σ_s).
+E_star : float
+    Hertz contact modulus E* = E'/2, Pa.
+A_n : float
+    Nominal contact area, m².""",
+    "d_stats": """\
+d : float
+    Separation between the mean plane of the summits and the flat, m.
+stats : SurfaceStats
+    Composite surface statistics (n, β, σ_s).""",
+}
 
 _SQRT_2PI = math.sqrt(2.0 * math.pi)
 #: above this standardised separation every F_k underflows to 0 (exp(-t²/2) < 1e-300)
@@ -55,7 +72,7 @@ def gw_integral(k: float, t: float) -> float:
 
     Returns
     -------
-    float
+    gw_integral : float
         F_k(t) (dimensionless).
 
     Notes
@@ -86,6 +103,7 @@ def _check(name: str, v: float, unit: str) -> float:
     return float(v)
 
 
+@fill(_DOC)
 def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     """Asperity load W_a at separation d, N.
 
@@ -93,16 +111,11 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     ----------
     d : float
         Separation between the mean plane of the summits and the flat, m (may be negative).
-    stats : SurfaceStats
-        Composite surface statistics (n, β, σ_s).
-    E_star : float
-        Hertz contact modulus E* = E'/2, Pa.
-    A_n : float
-        Nominal contact area, m².
+    %(stats_E_star_A_n)s
 
     Returns
     -------
-    float
+    gw_load : float
         W_a, N.
     """
     E_star = _check("E_star", E_star, "Pa")
@@ -112,6 +125,7 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     return c * gw_integral(1.5, d / s)
 
 
+@fill(_DOC)
 def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     """Asperity normal contact stiffness k_r = -dW_a/dd at separation d, N/m (arguments: :func:`gw_load`).
 
@@ -119,16 +133,11 @@ def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> fl
     ----------
     d : float
         Separation between the mean plane of the summits and the flat, m.
-    stats : SurfaceStats
-        Composite surface statistics (n, β, σ_s).
-    E_star : float
-        Hertz contact modulus E* = E'/2, Pa.
-    A_n : float
-        Nominal contact area, m².
+    %(stats_E_star_A_n)s
 
     Returns
     -------
-    float
+    gw_stiffness : float
         k_r, N/m.
     """
     E_star = _check("E_star", E_star, "Pa")
@@ -138,6 +147,7 @@ def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> fl
     return c * gw_integral(0.5, d / s)
 
 
+@fill(_DOC)
 def gw_area_fraction(d: float, stats: SurfaceStats) -> float:
     """Real-to-nominal contact area ratio τ = A_r / A_n = π n β σ_s F_1(d/σ_s) (-).
 
@@ -145,14 +155,11 @@ def gw_area_fraction(d: float, stats: SurfaceStats) -> float:
 
     Parameters
     ----------
-    d : float
-        Separation between the mean plane of the summits and the flat, m.
-    stats : SurfaceStats
-        Composite surface statistics (n, β, σ_s).
+    %(d_stats)s
 
     Returns
     -------
-    float
+    gw_area_fraction : float
         τ (dimensionless).
     """
     s = stats.sigma_s

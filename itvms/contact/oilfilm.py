@@ -29,6 +29,7 @@ from collections.abc import Callable
 
 from itvms.contact.ehl.formulas import pan_hamrock
 from itvms.contact.hertz import hertz_half_width
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -37,6 +38,15 @@ __all__ = [
     "oil_film_stiffness",
     "pan_hamrock_film",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "B0_B0_prime": """\
+B0 : float
+    Isothermal bulk modulus at ambient pressure, Pa.
+B0_prime : float
+    Its pressure derivative at ambient pressure (-).""",
+}
 
 
 def _check_tait(p: float, B0: float, B0_prime: float) -> None:
@@ -48,6 +58,7 @@ def _check_tait(p: float, B0: float, B0_prime: float) -> None:
         raise ConfigError(f"p (mean film pressure) must be in [0, inf) Pa; got {p!r}")
 
 
+@fill(_DOC)
 def tait_relative_volume(p: float, B0: float, B0_prime: float) -> float:
     """Tait relative volume V/V0 = 1 - ln[1 + p (1 + B0')/B0] / (1 + B0') (-).
 
@@ -55,14 +66,11 @@ def tait_relative_volume(p: float, B0: float, B0_prime: float) -> float:
     ----------
     p : float
         Pressure above ambient, Pa, ≥ 0.
-    B0 : float
-        Isothermal bulk modulus at ambient pressure, Pa.
-    B0_prime : float
-        Its pressure derivative at ambient pressure (-).
+    %(B0_B0_prime)s
 
     Returns
     -------
-    float
+    tait_relative_volume : float
         V/V0 (dimensionless).
     """
     _check_tait(p, B0, B0_prime)
@@ -70,6 +78,7 @@ def tait_relative_volume(p: float, B0: float, B0_prime: float) -> float:
     return 1.0 - math.log1p(p * n1 / B0) / n1
 
 
+@fill(_DOC)
 def bulk_modulus(p: float, B0: float, B0_prime: float) -> float:
     """Isothermal tangent bulk modulus of the Tait equation, B(p) = (V/V0) (B0 + (1 + B0') p), Pa.
 
@@ -77,14 +86,11 @@ def bulk_modulus(p: float, B0: float, B0_prime: float) -> float:
     ----------
     p : float
         Pressure above ambient, Pa, >= 0.
-    B0 : float
-        Isothermal bulk modulus at ambient pressure, Pa.
-    B0_prime : float
-        Its pressure derivative at ambient pressure (-).
+    %(B0_B0_prime)s
 
     Returns
     -------
-    float
+    bulk_modulus : float
         B(p), Pa.
 
     Raises
@@ -122,7 +128,7 @@ def oil_film_stiffness(B: float, A_n: float, h: float, tau: float = 0.0) -> floa
 
     Returns
     -------
-    float
+    oil_film_stiffness : float
         k_o, N/m.
     """
     for name, v, unit in (("B", B, "Pa"), ("A_n", A_n, "m^2"), ("h (mean film thickness)", h, "m")):
@@ -156,7 +162,7 @@ def pan_hamrock_film(R: float, u: float, eta0: float, alpha: float) -> Callable[
 
     Returns
     -------
-    callable
+    pan_hamrock_film : callable
         ``film(w N/m, E_eff Pa) -> (h_mean m, p_mean Pa, b m)``.
     """
 

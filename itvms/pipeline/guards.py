@@ -84,7 +84,7 @@ def check_table_stiffness(table) -> list[str]:
 
     Returns
     -------
-    list of str
+    check_table_stiffness : list of str
         The warning texts (empty: plausible, or no geometry to compare with).
     """
     g = _gear_of(table)
@@ -115,7 +115,7 @@ def estimate_nfev(
 
     Returns
     -------
-    tuple of float
+    estimate_nfev : tuple of float
         ``(nfev, f_max)``: the evaluations and the highest natural frequency, Hz.
     """
     k_max = float(np.max(table.k))
@@ -140,7 +140,7 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
 
     Returns
     -------
-    list of str
+    check_simulation : list of str
         The warning texts (also issued as :class:`~itvms.plausibility.PlausibilityWarning`).
 
     Raises
@@ -238,7 +238,7 @@ def check_record(result, revolutions: int | None) -> list[str]:
 
     Returns
     -------
-    list of str
+    check_record : list of str
         The warning texts (also issued as :class:`~itvms.plausibility.PlausibilityWarning`).
     """
     msgs = []

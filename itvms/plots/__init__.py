@@ -32,7 +32,7 @@ def pyplot():
 
     Returns
     -------
-    module
+    pyplot : module
         ``matplotlib.pyplot``.
     """
     # matplotlib is heavy and optional: imported on first use, Agg because figures go to files only
@@ -59,7 +59,7 @@ def save_figure(fig, path, *, return_figure: bool = False):
 
     Returns
     -------
-    pathlib.Path or tuple
+    save_figure : pathlib.Path or tuple
         The path, or ``(path, figure)`` with ``return_figure``.
     """
     path = Path(path)
@@ -85,7 +85,7 @@ def wrapped_deg(angle_rad, *values):
 
     Returns
     -------
-    tuple of numpy.ndarray
+    wrapped_deg : tuple of numpy.ndarray
         The sorted angles, deg, then each of ``values`` in their order.
     """
     a = np.degrees(np.asarray(angle_rad, dtype=float))
@@ -106,7 +106,7 @@ def family_colors(n: int, cmap: str = "viridis"):
 
     Returns
     -------
-    list
+    family_colors : list
         ``n`` RGBA colours.
     """
     cm = pyplot().get_cmap(cmap)
@@ -125,7 +125,7 @@ def legend_outside(ax, **kw):
 
     Returns
     -------
-    matplotlib.legend.Legend
+    legend_outside : matplotlib.legend.Legend
         The legend.
     """
     kw = {"fontsize": 7, "loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0.0} | kw

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from itvms.docstrings import fill
 from itvms.plots import STIFFNESS_LABEL, legend_outside, save_figure, shade_contact, wrapped_deg
 from itvms.plots import pyplot as _plt
 
@@ -22,6 +23,15 @@ __all__ = [
     "plot_model_comparison",
     "plot_contact_modes",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "window_periods_return_figure": """\
+window_periods : float
+    Shown mesh periods.
+return_figure : bool
+    Leave the figure open and return it too.""",
+}
 
 _XLABEL = "rotation angle of the cracked gear (°)"
 
@@ -68,7 +78,7 @@ def plot_curves(
 
     Returns
     -------
-    pathlib.Path or tuple
+    plot_curves : pathlib.Path or tuple
         The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
@@ -98,6 +108,7 @@ def _meshing_interval_deg(curve) -> float:
     return math.degrees(curve.contact_ratio * curve.mesh_period)
 
 
+@fill(_DOC)
 def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_figure: bool = False):
     """Healthy vs cracked curve of a :class:`itvms.stiffness.StiffnessResult` around the cracked tooth.
 
@@ -110,14 +121,11 @@ def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_fi
         Image file (PNG).
     result : itvms.stiffness.StiffnessResult
         Healthy and cracked curves (N/m over rad).
-    window_periods : float
-        Shown mesh periods.
-    return_figure : bool
-        Leave the figure open and return it too.
+    %(window_periods_return_figure)s
 
     Returns
     -------
-    pathlib.Path or tuple
+    plot_healthy_cracked : pathlib.Path or tuple
         The path, or ``(path, figure)`` with ``return_figure``.
     """
     h, c = result.healthy, result.cracked
@@ -136,6 +144,7 @@ def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_fi
     )
 
 
+@fill(_DOC)
 def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return_figure: bool = False):
     """Ensemble mean of the healthy and cracked curves with their shaded 5–95 % bands.
 
@@ -152,14 +161,11 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
         Any realisation (mesh period, meshing interval).
     ensemble : itvms.ensemble.EnsembleResult
         The ensemble (N/m).
-    window_periods : float
-        Shown mesh periods.
-    return_figure : bool
-        Leave the figure open and return it too.
+    %(window_periods_return_figure)s
 
     Returns
     -------
-    pathlib.Path or tuple
+    plot_ensemble : pathlib.Path or tuple
         The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
@@ -227,7 +233,7 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
 
     Returns
     -------
-    pathlib.Path or tuple
+    plot_model_comparison : pathlib.Path or tuple
         The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
@@ -287,7 +293,7 @@ def plot_contact_modes(path, results: Mapping[str, StiffnessResult], *, title: s
 
     Returns
     -------
-    pathlib.Path
+    plot_contact_modes : pathlib.Path
         ``path``.
     """
     plt = _plt()

@@ -53,7 +53,7 @@ def plot_study(
 
     Returns
     -------
-    pathlib.Path or tuple
+    plot_study : pathlib.Path or tuple
         The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = pyplot()

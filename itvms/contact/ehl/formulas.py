@@ -67,7 +67,7 @@ def dimensionless_groups(w: float, R: float, u: float, E_reduced: float, eta0: f
 
     Returns
     -------
-    tuple of float
+    dimensionless_groups : tuple of float
         ``(W, U, G) = (w/(E'R), eta0 u/(E'R), alpha E')``, all dimensionless.
     """
     w, R, u = positive("w", w), positive("R", R), positive("u", u)
@@ -126,7 +126,7 @@ def dowson_higginson_hmin(
 
     Returns
     -------
-    float
+    dowson_higginson_hmin : float
         h_min [m].
 
     References
