@@ -194,7 +194,7 @@ def spectral_markers(mesh_hz: float, shaft_hz: float, fmax: float, *, sidebands:
 
     Returns
     -------
-    dict
+    spectral_markers : dict
         ``{"harmonics": [...], "sidebands": [...]}``, Hz.
     """
     if not (mesh_hz > 0 and shaft_hz > 0 and fmax > 0):
@@ -239,7 +239,7 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
 
     Returns
     -------
-    (tsa, revolutions)
+    time_synchronous_average : (tsa, revolutions)
         The average (``tsa[i]`` at angle ``angle[0] + 2 pi i / n``); ``revolutions = 0`` (and an
         empty array) when the record does not hold one complete revolution.
     """
@@ -478,7 +478,7 @@ def indicators(x, angle, z: int) -> dict[str, float | int | None]:
 
     Returns
     -------
-    dict
+    indicators : dict
         ``{name: value}``: rms and peak_to_peak in the unit of ``x``, the others dimensionless.
     """
     a = _signal(x)
@@ -520,7 +520,7 @@ def compare(
 
     Returns
     -------
-    str
+    compare : str
         The table.
     """
     w = max([14] + [len(k) + 2 for k in keys])

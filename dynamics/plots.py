@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from dynamics.models import linear_natural_frequencies
+from itvms.docstrings import fill
 
 __all__ = [
     "plot_signals",
@@ -22,6 +23,16 @@ __all__ = [
     "natural_frequencies_hz",
     "unit_label",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "result": """\
+result : dynamics.result.SimulationResult
+    The simulation (SI time histories; time in s).""",
+    "ax": """\
+ax : matplotlib.axes.Axes, optional
+    Axes to draw on (None: a new figure).""",
+}
 
 #: signal units as typeset on the axes (mathtext)
 _UNIT_TEX = {
@@ -182,13 +193,13 @@ def _revolution_panel(ax, deg, X, scale, color, style, label_prefix=""):
     return f"synchronous average (line) and min–max band of {cov} revolution(s)"
 
 
+@fill(_DOC)
 def plot_signals(result, names=("dte", "mesh_force", "mesh_stiffness"), ax=None):
     """One panel per signal against time (ms).
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
+    %(result)s
     names : sequence of str
         Signal names of the result (each drawn in its display unit).
     ax : matplotlib.axes.Axes or sequence of Axes, optional
@@ -211,6 +222,7 @@ def plot_signals(result, names=("dte", "mesh_force", "mesh_stiffness"), ax=None)
     return fig
 
 
+@fill(_DOC)
 def plot_revolutions(result, signal: str, ax=None, *, style: str = "band", title: str | None = None):
     """The signal against the angle of the cracked gear over one revolution.
 
@@ -218,12 +230,10 @@ def plot_revolutions(result, signal: str, ax=None, *, style: str = "band", title
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
+    %(result)s
     signal : str
         Signal name (drawn in its display unit).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on (None: a new figure).
+    %(ax)s
     style : {"band", "lines"}
         ``"band"``: the synchronous average over the revolutions of the record (line) and the min–max
         band over them (shaded), so identical revolutions do not hide each other; ``"lines"``: one line
@@ -255,6 +265,7 @@ def plot_revolutions(result, signal: str, ax=None, *, style: str = "band", title
     return fig
 
 
+@fill(_DOC)
 def plot_difference(healthy, cracked, signal: str = "dte", ax=None, *, style: str = "band"):
     """Cracked minus healthy ``signal`` against the angle of the cracked gear over one revolution.
 
@@ -268,8 +279,7 @@ def plot_difference(healthy, cracked, signal: str = "dte", ax=None, *, style: st
         The two runs (same time grid).
     signal : str
         Signal name (difference in its display unit, e.g. µm for the DTE).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on (None: a new figure).
+    %(ax)s
     style : {"band", "lines"}
         As in :func:`plot_revolutions`.
 

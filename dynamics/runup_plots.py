@@ -13,17 +13,28 @@ from scipy.signal import spectrogram
 
 from dynamics.plots import _axes, _display, _pyplot, natural_frequencies_hz
 from dynamics.spectrum_plots import default_fmax
+from itvms.docstrings import fill
 
 __all__ = ["pinion_speed", "plot_spectrogram", "save_spectrogram"]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "result": """\
+result : dynamics.result.SimulationResult
+    The simulation (SI time histories; time in s).""",
+    "signal": """\
+signal : str, optional
+    Signal name (default: the vibration signal).""",
+}
 
+
+@fill(_DOC)
 def pinion_speed(result, t=None) -> np.ndarray:
     """Nominal pinion speed ``Omega1 + alpha1 t`` at the record times (constant without a run-up).
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
+    %(result)s
     t : array_like, optional
         Times since the end of the warm-up, s (default ``result.t``).
 
@@ -37,6 +48,7 @@ def pinion_speed(result, t=None) -> np.ndarray:
     return result.params.speed_rad_s + alpha * t
 
 
+@fill(_DOC)
 def plot_spectrogram(
     result,
     signal: str | None = None,
@@ -57,10 +69,8 @@ def plot_spectrogram(
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
-    signal : str, optional
-        Signal name (default: the vibration signal).
+    %(result)s
+    %(signal)s
     ax : matplotlib.axes.Axes, optional
         Axes to draw on (None: a new figure).
     fmax : float, optional
@@ -207,17 +217,16 @@ def _spectrogram_title(ax, result, sname: str, nperseg: int) -> None:
     )
 
 
+@fill(_DOC)
 def save_spectrogram(result, path, signal: str | None = None, **kw) -> None:
     """Save :func:`plot_spectrogram` of ``result`` to ``path``.
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
+    %(result)s
     path : path
         Image file (PNG/PDF/SVG by the suffix, 110 dpi).
-    signal : str, optional
-        Signal name (default: the vibration signal).
+    %(signal)s
     **kw
         Further options of :func:`plot_spectrogram`.
     """

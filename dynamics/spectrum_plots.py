@@ -26,6 +26,12 @@ legend : bool
     Draw the legend.
 color : str
     Colour of the spectrum line.""",
+    "result": """\
+result : dynamics.result.SimulationResult
+    The simulation (SI time histories; time in s).""",
+    "label": """\
+label : str, optional
+    Legend label of the spectrum line.""",
 }
 
 
@@ -35,14 +41,14 @@ def _spectrum_sel(result, signal, fmax):
     return f[sel], A[sel]
 
 
+@fill(_DOC)
 def default_fmax(result, natural_hz=None) -> float:
     """Upper frequency of the spectra: 15 % above the highest natural frequency (and at least 6 mesh
     harmonics), at most the Nyquist frequency.
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
+    %(result)s
     natural_hz : array_like, optional
         Natural frequencies, Hz (default :func:`natural_frequencies_hz`).
 
@@ -80,8 +86,7 @@ def plot_spectrum(
     %(result_signal_ax)s
     fmax : float, optional
         Upper frequency, Hz (default :func:`default_fmax`).
-    label : str, optional
-        Legend label of the spectrum line.
+    %(label)s
     natural_hz : array_like, optional
         Natural frequencies to mark, Hz (default :func:`natural_frequencies_hz`; empty: none).
     %(legend_color)s
@@ -169,8 +174,7 @@ def plot_sidebands(
     orders : int
         Sidebands marked on each side.
     %(legend_color)s
-    label : str, optional
-        Legend label of the spectrum line.
+    %(label)s
 
     Returns
     -------
@@ -211,14 +215,14 @@ def plot_sidebands(
     return fig
 
 
+@fill(_DOC)
 def dominant_harmonic(result, signal: str, fmax: float | None = None, orders: int = 5) -> int:
     """The mesh harmonic whose shaft-order sidebands have the largest summed amplitude (where a crack
     shows most).
 
     Parameters
     ----------
-    result : dynamics.result.SimulationResult
-        The simulation (SI time histories; time in s).
+    %(result)s
     signal : str
         Signal name.
     fmax : float, optional

@@ -42,6 +42,9 @@ n : int
     Samples per revolution.
 **meta
     Extra table metadata.""",
+    "z": """\
+z : int
+    Teeth of the angle gear.""",
 }
 
 
@@ -192,8 +195,7 @@ def square_wave_table(
         Single- and double-contact stiffness, N/m.
     contact_ratio : float
         Contact ratio.
-    z : int
-        Teeth of the angle gear.
+    %(z)s
     points_per_mesh : int
         Samples per mesh period.
     %(dip_meta)s
@@ -307,6 +309,7 @@ def _cos_series(x: np.ndarray, c: np.ndarray, step: int) -> np.ndarray:
     return out
 
 
+@fill(_DOC)
 def mesh_harmonics_record(
     z: int,
     rpm: float,
@@ -333,8 +336,7 @@ def mesh_harmonics_record(
 
     Parameters
     ----------
-    z : int
-        Teeth of the angle gear.
+    %(z)s
     rpm : float
         Start speed, rpm.
     amplitude : float

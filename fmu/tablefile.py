@@ -19,10 +19,18 @@ import numpy as np
 
 from fmu.errors import FMUBuildError
 from itvms.atomic import atomic_write_bytes
+from itvms.docstrings import fill
 from itvms.errors import TableError
 from itvms.table import StiffnessTable
 
 __all__ = ["TableArrays", "table_arrays", "encode_table", "write_table_file", "fnv1a64", "MAGIC", "HASH_LEN"]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "table": """\
+table : itvms.table.StiffnessTable
+    Mesh stiffness, N/m over rad.""",
+}
 
 MAGIC = b"ITVMSKT1"
 HASH_LEN = 72
@@ -41,13 +49,13 @@ class TableArrays:
     content_hash: str
 
 
+@fill(_DOC)
 def table_arrays(table: StiffnessTable) -> TableArrays:
     """The arrays of ``table`` that the FMU embeds (regularised ``k``; the load axis if L > 1).
 
     Parameters
     ----------
-    table : itvms.table.StiffnessTable
-        Mesh stiffness, N/m over rad.
+    %(table)s
 
     Returns
     -------
@@ -99,13 +107,13 @@ def fnv1a64(data: bytes) -> int:
     return h
 
 
+@fill(_DOC)
 def encode_table(table: StiffnessTable) -> bytes:
     """The bytes of the table file of ``table``.
 
     Parameters
     ----------
-    table : itvms.table.StiffnessTable
-        Mesh stiffness, N/m over rad.
+    %(table)s
 
     Returns
     -------
@@ -127,13 +135,13 @@ def encode_table(table: StiffnessTable) -> bytes:
     return body + struct.pack("<Q", fnv1a64(body))
 
 
+@fill(_DOC)
 def write_table_file(table: StiffnessTable, path: str | os.PathLike) -> Path:
     """Write the table file of ``table`` to ``path`` atomically; return ``path``.
 
     Parameters
     ----------
-    table : itvms.table.StiffnessTable
-        Mesh stiffness, N/m over rad.
+    %(table)s
     path : path
         The table file.
 

@@ -16,6 +16,7 @@ from typing import Any
 
 from dynamics.models import MODELS
 from itvms.config import KEYS
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 from itvms.keys import UNITS as KEY_UNITS
 
@@ -32,6 +33,13 @@ __all__ = [
     "state_names",
     "output_names",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "model": """\
+model : str
+    A key of :data:`dynamics.models.MODELS`.""",
+}
 
 #: kinds as the C layer sees them (KIND_<NAME> in vars.h)
 KINDS = ("independent", "parameter", "input", "output", "state", "derivative", "local")
@@ -326,13 +334,13 @@ def _present(needs: str, positions: tuple[str, ...]) -> bool:
     return not needs or needs in positions
 
 
+@fill(_DOC)
 def parameter_names(model: str = "6dof") -> tuple[str, ...]:
     """Names of the Real parameters of ``model`` (a key of :data:`dynamics.models.MODELS`).
 
     Parameters
     ----------
-    model : str
-        A key of :data:`dynamics.models.MODELS`.
+    %(model)s
 
     Returns
     -------
@@ -343,13 +351,13 @@ def parameter_names(model: str = "6dof") -> tuple[str, ...]:
     return tuple(r[0] for r in _rows(_PARAMETERS) if _present(r[5], pos))
 
 
+@fill(_DOC)
 def input_names(model: str = "6dof") -> tuple[str, ...]:
     """Names of the inputs (the same for every model).
 
     Parameters
     ----------
-    model : str
-        A key of :data:`dynamics.models.MODELS`.
+    %(model)s
 
     Returns
     -------
@@ -360,13 +368,13 @@ def input_names(model: str = "6dof") -> tuple[str, ...]:
     return tuple(r[0] for r in _rows(_INPUTS))
 
 
+@fill(_DOC)
 def state_names(model: str = "6dof") -> tuple[str, ...]:
     """Continuous states of ``model``: positions, then their velocities (FMU names).
 
     Parameters
     ----------
-    model : str
-        A key of :data:`dynamics.models.MODELS`.
+    %(model)s
 
     Returns
     -------
@@ -377,13 +385,13 @@ def state_names(model: str = "6dof") -> tuple[str, ...]:
     return tuple(pos + [_VELOCITY[p][0] for p in pos])
 
 
+@fill(_DOC)
 def output_names(model: str = "6dof") -> tuple[str, ...]:
     """Names of the variables with causality output (output states first).
 
     Parameters
     ----------
-    model : str
-        A key of :data:`dynamics.models.MODELS`.
+    %(model)s
 
     Returns
     -------

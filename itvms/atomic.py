@@ -35,6 +35,12 @@ path : path
     The target file.
 error : type of Exception
     Raised (naming the directory) when the target directory does not exist.""",
+    "error": """\
+error : type of Exception
+    Raised (naming the directory) when the target directory does not exist.""",
+    "path": """\
+path : path
+    Target file.""",
 }
 
 
@@ -67,6 +73,7 @@ def _mkstemp(path: Path, **kwargs) -> tuple[int, str]:
         raise
 
 
+@fill(_DOC)
 def atomic_write(path, write: Callable, *, binary: bool, error: type[Exception] = ItvmsError) -> None:
     """Call ``write(fh)`` on a temporary file beside ``path`` and move it into place.
 
@@ -74,14 +81,12 @@ def atomic_write(path, write: Callable, *, binary: bool, error: type[Exception] 
 
     Parameters
     ----------
-    path : path
-        Target file.
+    %(path)s
     write : callable
         ``write(fh)`` writes the content to the open file.
     binary : bool
         Open the temporary file in binary mode.
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(error)s
     """
     path, directory = _target(path, error)
     fd, tmp = _mkstemp(path, prefix=f".{path.name}.", suffix=".tmp", dir=directory)
@@ -103,36 +108,35 @@ def atomic_write(path, write: Callable, *, binary: bool, error: type[Exception] 
         raise
 
 
+@fill(_DOC)
 def atomic_write_bytes(path, data: bytes, *, error: type[Exception] = ItvmsError) -> None:
     """Write ``data`` to ``path`` atomically.
 
     Parameters
     ----------
-    path : path
-        Target file.
+    %(path)s
     data : bytes
         Content.
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(error)s
     """
     atomic_write(path, lambda fh: fh.write(data), binary=True, error=error)
 
 
+@fill(_DOC)
 def atomic_write_text(path, text: str, *, error: type[Exception] = ItvmsError) -> None:
     """Write ``text`` (UTF-8) to ``path`` atomically.
 
     Parameters
     ----------
-    path : path
-        Target file.
+    %(path)s
     text : str
         Content (UTF-8).
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(error)s
     """
     atomic_write(path, lambda fh: fh.write(text), binary=False, error=error)
 
 
+@fill(_DOC)
 def atomic_savetxt(path, columns, header: str, *, error: type[Exception] = ItvmsError) -> None:
     """Write equal-length 1-D arrays as comma-separated columns (full precision) with a ``#`` header.
 
@@ -144,8 +148,7 @@ def atomic_savetxt(path, columns, header: str, *, error: type[Exception] = Itvms
         Equal-length 1-D columns (units as named in the header).
     header : str
         Comma-separated column names.
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(error)s
     """
     data = np.column_stack(columns)
     atomic_write(
@@ -224,6 +227,7 @@ def atomic_path(path, *, error: type[Exception] = ItvmsError) -> Iterator[Path]:
         raise
 
 
+@fill(_DOC)
 def atomic_savefig(fig, path, *, error: type[Exception] = ItvmsError, **savefig_kwargs) -> Path:
     """``fig.savefig`` to a unique temporary file beside ``path``, then move it into place.
 
@@ -236,8 +240,7 @@ def atomic_savefig(fig, path, *, error: type[Exception] = ItvmsError, **savefig_
         The figure.
     path : path
         Target image file.
-    error : type of Exception
-        Raised (naming the directory) when the target directory does not exist.
+    %(error)s
     **savefig_kwargs
         Passed to ``fig.savefig`` (e.g. ``dpi``).
 

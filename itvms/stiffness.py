@@ -47,16 +47,22 @@ cfg : itvms.config.Config
     Run configuration.
 healthy : bool
     The healthy pair instead of the cracked one.""",
+    "healthy": """\
+healthy, cracked : itvms.mesh.MeshCurve
+    The two curves over one revolution.""",
+    "cfg": """\
+cfg : itvms.config.Config
+    Run configuration.""",
 }
 
 
+@fill(_DOC)
 def model_label(cfg: Config) -> str:
     """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``.
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
+    %(cfg)s
 
     Returns
     -------
@@ -66,6 +72,7 @@ def model_label(cfg: Config) -> str:
     return assemble(cfg).model.label
 
 
+@fill(_DOC)
 def contact_model_for(cfg: Config, load: float | None = None) -> ContactModel | None:
     """The contact model named by ``[model]`` of ``cfg`` (None = dry Hertz, built by the mesh layer).
 
@@ -75,8 +82,7 @@ def contact_model_for(cfg: Config, load: float | None = None) -> ContactModel | 
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
+    %(cfg)s
     load : float, optional
         Total normal mesh force the contact map is built around, N (default: that of the operating torque).
 
@@ -229,6 +235,7 @@ FILM_DEFINITIONS = {
 }
 
 
+@fill(_DOC)
 def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) -> dict:
     """The ``film`` entry of the summary: which film, its definition and its range (m) over every
     tooth pair in contact during the revolution, healthy and cracked.
@@ -237,8 +244,7 @@ def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) ->
     ----------
     contact : ContactModel
         The lubricated contact model of the run.
-    healthy, cracked : itvms.mesh.MeshCurve
-        The two curves over one revolution.
+    %(healthy)s
     label : str
         Model label (:func:`model_label`).
 
@@ -260,13 +266,13 @@ def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) ->
     }
 
 
+@fill(_DOC)
 def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshModel:
     """:func:`itvms.mesh.build_mesh_model` of ``cfg``, dry unless ``contact`` is given.
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
+    %(cfg)s
     contact : ContactModel, optional
         The lubricated contact model (None: dry Hertz).
 
@@ -357,6 +363,7 @@ def _curve(a: Assembly, *, load: float | None = None) -> tuple[MeshCurve, GearPa
     return mesh_stiffness(model, a.model.points_per_mesh, angle_gear=a.crack.gear, load=load), pair
 
 
+@fill(_DOC)
 def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str, float]:
     """Load and film of the healthy tooth pair meshing beside the cracked one (double contact).
 
@@ -367,8 +374,7 @@ def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str,
 
     Parameters
     ----------
-    healthy, cracked : itvms.mesh.MeshCurve
-        The two curves over one revolution.
+    %(healthy)s
     contact : ContactModel or None
         The lubricated contact model (None: dry, no film).
 
@@ -437,13 +443,13 @@ def _table_metadata(a: Assembly, pair, label: str) -> dict:
     }
 
 
+@fill(_DOC)
 def healthy_of(cfg: Config) -> Config:
     """The same run without the crack (``crack.type = "none"``).
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
+    %(cfg)s
 
     Returns
     -------
@@ -494,6 +500,7 @@ def raw_table_curves(
     return curve, curve.k, None, pair
 
 
+@fill(_DOC)
 def table_from_curves(
     cfg: Config,
     k_raw,
@@ -511,8 +518,7 @@ def table_from_curves(
 
     Parameters
     ----------
-    cfg : itvms.config.Config
-        Run configuration.
+    %(cfg)s
     k_raw : array_like
         Raw mesh stiffness, N/m, shape (M,) or (n_loads, M).
     healthy : bool

@@ -15,6 +15,7 @@ import numpy as np
 from dynamics.logs._common import IncompleteLogWarning, LogError, decoding, zero_series
 from dynamics.logs.codec import CODECS, Field, MessageDef
 from dynamics.logs.mcap_writer import FORMAT, FORMAT_VERSION, TABLE_ATTACHMENT
+from itvms.docstrings import fill
 
 __all__ = [
     "read_mcap",
@@ -25,16 +26,26 @@ __all__ = [
     "table_topic",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "path": """\
+path : path
+    The MCAP file.""",
+    "case": """\
+case : str
+    Case name.""",
+}
+
 _MAGIC = b"\x89MCAP0\r\n"
 
 
+@fill(_DOC)
 def state_topic(case: str) -> str:
     """Topic of the per-sample state messages of formats 1-2 (``/<case>/state``).
 
     Parameters
     ----------
-    case : str
-        Case name.
+    %(case)s
 
     Returns
     -------
@@ -44,13 +55,13 @@ def state_topic(case: str) -> str:
     return f"/{case}/state"
 
 
+@fill(_DOC)
 def table_topic(case: str) -> str:
     """Topic of the stiffness-table message of format 2 (``/<case>/stiffness_table``).
 
     Parameters
     ----------
-    case : str
-        Case name.
+    %(case)s
 
     Returns
     -------
@@ -77,14 +88,14 @@ def _check_complete(path: Path) -> None:
         )
 
 
+@fill(_DOC)
 @decoding("MCAP")
 def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
     """Metadata records of a finished MCAP file (name -> key/value strings; a repeated name keeps its last).
 
     Parameters
     ----------
-    path : path
-        The MCAP file.
+    %(path)s
 
     Returns
     -------
@@ -99,6 +110,7 @@ def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
         return {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
 
 
+@fill(_DOC)
 @decoding("MCAP")
 def read_mcap_table_npz(path: str | os.PathLike, case: str | None = None) -> bytes | None:
     """Bytes of the stiffness-table attachment (of ``case`` when the file holds several), or ``None``.
@@ -107,8 +119,7 @@ def read_mcap_table_npz(path: str | os.PathLike, case: str | None = None) -> byt
 
     Parameters
     ----------
-    path : path
-        The MCAP file.
+    %(path)s
     case : str, optional
         Case name (None: the only or first one).
 
@@ -137,14 +148,14 @@ def _signal_channels(summary) -> list:
     ]
 
 
+@fill(_DOC)
 @decoding("MCAP")
 def list_cases(path: str | os.PathLike) -> list[str]:
     """Case names of the time histories in an MCAP log, in file order.
 
     Parameters
     ----------
-    path : path
-        The MCAP file.
+    %(path)s
 
     Returns
     -------

@@ -20,6 +20,7 @@ import numpy as np
 from dynamics.logs.codec import TIME, Field, MessageDef
 from dynamics.logs.recording import CaseLog, Recording
 from dynamics.logs.units import display_unit, level_db
+from itvms.docstrings import fill
 
 __all__ = [
     "BLOCK_S",
@@ -39,6 +40,16 @@ __all__ = [
     "VIEW_TOPICS",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "case": """\
+case : CaseLog
+    The case.""",
+    "case2": """\
+case : str
+    Case name.""",
+}
+
 #: simulated seconds per signals message (20 messages per simulated second at most)
 BLOCK_S = 0.05
 TIME_TOPIC = "/time"
@@ -54,13 +65,13 @@ VIEW_TOPICS = {
 MARKERS = {"spectrum": "/markers/spectrum", "average": "/markers/average", "stiffness": "/markers/stiffness"}
 
 
+@fill(_DOC)
 def signals_topic(case: str) -> str:
     """Topic of the signal blocks of a case, e.g. ``/cracked/signals``.
 
     Parameters
     ----------
-    case : str
-        Case name.
+    %(case2)s
 
     Returns
     -------
@@ -70,13 +81,13 @@ def signals_topic(case: str) -> str:
     return f"/{case}/signals"
 
 
+@fill(_DOC)
 def delta_topic(case: str) -> str:
     """Topic of ΔDTE (this case minus the reference case), e.g. ``/cracked/delta_dte``.
 
     Parameters
     ----------
-    case : str
-        Case name.
+    %(case2)s
 
     Returns
     -------
@@ -86,13 +97,13 @@ def delta_topic(case: str) -> str:
     return f"/{case}/delta_dte"
 
 
+@fill(_DOC)
 def view_topic(case: str, view: str) -> str:
     """Topic of a diagnostic view of a case, e.g. ``/cracked/spectrum``.
 
     Parameters
     ----------
-    case : str
-        Case name.
+    %(case2)s
     view : str
         View name.
 
@@ -134,13 +145,13 @@ LOG = MessageDef(
 LOG_INFO = 2
 
 
+@fill(_DOC)
 def signals_def(case: CaseLog, type_name: str = "Signals") -> MessageDef:
     """Message of a signal block: ``t_s`` and one display-unit array per logged signal.
 
     Parameters
     ----------
-    case : CaseLog
-        The case.
+    %(case)s
     type_name : str
         ROS 2 type name.
 
@@ -231,13 +242,13 @@ def window_series(
     return out
 
 
+@fill(_DOC)
 def suffix(case: CaseLog) -> str:
     """Field suffix of the vibration signal's unit (``m_s2``), with a leading ``_`` (or ``""``).
 
     Parameters
     ----------
-    case : CaseLog
-        The case.
+    %(case)s
 
     Returns
     -------
@@ -382,13 +393,13 @@ def _stiffness(cases, out, axis, window) -> None:
         )
 
 
+@fill(_DOC)
 def type_name(case: str) -> str:
     """A ROS 2 type-name part (CamelCase alphanumerics) from a case name.
 
     Parameters
     ----------
-    case : str
-        Case name.
+    %(case2)s
 
     Returns
     -------

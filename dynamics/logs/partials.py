@@ -16,6 +16,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from itvms.docstrings import fill
+
 __all__ = [
     "Partial",
     "PartialFileWarning",
@@ -24,6 +26,13 @@ __all__ = [
     "partials_warning",
     "warn_partials",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "directories": """\
+*directories : path
+    Directories to look in.""",
+}
 
 _PARTIAL = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]+\.partial$")
 
@@ -112,13 +121,13 @@ def remove_stale_partials(target: str | os.PathLike) -> list[Path]:
     return removed
 
 
+@fill(_DOC)
 def partials_warning(*directories: str | os.PathLike) -> str | None:
     """One line naming the left-over partials of ``directories`` (``None`` when there are none).
 
     Parameters
     ----------
-    *directories : path
-        Directories to look in.
+    %(directories)s
 
     Returns
     -------
@@ -139,13 +148,13 @@ def partials_warning(*directories: str | os.PathLike) -> str | None:
     )
 
 
+@fill(_DOC)
 def warn_partials(*directories: str | os.PathLike) -> str | None:
     """Emit :func:`partials_warning` of ``directories`` as a :class:`PartialFileWarning`; returns it.
 
     Parameters
     ----------
-    *directories : path
-        Directories to look in.
+    %(directories)s
 
     Returns
     -------

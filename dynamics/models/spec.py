@@ -20,6 +20,7 @@ import numpy as np
 from scipy.linalg import eigh
 
 from dynamics.params import DynamicsParameters
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -47,6 +48,16 @@ __all__ = [
     "bearing_signals",
     "shaft_signals",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "p": """\
+p : dynamics.params.DynamicsParameters
+    Model parameters (SI).""",
+    "i": """\
+i : int
+    Gear (1 pinion, 2 wheel).""",
+}
 
 #: contact regimes: LINEAR (no backlash), DRIVE (drive flank, delta > 0), GAP (-B <= delta <= 0),
 #: BACK (back flank, delta < -B)
@@ -282,13 +293,13 @@ def _mesh_signal(name: str, unit: str) -> Signal:
     return Signal(name, unit, kind="mesh")
 
 
+@fill(_DOC)
 def transmission_error(p: DynamicsParameters) -> dict[str, float]:
     """``q = r_b1 phi1 - r_b2 phi2`` (m) as coefficients of the gear rotations (section 4.1).
 
     Parameters
     ----------
-    p : dynamics.params.DynamicsParameters
-        Model parameters (SI).
+    %(p)s
 
     Returns
     -------
@@ -333,13 +344,13 @@ BEARING_SIGNAL_NAMES = ("x1", "y1", "x2", "y2", "ax1", "ay1", "ax2", "ay2")
 SHAFT_SIGNAL_NAMES = ("speed_motor", "speed_load", "shaft_torque1", "shaft_torque2")
 
 
+@fill(_DOC)
 def pair_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
     """The signals every model records first, in output order (``CONTACT_SIGNAL`` goes last).
 
     Parameters
     ----------
-    p : dynamics.params.DynamicsParameters
-        Model parameters (SI).
+    %(p)s
 
     Returns
     -------
@@ -364,14 +375,14 @@ def pair_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
 CONTACT_SIGNAL = _mesh_signal("contact", "1")
 
 
+@fill(_DOC)
 def bearing_dofs(i: int, mass: float) -> tuple[Dof, Dof]:
     """The centre of gear ``i`` (1 pinion, 2 wheel): ``x_i`` normal to and ``y_i`` along the line of
     action, m, both with the gear's mass ``mass`` kg (section 4.2).
 
     Parameters
     ----------
-    i : int
-        Gear (1 pinion, 2 wheel).
+    %(i)s
     mass : float
         Gear mass, kg.
 
@@ -383,16 +394,15 @@ def bearing_dofs(i: int, mass: float) -> tuple[Dof, Dof]:
     return (f"x{i}", "m", mass), (f"y{i}", "m", mass)
 
 
+@fill(_DOC)
 def bearing_supports(p: DynamicsParameters, i: int) -> tuple[Support, Support]:
     """The isotropic bearing of gear ``i``: ``k_b`` (N/m) and ``c_b`` (N s/m) from ``x_i`` and
     ``y_i`` to ground.
 
     Parameters
     ----------
-    p : dynamics.params.DynamicsParameters
-        Model parameters (SI).
-    i : int
-        Gear (1 pinion, 2 wheel).
+    %(p)s
+    %(i)s
 
     Returns
     -------
@@ -416,13 +426,13 @@ def bearing_signals() -> tuple[Signal, ...]:
     return disp + tuple(Signal("a" + s, "m/s^2", udd={s: 1.0}) for s in xy)
 
 
+@fill(_DOC)
 def shaft_signals(p: DynamicsParameters) -> tuple[Signal, ...]:
     """Motor and load speeds (rad/s) and the torques of the two shafts (N m, section 4.3).
 
     Parameters
     ----------
-    p : dynamics.params.DynamicsParameters
-        Model parameters (SI).
+    %(p)s
 
     Returns
     -------

@@ -31,6 +31,7 @@ import numpy as np
 
 from dynamics.models import model_spec
 from itvms import plausibility
+from itvms.docstrings import fill
 from itvms.errors import ConfigError, WorkLimitError
 from itvms.plausibility import PlausibilityWarning
 
@@ -44,6 +45,13 @@ __all__ = [
     "check_simulation",
     "check_table_stiffness",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "params": """\
+params : dynamics.params.DynamicsParameters
+    Model parameters (SI).""",
+}
 
 #: memory allowed for the recorded samples (signals and states), bytes
 RECORD_MEMORY_LIMIT_BYTES = 2 * 1024**3
@@ -95,6 +103,7 @@ def check_table_stiffness(table) -> list[str]:
     return [msg] if msg else []
 
 
+@fill(_DOC)
 def estimate_nfev(
     params, table, *, rtol: float, duration_s: float, warmup_revs: float
 ) -> tuple[float, float]:
@@ -102,8 +111,7 @@ def estimate_nfev(
 
     Parameters
     ----------
-    params : dynamics.params.DynamicsParameters
-        Model parameters (SI).
+    %(params)s
     table : itvms.table.StiffnessTable
         Mesh stiffness, N/m (its maximum sets the stiffest mode).
     rtol : float
@@ -125,6 +133,7 @@ def estimate_nfev(
     return nfev, f_max
 
 
+@fill(_DOC)
 def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
     """Refuse a simulation too large for memory or the RHS budget; warn on implausible settings.
 
@@ -132,8 +141,7 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
     ----------
     table : itvms.table.StiffnessTable
         Mesh stiffness, N/m.
-    params : dynamics.params.DynamicsParameters
-        Model parameters (SI).
+    %(params)s
     options : dict
         The keyword arguments of :func:`dynamics.integrate.simulate` (``duration_s`` s, ``rate_hz``
         Hz, ``warmup_revs``, ``rtol``, ``atol`` m).

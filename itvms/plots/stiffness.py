@@ -31,11 +31,18 @@ window_periods : float
     Shown mesh periods.
 return_figure : bool
     Leave the figure open and return it too.""",
+    "return_figure": """\
+return_figure : bool
+    Leave the figure open and return it too.""",
+    "path": """\
+path : path
+    Image file (PNG).""",
 }
 
 _XLABEL = "rotation angle of the cracked gear (°)"
 
 
+@fill(_DOC)
 def plot_curves(
     path: str | Path,
     curves: Mapping[str, tuple[np.ndarray, np.ndarray]],
@@ -57,8 +64,7 @@ def plot_curves(
 
     Parameters
     ----------
-    path : path
-        Image file (PNG).
+    %(path)s
     curves : mapping
         ``{label: (angle_rad, k_N_per_m)}``.
     title : str
@@ -73,8 +79,7 @@ def plot_curves(
         Y-axis label.
     meshing_interval_deg : float, optional
         The cracked tooth's meshing interval, deg.
-    return_figure : bool
-        Leave the figure open and return it too.
+    %(return_figure)s
 
     Returns
     -------
@@ -117,8 +122,7 @@ def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_fi
 
     Parameters
     ----------
-    path : path
-        Image file (PNG).
+    %(path)s
     result : itvms.stiffness.StiffnessResult
         Healthy and cracked curves (N/m over rad).
     %(window_periods_return_figure)s
@@ -155,8 +159,7 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
 
     Parameters
     ----------
-    path : path
-        Image file (PNG).
+    %(path)s
     result : itvms.stiffness.StiffnessResult
         Any realisation (mesh period, meshing interval).
     ensemble : itvms.ensemble.EnsembleResult
@@ -212,6 +215,7 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
     return save_figure(fig, path, return_figure=return_figure)
 
 
+@fill(_DOC)
 def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool = False):
     """Paper Figs 6/7 analogue: (a)-(c) healthy vs cracked per model, (d) cracked under the three models.
 
@@ -222,14 +226,12 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
 
     Parameters
     ----------
-    path : path
-        Image file (PNG).
+    %(path)s
     results : mapping
         ``{model label: StiffnessResult}``.
     crack_type : str
         ``"root"`` or ``"surface"``.
-    return_figure : bool
-        Leave the figure open and return it too.
+    %(return_figure)s
 
     Returns
     -------
@@ -275,6 +277,7 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
     return save_figure(fig, path, return_figure=return_figure)
 
 
+@fill(_DOC)
 def plot_contact_modes(path, results: Mapping[str, StiffnessResult], *, title: str | None = None) -> Path:
     """Dry / paper / series I-TVMS over the mesh cycle: (a) healthy, (b) cracked (``model.contact`` modes).
 
@@ -284,8 +287,7 @@ def plot_contact_modes(path, results: Mapping[str, StiffnessResult], *, title: s
 
     Parameters
     ----------
-    path : path
-        Image file (PNG).
+    %(path)s
     results : mapping
         ``{legend label: StiffnessResult}``.
     title : str, optional

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from itvms.checks import positive
 from itvms.contact.ehl.lubricant import Lubricant, roelands_alpha
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -26,6 +27,13 @@ __all__ = [
     "dowson_higginson_hmin",
     "dimensionless_groups",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "w": """\
+w, R, u, E_reduced : float
+    Load per length [N/m], reduced radius [m], entrainment (mean) speed [m/s], reduced modulus [Pa].""",
+}
 
 
 #: Pan & Hamrock (1989) central film h_c/R = C W^eW U^eU G^eG as (C, eW, eU, eG)
@@ -75,6 +83,7 @@ def dimensionless_groups(w: float, R: float, u: float, E_reduced: float, eta0: f
     return w / (E * R), eta0 * u / (E * R), alpha * E
 
 
+@fill(_DOC)
 def pan_hamrock(
     w: float, R: float, u: float, E_reduced: float, alpha: float | Lubricant, *, eta0: float | None = None
 ) -> tuple[float, float]:
@@ -85,8 +94,7 @@ def pan_hamrock(
 
     Parameters
     ----------
-    w, R, u, E_reduced : float
-        Load per length [N/m], reduced radius [m], entrainment (mean) speed [m/s], reduced modulus [Pa].
+    %(w)s
     alpha : float or Lubricant
         Pressure-viscosity coefficient [1/Pa], or a :class:`Lubricant`, in which case
         alpha = :func:`roelands_alpha` (lubricant) and eta0 = lubricant.eta0_Pas.
@@ -110,6 +118,7 @@ def pan_hamrock(
     return hc, hmin
 
 
+@fill(_DOC)
 def dowson_higginson_hmin(
     w: float, R: float, u: float, E_reduced: float, alpha: float | Lubricant, *, eta0: float | None = None
 ) -> float:
@@ -117,8 +126,7 @@ def dowson_higginson_hmin(
 
     Parameters
     ----------
-    w, R, u, E_reduced : float
-        Load per length [N/m], reduced radius [m], entrainment (mean) speed [m/s], reduced modulus [Pa].
+    %(w)s
     alpha : float or Lubricant
         Pressure-viscosity coefficient [1/Pa], or a :class:`Lubricant` (as in :func:`pan_hamrock`).
     eta0 : float, optional
