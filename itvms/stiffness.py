@@ -76,9 +76,8 @@ def model_label(cfg: Config) -> str:
 def contact_model_for(cfg: Config, load: float | None = None) -> ContactModel | None:
     """The contact model named by ``[model]`` of ``cfg`` (None = dry Hertz, built by the mesh layer).
 
-    ``load``: the total normal mesh force the contact map is built around, N (default: that of the
-    operating torque). The contact does not depend on the crack, so the map is cached per set of
-    contact inputs (healthy and cracked curves, and studies over crack parameters, share it).
+    The contact does not depend on the crack, so the map is cached per set of contact inputs
+    (healthy and cracked curves, and studies over crack parameters, share it).
 
     Parameters
     ----------
@@ -469,9 +468,8 @@ def raw_table_curves(
 ):
     """The unregularised curves of a stiffness table: ``(curve, k_raw, load_axis, pair)``.
 
-    ``curve`` is the curve at the operating torque (angle grid and discontinuities), ``k_raw`` its k
-    (shape (M,)) or, with a load axis ``loads_N`` (N; default ``cfg.table.loads_N``), one curve per
-    load (shape (n_loads, M)); ``load_axis`` is None without a load axis.
+    ``curve``: the curve at the operating torque (angle grid, discontinuities); ``k_raw``: its k, shape
+    (M,), or with a load axis one curve per load, shape (n_loads, M); ``load_axis``: None without one.
 
     Parameters
     ----------
@@ -580,10 +578,6 @@ def build_table(
     result: StiffnessResult | None = None,
 ):
     """Stiffness table of the configured pair (cracked, or ``healthy``) for the dynamics and the FMU.
-
-    ``cfg`` is the run configuration. ``loads_N`` (total normal mesh force
-    values, N) adds a load axis; default ``cfg.table.loads_N``, empty = one curve at the operating
-    torque. ``regularise_deg`` defaults to ``cfg.table.regularise_deg``.
 
     Parameters
     ----------
