@@ -76,5 +76,5 @@ def test_forbidden_import_breaks_the_contracts(tmp_path, module, line, contract)
 
 
 def test_baseline_toml_mirrors_the_config_defaults():
-    """configs/baseline.toml holds the defaults of itvms/config.py (each default is defined there once)."""
+    """configs/baseline.toml holds the defaults of the key declaration, itvms/config/ (each default is defined there once)."""
     assert load_config(ROOT / "configs" / "baseline.toml") == Config()

@@ -76,7 +76,7 @@ def test_model_description_agrees_with_keys(model, version):
             continue  # not a variable of this model (e.g. the shafts of 8dof)
         seen += 1
         a = md[name]
-        where = f"{model} FMI {version} {name} (config key {key_name}, itvms/config.py)"
+        where = f"{model} FMI {version} {name} (config key {key_name}, itvms/config/)"
         assert a["unit"] == unit, f"{where}: unit {a['unit']} != {unit}"
         assert (float(a["min"]) if "min" in a else None) == lo, f"{where}: min {a.get('min')} != {lo!r}"
         assert (float(a["max"]) if "max" in a else None) == hi, f"{where}: max {a.get('max')} != {hi!r}"
