@@ -1,7 +1,6 @@
 """Run configuration: the declared keys (frozen dataclasses), TOML loading and ``--set`` overrides.
 
-Every key is declared once, in its section's module (:mod:`~itvms.config.gear_keys`,
-:mod:`~itvms.config.contact_keys`, :mod:`~itvms.config.crack_keys`,
+Every key is declared once, in its section's module (:mod:`~itvms.config.stiffness_keys` or
 :mod:`~itvms.config.dynamics_keys`), with :func:`itvms.keys.key`: default, unit, valid
 range, meaning and whether it changes the stiffness table. Validation, the key table of
 ``docs/CONFIG.md``, the units of sweep columns, the FMU variables' units and ranges and the
@@ -24,23 +23,6 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from itvms.config.contact_keys import (
-    ASPERITY_MODEL_NAMES,
-    CONTACT_MODES,
-    EHLConfig,
-    LubricantConfig,
-    ModelConfig,
-    SurfaceConfig,
-    TableConfig,
-)
-from itvms.config.crack_keys import (
-    CRACK_DEPTH_MAX_PCT,
-    CRACK_DEPTH_REFERENCES,
-    CRACK_SIZE_KEYS,
-    CRACK_STARTS,
-    DEFAULT_CRACK_LOCATION_PCT,
-    CrackConfig,
-)
 from itvms.config.dynamics_keys import (
     DYNAMICS_ENGINES,
     DYNAMICS_METHODS,
@@ -50,12 +32,26 @@ from itvms.config.dynamics_keys import (
     SensorConfig,
     parse_speed_ramp,
 )
-from itvms.config.gear_keys import (
+from itvms.config.stiffness_keys import (
+    ASPERITY_MODEL_NAMES,
+    CONTACT_MODES,
+    CRACK_DEPTH_MAX_PCT,
+    CRACK_DEPTH_REFERENCES,
+    CRACK_SIZE_KEYS,
+    CRACK_STARTS,
+    DEFAULT_CRACK_LOCATION_PCT,
+    CrackConfig,
+    EHLConfig,
     GearConfig,
+    LubricantConfig,
     MaterialConfig,
+    ModelConfig,
     OperatingConfig,
     RackConfig,
+    SurfaceConfig,
+    TableConfig,
 )
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 from itvms.keys import TABLE_LUBRICATED, TABLE_NEVER, Key, section_keys
 
@@ -94,6 +90,13 @@ __all__ = [
     "DYNAMICS_METHODS",
     "DYNAMICS_ENGINES",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "cfg": """\
+cfg : Config
+    A validated configuration.""",
+}
 
 
 @dataclass(frozen=True)
@@ -215,13 +218,13 @@ def _parse_scalar(text: str) -> Any:
         return text
 
 
+@fill(_DOC)
 def apply_dict(cfg: Config, data: Mapping[str, Any], *, source: str = "") -> Config:
     """Return ``cfg`` with the nested mapping ``{section: {key: value}}`` applied and validated.
 
     Parameters
     ----------
-    cfg : Config
-        A validated configuration.
+    %(cfg)s
     data : mapping
         ``{section: {key: value}}`` in config units.
     source : str
@@ -229,7 +232,7 @@ def apply_dict(cfg: Config, data: Mapping[str, Any], *, source: str = "") -> Con
 
     Returns
     -------
-    Config
+    apply_dict : Config
         The new, validated configuration.
     """
     where = f" (in {source})" if source else ""
@@ -254,19 +257,19 @@ def apply_dict(cfg: Config, data: Mapping[str, Any], *, source: str = "") -> Con
     return replace(cfg, **new_sections).validate()
 
 
+@fill(_DOC)
 def apply_overrides(cfg: Config, overrides: Iterable[str]) -> Config:
     """Apply ``section.key=value`` strings (the CLI's ``--set``).
 
     Parameters
     ----------
-    cfg : Config
-        A validated configuration.
+    %(cfg)s
     overrides : iterable of str
         ``section.key=value`` (config units).
 
     Returns
     -------
-    Config
+    apply_overrides : Config
         The new, validated configuration.
     """
     data: dict[str, dict[str, Any]] = {}
@@ -294,7 +297,7 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
 
     Returns
     -------
-    Config
+    load_config : Config
         The validated configuration (config units, e.g. mm, rpm, GPa).
     """
     cfg = Config()
@@ -318,17 +321,17 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
     return apply_overrides(cfg, overrides).validate()
 
 
+@fill(_DOC)
 def config_to_dict(cfg: Config) -> dict[str, dict[str, Any]]:
     """Plain nested dict (JSON/TOML friendly; ``None`` values dropped).
 
     Parameters
     ----------
-    cfg : Config
-        A validated configuration.
+    %(cfg)s
 
     Returns
     -------
-    dict
+    config_to_dict : dict
         ``{section: {key: value}}`` in config units.
     """
     out = {}
@@ -338,20 +341,20 @@ def config_to_dict(cfg: Config) -> dict[str, dict[str, Any]]:
     return out
 
 
+@fill(_DOC)
 def si_values(cfg: Config, section: str) -> MappingProxyType:
     """The values of one section in SI, by SI name (:attr:`itvms.keys.Key.si_name`): a read-only
     mapping, e.g. ``si_values(cfg, "dynamics")["backlash_m"]``.
 
     Parameters
     ----------
-    cfg : Config
-        A validated configuration.
+    %(cfg)s
     section : str
         Section name.
 
     Returns
     -------
-    types.MappingProxyType
+    si_values : types.MappingProxyType
         ``{SI name: value}`` (SI units).
     """
     sec = getattr(cfg, section)
@@ -362,6 +365,7 @@ def si_values(cfg: Config, section: str) -> MappingProxyType:
     return MappingProxyType(out)
 
 
+@fill(_DOC)
 def table_config(cfg: Config) -> Config:
     """``cfg`` with every key that does not change the stiffness table set to its default.
 
@@ -374,12 +378,11 @@ def table_config(cfg: Config) -> Config:
 
     Parameters
     ----------
-    cfg : Config
-        A validated configuration.
+    %(cfg)s
 
     Returns
     -------
-    Config
+    table_config : Config
         The stiffness-relevant configuration (the table cache key).
     """
     reset = {TABLE_NEVER} | (set() if cfg.model.lubrication else {TABLE_LUBRICATED})

@@ -161,7 +161,7 @@ def parse_speed_ramp(text: Any, name: str = "ramp") -> tuple[float, float]:
 
     Returns
     -------
-    tuple of float
+    parse_speed_ramp : tuple of float
         ``(rpm0, rpm1)``, rpm.
     """
     parts = text.split(":") if isinstance(text, str) else []

@@ -156,9 +156,9 @@ def pan_hamrock_film(R: float, u: float, eta0: float, alpha: float) -> Callable[
     u : float
         Mean entrainment speed, m/s.
     eta0 : float
-        Ambient viscosity, Pa s.
+        Ambient dynamic viscosity eta_0, Pa s.
     alpha : float
-        Pressure-viscosity coefficient, 1/Pa.
+        Pressure-viscosity coefficient (e.g. :func:`itvms.contact.ehl.roelands_alpha`), 1/Pa.
 
     Returns
     -------
