@@ -21,6 +21,7 @@ from typing import Any
 
 from itvms.config import Config, config_to_dict, si_values
 from itvms.geometry import GearPair, build_pair
+from itvms.modification import TipRelief
 
 __all__ = [
     "GearInputs",
@@ -221,6 +222,8 @@ class Assembly:
     sensor: Mapping[str, Any]
     record: dict
     operating_record: dict
+    #: the tip relief in SI (``[modification]``; :class:`itvms.modification.TipRelief`, default none)
+    modification: TipRelief = TipRelief()
 
     def pair(self) -> GearPair:
         """The validated gear pair."""
@@ -313,4 +316,18 @@ def assemble(cfg: Config) -> Assembly:
         sensor=si_values(cfg, "sensor"),
         record=config_to_dict(cfg),
         operating_record={"torque_Nm": op.torque_Nm, "speed_rpm": op.speed_rpm},
+        modification=_tip_relief(cfg, _gear(cfg)),
     )
+
+
+def _tip_relief(cfg: Config, gear: GearInputs) -> TipRelief:
+    """The ``[modification]`` keys in SI; a length in % of the path of contact g_alpha made a length."""
+    m = si_values(cfg, "modification")
+    if m["kind"] == "none" or m["amount_m"] == 0.0:
+        return TipRelief()
+    if m["length_by"] == "length_mm":
+        length = m["length_m"]
+    else:
+        pair = gear.pair()
+        length = m["length"] * (pair.s_end - pair.s_start)
+    return TipRelief(kind=m["kind"], amount=m["amount_m"], length=length, gear=m["gear"])

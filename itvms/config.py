@@ -38,6 +38,7 @@ __all__ = [
     "EHLConfig",
     "ModelConfig",
     "TableConfig",
+    "ModificationConfig",
     "DynamicsConfig",
     "SensorConfig",
     "SENSOR_SIGNALS",
@@ -434,6 +435,70 @@ class TableConfig:
     )
 
 
+# ---- [modification]: tip relief (ISO 21771:2007; itvms.modification) --------------------------------
+#: values of ``modification.kind``, ``modification.gear`` and ``modification.length_by`` (the key that
+#: sets the length of the relief)
+MODIFICATION_KINDS = ("none", "linear", "parabolic")
+MODIFIED_GEARS = ("pinion", "wheel", "both")
+MODIFICATION_LENGTH_KEYS = ("length_pct", "length_mm")
+
+
+@dataclass(frozen=True)
+class ModificationConfig:
+    """Profile modification: linear or parabolic tip relief (ISO 21771:2007, :mod:`itvms.modification`).
+
+    ``amount_um`` is the relief C_alpha_a at the tip; its length L_C_alpha_a is measured along the
+    line of action from the tip contact point (= base radius x roll angle), set by ``length_pct`` (% of
+    the path of contact g_alpha) or ``length_mm`` (``length_by``). ``kind = "none"`` (default) is the
+    paper's unmodified pair.
+    """
+
+    kind: str = key(
+        "none",
+        unit="",
+        choices=MODIFICATION_KINDS,
+        table=_A,
+        doc="tip relief shape along the line of action: none (paper), linear or parabolic (ISO 21771)",
+    )
+    gear: str = key("both", unit="", choices=MODIFIED_GEARS, table=_A, doc="gear(s) whose teeth are relieved")
+    amount_um: float = key(
+        0.0,
+        unit="um",
+        lo=0.0,
+        hi=1000.0,
+        table=_A,
+        doc="tip relief C_alpha_a at the tip circle, normal to the flank",
+    )
+    length_by: str = key(
+        "length_pct",
+        unit="",
+        choices=MODIFICATION_LENGTH_KEYS,
+        table=_A,
+        doc="the key that sets the relief length: length_pct or length_mm",
+    )
+    length_pct: float = key(
+        20.0,
+        unit="pct",
+        lo=0.0,
+        hi=100.0,
+        lo_open=True,
+        table=_A,
+        doc="relief length L_C_alpha_a along the line of action, % of the path of contact g_alpha",
+    )
+    length_mm: float = key(
+        1.0,
+        unit="mm",
+        lo=0.0,
+        hi=1000.0,
+        lo_open=True,
+        table=_A,
+        doc="relief length L_C_alpha_a along the line of action (= r_b x roll angle), mm",
+    )
+
+
+# ---- end [modification] --------------------------------------------------------------------------------
+
+
 @dataclass(frozen=True)
 class DynamicsConfig:
     """Lumped-parameter vibration model, its integration and its record (docs/model/dynamics.md)."""
@@ -691,6 +756,7 @@ class Config:
     ehl: EHLConfig = field(default_factory=EHLConfig)
     model: ModelConfig = field(default_factory=ModelConfig)
     table: TableConfig = field(default_factory=TableConfig)
+    modification: ModificationConfig = field(default_factory=ModificationConfig)
     dynamics: DynamicsConfig = field(default_factory=DynamicsConfig)
     sensor: SensorConfig = field(default_factory=SensorConfig)
 
@@ -877,7 +943,8 @@ def table_config(cfg: Config) -> Config:
     ``never`` are reset; keys marked ``lubricated`` (they enter the oil film: the speed through the
     entrainment speed, ``[lubricant]``, ``[ehl]``, ``[surface]``) are reset when
     ``model.lubrication = false``. A crack of type ``none`` or of size 0 (``crack.size``) is the healthy tooth
-    (``itvms.crack.build_crack`` returns None), so only its gear and tooth index remain. Two
+    (``itvms.crack.build_crack`` returns None), so only its gear and tooth index remain. A modification
+    of kind ``none`` or amount 0 is the unmodified tooth (all ``[modification]`` keys reset). Two
     configurations with the same :func:`table_config` build the same table.
     """
     reset = {TABLE_NEVER} | (set() if cfg.model.lubrication else {TABLE_LUBRICATED})
@@ -895,4 +962,6 @@ def table_config(cfg: Config) -> Config:
     out = replace(cfg, **changes)
     if cfg.crack.type == "none" or cfg.crack.size_value == 0.0:
         out = replace(out, crack=CrackConfig(type="none", gear=cfg.crack.gear, tooth=cfg.crack.tooth))
+    if cfg.modification.kind == "none" or cfg.modification.amount_um == 0.0:
+        out = replace(out, modification=ModificationConfig())
     return out

@@ -22,6 +22,7 @@ from itvms.contact.contact_map import asperity_summary, build_contact_map
 from itvms.contact.hertz import dry_hertz_stiffness
 from itvms.geometry import GearPair
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
+from itvms.modification import TipRelief
 from itvms.table import make_table
 
 __all__ = [
@@ -207,7 +208,12 @@ def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshMode
 
 def _mesh_model(a: Assembly, contact: ContactModel | None, pair=None) -> MeshModel:
     return build_mesh_model(
-        a.pair() if pair is None else pair, a.material, a.crack, a.operating.torque, contact
+        a.pair() if pair is None else pair,
+        a.material,
+        a.crack,
+        a.operating.torque,
+        contact,
+        relief=a.modification,
     )
 
 
@@ -352,6 +358,23 @@ def _table_metadata(a: Assembly, pair, label: str) -> dict:
     }
 
 
+def excitation_record(relief: TipRelief, normal_load: float) -> dict:
+    """The ``excitation`` entry of the table metadata: unit, definition and the relief it comes from."""
+    return {
+        "unit": "m",
+        "definition": "e = delta - F/k_m: loaded static transmission error minus the elastic approach of "
+        "the loaded pairs (Ozguven & Houser 1988), so that F = k_m (delta - e); dynamics evaluates it at "
+        "the nominal mesh force",
+        "relief": {
+            "kind": relief.kind,
+            "gear": relief.gear,
+            "amount_m": relief.amount,
+            "length_m": relief.length,
+        },
+        "normal_load_N": float(normal_load),
+    }
+
+
 def healthy_of(cfg: Config) -> Config:
     """The same run without the crack (``crack.type = "none"``)."""
     return cfg.with_(crack={"type": "none"})
@@ -423,9 +446,18 @@ def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg,
     width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
     meta = _table_metadata(a, pair, a.model.label)
     meta.update(extra_metadata or {})
+    excitation = None
+    if a.modification.active:  # the displacement excitation e of the relieved pair (per load)
+        excitation = (
+            curve.excitation
+            if load_axis is None
+            else np.vstack([_curve(a, load=F)[0].excitation for F in load_axis])
+        )
+        meta["excitation"] = excitation_record(a.modification, curve.normal_load)
     return make_table(
         curve.angle,
         k_raw,
+        excitation_m=excitation,
         load_N=load_axis,
         discontinuities=list(curve.discontinuities),
         metadata=meta,

@@ -107,6 +107,11 @@ class StiffnessTable:
     metadata : TableMetadata
         Typed metadata (``docs/INTERFACES.md`` section 1); given as a mapping or a
         :class:`~itvms.table.TableMetadata`, stored typed, with the content hash filled in.
+    excitation_m : ndarray, same shape as ``k``, or None
+        Displacement excitation ``e(theta)`` (``e(theta, F)``) of a modified tooth pair, m: the mesh
+        force is ``k (delta - e)`` (``docs/model/stiffness`` "Tip relief"; units and definition in
+        ``metadata.excitation``). None (every unmodified table, and tables written before it
+        existed) evaluates as ``e = 0``.
 
     Notes
     -----
@@ -122,6 +127,7 @@ class StiffnessTable:
     breakpoints_rad: np.ndarray
     load_N: np.ndarray | None = None
     metadata: TableMetadata = field(default_factory=TableMetadata)
+    excitation_m: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         ang = np.asarray(self.angle_rad, dtype=float)
@@ -146,6 +152,13 @@ class StiffnessTable:
                     f"got {v.shape}"
                 )
             check_stiffness(name, v)
+        if self.excitation_m is not None:
+            ex = np.asarray(self.excitation_m, dtype=float)
+            if ex.shape != shape or not np.all(np.isfinite(ex)):
+                raise TableError(
+                    f"excitation_m must be finite (m) with shape {shape} like k; got shape {ex.shape}"
+                )
+            object.__setattr__(self, "excitation_m", _readonly(ex))
         bps = np.asarray(self.breakpoints_rad, dtype=float).reshape(-1)
         if bps.size and (
             not np.all(np.isfinite(bps))
@@ -215,6 +228,52 @@ class StiffnessTable:
     def _coef_raw(self) -> tuple[np.ndarray, ...]:
         return cell_coefficients(np.atleast_2d(self.k_raw), self.all_discontinuities_rad)
 
+    @property
+    def has_excitation(self) -> bool:
+        """True if the table carries a displacement excitation ``excitation_m`` (a modified pair)."""
+        return self.excitation_m is not None
+
+    @cached_property
+    def _coef_e(self) -> tuple[np.ndarray, ...]:
+        e = np.zeros(np.shape(self.k)) if self.excitation_m is None else self.excitation_m
+        return cell_coefficients(np.atleast_2d(e), self.breakpoints_rad)
+
+    def excitation(self, theta, load=None) -> np.ndarray:
+        """Evaluate the displacement excitation ``e``, m, periodic in ``theta`` (zeros without one).
+
+        Same contract as :meth:`__call__` (piecewise linear, the breakpoints of ``k``, linear in load).
+
+        Parameters
+        ----------
+        theta : array_like
+            Angle of the angle gear, rad.
+        load : array_like, optional
+            Mesh force, N (required with a load axis of more than one point).
+
+        Returns
+        -------
+        ndarray
+            ``e`` with the broadcast shape of ``theta`` and ``load``, m.
+        """
+        return _evaluate(self, self._coef_e, theta, load)
+
+    def excitation_evaluator(self, load: float | None = None) -> Callable[[float], tuple[float, float]]:
+        """A fast pure-Python ``f(theta) -> (e, de/dtheta)`` (m, m/rad) at one mesh force.
+
+        With a load axis the rows are interpolated once at ``load`` (N, required; clamped outside the
+        axis like :meth:`excitation`), which gives one piecewise-linear row on the same cells. The slope
+        is that of the evaluated piece (the right piece at a breakpoint). Zeros without an excitation.
+        """
+        a, s, a2, s2, bc = self._coef_e
+        if self.n_loads > 1:
+            if load is None:
+                raise TableError("excitation_evaluator: load (N) is required for a table with a load axis")
+            ax = self.load_N
+            i = int(np.clip(np.searchsorted(ax, load, side="right") - 1, 0, ax.size - 2))
+            w = float(np.clip((load - ax[i]) / (ax[i + 1] - ax[i]), 0.0, 1.0))
+            a, s, a2, s2 = (x[i : i + 1] + w * (x[i + 1 : i + 2] - x[i : i + 1]) for x in (a, s, a2, s2))
+        return _value_and_slope((a[0], s[0], a2[0], s2[0], bc), self.n_angles)
+
     def __call__(self, theta, load=None, *, raw: bool = False) -> np.ndarray:
         """Evaluate the stiffness, N/m, periodic in ``theta``.
 
@@ -233,35 +292,7 @@ class StiffnessTable:
         ndarray
             ``k`` with the broadcast shape of ``theta`` and ``load``, N/m.
         """
-        a, s, a2, s2, bc = self._coef_raw if raw else self._coef
-        th = np.asarray(theta, dtype=float)
-        n = self.n_angles
-        if not np.all(np.isfinite(th)):
-            raise TableError("theta must be finite (rad); got a NaN or infinite angle")
-        x = th * (n / TWO_PI)
-        fl = np.floor(x)
-        d = x - fl
-        j = np.mod(fl, n).astype(np.intp)
-        right = d >= bc[j] - (np.abs(x) + n) * _SNAP
-        if self.load_N is None or self.n_loads == 1:
-            out = np.where(right, a2[0, j] + s2[0, j] * d, a[0, j] + s[0, j] * d)
-            return np.asarray(out, dtype=float)
-        if load is None:
-            raise TableError(
-                f"load (mesh force, N) is required: the table has a load axis of {self.n_loads} "
-                f"points {self.load_N[0]:.6g}..{self.load_N[-1]:.6g} N"
-            )
-        f = np.asarray(load, dtype=float)
-        if not np.all(np.isfinite(f)):
-            raise TableError("load must be finite (N); got a NaN or infinite mesh force")
-        f, j, d, right = np.broadcast_arrays(f, j, d, right)
-        ax = self.load_N
-        i = np.clip(np.searchsorted(ax, f, side="right") - 1, 0, ax.size - 2)
-        inv_df = 1.0 / np.diff(ax)  # same operations as the scalar path
-        w = np.clip((f - ax[i]) * inv_df[i], 0.0, 1.0)
-        v0 = np.where(right, a2[i, j] + s2[i, j] * d, a[i, j] + s[i, j] * d)
-        v1 = np.where(right, a2[i + 1, j] + s2[i + 1, j] * d, a[i + 1, j] + s[i + 1, j] * d)
-        return np.asarray(v0 + w * (v1 - v0), dtype=float)
+        return _evaluate(self, self._coef_raw if raw else self._coef, theta, load)
 
     def scalar_evaluator(self, *, raw: bool = False) -> Callable[..., float]:
         """A fast pure-Python ``f(theta, load=None) -> float`` (N/m) for ODE right-hand sides.
@@ -271,81 +302,7 @@ class StiffnessTable:
         grid: no numpy call per evaluation. Bad input (NaN/inf angle or load, missing load) raises
         :class:`TableError`.
         """
-        a, s, a2, s2, bc = self._coef_raw if raw else self._coef
-        n = self.n_angles
-        inv_h = n / TWO_PI
-        bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]  # 9.0: never reached (d < 1)
-        floor = math.floor
-
-        def _bad_theta(theta):
-            return TableError(f"theta must be a finite angle (rad); got {theta!r}")
-
-        # coefficients interleaved per cell (and row): one cell's numbers sit next to each other
-        # in memory, index 2 (j L + i) -> a, +1 -> s, +2 / +3 -> a, s of the next load row
-        n_loads = self.n_loads
-        C = np.stack([a.T, s.T], axis=-1).ravel().tolist()
-        C2 = np.stack([a2.T, s2.T], axis=-1).ravel().tolist()
-
-        if self.load_N is None or n_loads == 1:
-
-            def k_of_theta(theta: float, load: float | None = None) -> float:
-                try:
-                    x = theta * inv_h
-                    fl = floor(x)
-                except (TypeError, ValueError, OverflowError):
-                    raise _bad_theta(theta) from None
-                d = x - fl
-                j = fl % n
-                b = bcl[j]
-                o = 2 * j
-                if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-                    return C2[o] + C2[o + 1] * d
-                return C[o] + C[o + 1] * d
-
-            return k_of_theta
-
-        F = self.load_N.tolist()
-        f0, f_last = F[0], F[-1]
-        inv_df = [1.0 / (F[i + 1] - F[i]) for i in range(len(F) - 1)]
-        stride = 2 * n_loads
-        last = 2 * (n_loads - 2)
-        bisect_right = bisect.bisect_right
-
-        # load: a mesh force in N; anything else (None, NaN, a string) raises TableError below
-        def k_of_theta_load(theta: float, load: Any = None) -> float:
-            try:
-                x = theta * inv_h
-                fl = floor(x)
-            except (TypeError, ValueError, OverflowError):
-                raise _bad_theta(theta) from None
-            d = x - fl
-            j = fl % n
-            try:
-                if load >= f_last:
-                    o = j * stride + last
-                    w = 1.0
-                elif load > f0:
-                    i = bisect_right(F, load) - 1
-                    o = j * stride + 2 * i
-                    w = (load - F[i]) * inv_df[i]
-                elif load <= f0:
-                    o = j * stride
-                    w = 0.0
-                else:
-                    raise TypeError
-            except TypeError:
-                raise TableError(
-                    f"load must be a finite mesh force (N) for a table with a load axis of {n_loads} points; "
-                    f"got {load!r}"
-                ) from None
-            b = bcl[j]
-            if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-                v0 = C2[o] + C2[o + 1] * d
-                return v0 + w * (C2[o + 2] + C2[o + 3] * d - v0)
-            v0 = C[o] + C[o + 1] * d
-            return v0 + w * (C[o + 2] + C[o + 3] * d - v0)
-
-        return k_of_theta_load
+        return _scalar_function(self._coef_raw if raw else self._coef, self.n_angles, self.load_N)
 
     def mean(self, *, raw: bool = False) -> float | np.ndarray:
         """Revolution mean ``(1/2pi) * integral of k over [0, 2pi)`` of the evaluated curve, N/m.
@@ -392,13 +349,15 @@ class StiffnessTable:
         """Write the table to ``path`` as ``.npz`` (uncompressed), atomically.
 
         Keys: ``angle_rad``, ``k_raw``, ``k``, ``breakpoints_rad``, ``load_N`` (only with a load axis),
-        ``format``, ``format_version`` and ``metadata_json`` (JSON string, includes the content hash).
+        ``excitation_m`` (only for a modified pair; a file without it reads as ``e = 0``), ``format``, ``format_version`` and ``metadata_json`` (JSON string, includes the content hash).
         Readable with ``numpy.load(path, allow_pickle=False)``. The data go to a temporary file in the
         same directory, which then replaces ``path`` (``os.replace``): never a half-written file.
         """
         arrays = {k: np.asarray(getattr(self, k)) for k in _ARRAY_KEYS}
         if self.load_N is not None:
             arrays["load_N"] = np.asarray(self.load_N)
+        if self.excitation_m is not None:
+            arrays["excitation_m"] = np.asarray(self.excitation_m)
         arrays["format"] = np.array(TABLE_FORMAT)
         arrays["format_version"] = np.array(TABLE_FORMAT_VERSION, dtype=np.int64)
         arrays["metadata_json"] = np.array(canonical_json(self.metadata.to_dict()))
@@ -459,7 +418,7 @@ class StiffnessTable:
                     f"{p}: format_version must be {TABLE_FORMAT_VERSION} (this itvms, {_version()}); got "
                     f"{file_ver!r}: regenerate the table"
                 )
-        for key in (*_ARRAY_KEYS, "load_N"):
+        for key in (*_ARRAY_KEYS, "load_N", "excitation_m"):
             if key in data and data[key].dtype.kind not in "fiu":
                 raise TableError(
                     f"{p}: {key} must be stored as numbers (float64); got dtype {data[key].dtype} "
@@ -474,6 +433,7 @@ class StiffnessTable:
                 breakpoints_rad=data["breakpoints_rad"],
                 load_N=data.get("load_N"),
                 metadata=TableMetadata.of(meta),
+                excitation_m=data.get("excitation_m"),
             )
         except TableError as exc:
             raise TableError(f"{p}: invalid table content: {exc}") from None
@@ -489,7 +449,8 @@ class StiffnessTable:
 
         ``#`` header lines hold the key metadata (format, versions, hash, angle gear, breakpoints,
         regularisation, loads) and the column names: ``angle_deg, angle_rad, k_raw, k`` or, with a load
-        axis, ``angle_deg, angle_rad, k_raw[F=...N]..., k[F=...N]...``. Values with 17 significant digits.
+        axis, ``angle_deg, angle_rad, k_raw[F=...N]..., k[F=...N]...``; a modified pair adds its excitation
+        ``e_m`` (``e_m[F=...N]...``, m). Values with 17 significant digits.
         """
         meta = self.metadata
         reg = meta.regularisation or {}
@@ -504,14 +465,34 @@ class StiffnessTable:
             "# breakpoints_rad: " + json.dumps([float(v) for v in self.breakpoints_rad]),
             "# units: angle deg / rad, stiffness N/m",
         ]
+        ex = self.excitation_m
+        if ex is not None:
+            lines[-1] += ", excitation e m"
         if self.load_N is None:
-            cols = ["angle_deg", "angle_rad", "k_raw", "k"]
-            body = np.column_stack([np.degrees(self.angle_rad), self.angle_rad, self.k_raw, self.k])
+            cols = ["angle_deg", "angle_rad", "k_raw", "k", *(["e_m"] if ex is not None else [])]
+            body = np.column_stack(
+                [
+                    np.degrees(self.angle_rad),
+                    self.angle_rad,
+                    self.k_raw,
+                    self.k,
+                    *([ex] if ex is not None else []),
+                ]
+            )
         else:
             lines.append("# load_N: " + json.dumps([float(v) for v in self.load_N]))
             tags = [f"F={v:.10g}N" for v in self.load_N]
             cols = ["angle_deg", "angle_rad", *(f"k_raw[{t}]" for t in tags), *(f"k[{t}]" for t in tags)]
-            body = np.column_stack([np.degrees(self.angle_rad), self.angle_rad, self.k_raw.T, self.k.T])
+            cols += [f"e_m[{t}]" for t in tags] if ex is not None else []
+            body = np.column_stack(
+                [
+                    np.degrees(self.angle_rad),
+                    self.angle_rad,
+                    self.k_raw.T,
+                    self.k.T,
+                    *([ex.T] if ex is not None else []),
+                ]
+            )
         lines.append("# columns: " + ",".join(cols))
 
         def write(fh):
@@ -525,6 +506,138 @@ class StiffnessTable:
 # helpers
 
 
+def _evaluate(table: StiffnessTable, coef: tuple[np.ndarray, ...], theta, load) -> np.ndarray:
+    """Vectorised evaluation of one array of ``table`` from its cell coefficients ``coef``."""
+    a, s, a2, s2, bc = coef
+    th = np.asarray(theta, dtype=float)
+    n = table.n_angles
+    if not np.all(np.isfinite(th)):
+        raise TableError("theta must be finite (rad); got a NaN or infinite angle")
+    x = th * (n / TWO_PI)
+    fl = np.floor(x)
+    d = x - fl
+    j = np.mod(fl, n).astype(np.intp)
+    right = d >= bc[j] - (np.abs(x) + n) * _SNAP
+    if table.load_N is None or table.n_loads == 1:
+        out = np.where(right, a2[0, j] + s2[0, j] * d, a[0, j] + s[0, j] * d)
+        return np.asarray(out, dtype=float)
+    if load is None:
+        raise TableError(
+            f"load (mesh force, N) is required: the table has a load axis of {table.n_loads} "
+            f"points {table.load_N[0]:.6g}..{table.load_N[-1]:.6g} N"
+        )
+    f = np.asarray(load, dtype=float)
+    if not np.all(np.isfinite(f)):
+        raise TableError("load must be finite (N); got a NaN or infinite mesh force")
+    f, j, d, right = np.broadcast_arrays(f, j, d, right)
+    ax = table.load_N
+    i = np.clip(np.searchsorted(ax, f, side="right") - 1, 0, ax.size - 2)
+    inv_df = 1.0 / np.diff(ax)  # same operations as the scalar path
+    w = np.clip((f - ax[i]) * inv_df[i], 0.0, 1.0)
+    v0 = np.where(right, a2[i, j] + s2[i, j] * d, a[i, j] + s[i, j] * d)
+    v1 = np.where(right, a2[i + 1, j] + s2[i + 1, j] * d, a[i + 1, j] + s[i + 1, j] * d)
+    return np.asarray(v0 + w * (v1 - v0), dtype=float)
+
+
+def _scalar_function(coef: tuple[np.ndarray, ...], n: int, load_N: np.ndarray | None) -> Callable[..., float]:
+    """Pure-Python scalar evaluation from cell coefficients (see :meth:`StiffnessTable.scalar_evaluator`)."""
+    a, s, a2, s2, bc = coef
+    n_loads = 1 if load_N is None else int(load_N.size)
+    inv_h = n / TWO_PI
+    bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]  # 9.0: never reached (d < 1)
+    floor = math.floor
+
+    def _bad_theta(theta):
+        return TableError(f"theta must be a finite angle (rad); got {theta!r}")
+
+    # coefficients interleaved per cell (and row): one cell's numbers sit next to each other
+    # in memory, index 2 (j L + i) -> a, +1 -> s, +2 / +3 -> a, s of the next load row
+    C = np.stack([a.T, s.T], axis=-1).ravel().tolist()
+    C2 = np.stack([a2.T, s2.T], axis=-1).ravel().tolist()
+
+    if load_N is None or n_loads == 1:
+
+        def k_of_theta(theta: float, load: float | None = None) -> float:
+            try:
+                x = theta * inv_h
+                fl = floor(x)
+            except (TypeError, ValueError, OverflowError):
+                raise _bad_theta(theta) from None
+            d = x - fl
+            j = fl % n
+            b = bcl[j]
+            o = 2 * j
+            if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
+                return C2[o] + C2[o + 1] * d
+            return C[o] + C[o + 1] * d
+
+        return k_of_theta
+
+    F = load_N.tolist()
+    f0, f_last = F[0], F[-1]
+    inv_df = [1.0 / (F[i + 1] - F[i]) for i in range(len(F) - 1)]
+    stride = 2 * n_loads
+    last = 2 * (n_loads - 2)
+    bisect_right = bisect.bisect_right
+
+    # load: a mesh force in N; anything else (None, NaN, a string) raises TableError below
+    def k_of_theta_load(theta: float, load: Any = None) -> float:
+        try:
+            x = theta * inv_h
+            fl = floor(x)
+        except (TypeError, ValueError, OverflowError):
+            raise _bad_theta(theta) from None
+        d = x - fl
+        j = fl % n
+        try:
+            if load >= f_last:
+                o = j * stride + last
+                w = 1.0
+            elif load > f0:
+                i = bisect_right(F, load) - 1
+                o = j * stride + 2 * i
+                w = (load - F[i]) * inv_df[i]
+            elif load <= f0:
+                o = j * stride
+                w = 0.0
+            else:
+                raise TypeError
+        except TypeError:
+            raise TableError(
+                f"load must be a finite mesh force (N) for a table with a load axis of {n_loads} points; "
+                f"got {load!r}"
+            ) from None
+        b = bcl[j]
+        if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
+            v0 = C2[o] + C2[o + 1] * d
+            return v0 + w * (C2[o + 2] + C2[o + 3] * d - v0)
+        v0 = C[o] + C[o + 1] * d
+        return v0 + w * (C[o + 2] + C[o + 3] * d - v0)
+
+    return k_of_theta_load
+
+
+def _value_and_slope(coef: tuple[np.ndarray, ...], n: int) -> Callable[[float], tuple[float, float]]:
+    """Pure-Python ``f(theta) -> (value, d value / d theta)`` of one row of cell coefficients."""
+    a, s, a2, s2, bc = coef
+    inv_h = n / TWO_PI
+    bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]
+    A, S, A2, S2 = a.tolist(), s.tolist(), a2.tolist(), s2.tolist()
+    floor = math.floor
+
+    def value_and_slope(theta: float) -> tuple[float, float]:
+        x = theta * inv_h
+        fl = floor(x)
+        d = x - fl
+        j = fl % n
+        b = bcl[j]
+        if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
+            return A2[j] + S2[j] * d, S2[j] * inv_h
+        return A[j] + S[j] * d, S[j] * inv_h
+
+    return value_and_slope
+
+
 def _version() -> str:
     return __version__
 
@@ -532,7 +645,9 @@ def _version() -> str:
 def _hash(table: StiffnessTable, meta_without_hash: Mapping[str, Any]) -> str:
     h = hashlib.sha256()
     h.update(f"{TABLE_FORMAT}/{TABLE_FORMAT_VERSION}\0".encode())
-    for name in (*_ARRAY_KEYS, "load_N"):
+    # the excitation enters only when present: tables without it keep their hash
+    extra = ("excitation_m",) if table.excitation_m is not None else ()
+    for name in (*_ARRAY_KEYS, "load_N", *extra):
         arr = getattr(table, name)
         if arr is None:
             h.update(f"{name}:none\0".encode())

@@ -216,6 +216,9 @@ class TableMetadata(_Record):
         The configuration the table was built from (config keys and units): a record, never read.
     ensemble : dict or None
         Mean and band of a W–M ensemble (:mod:`itvms.ensemble`).
+    excitation : dict or None
+        What the table's ``excitation_m`` array is (``unit`` "m", ``definition``, the tip relief it
+        comes from, the mesh force); None: no excitation array (unmodified pair, e = 0).
     angle_zero : str or None
         What angle 0 is.
     format, format_version, itvms_version, content_hash : file identification.
@@ -229,6 +232,7 @@ class TableMetadata(_Record):
     model: ModelRecord | None = None
     config: dict | None = None
     ensemble: dict | None = None
+    excitation: dict | None = None
     discontinuities: tuple[Discontinuity, ...] | None = None
     grid: GridRecord | None = None
     regularisation: dict | None = None

@@ -1,0 +1,122 @@
+"""Tip relief (itvms.modification), the gap-based load sharing (itvms.mesh.share_load) and the
+excitation array of the stiffness table."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from itvms.config import Config
+from itvms.errors import ConfigError, TableError
+from itvms.mesh import mesh_stiffness, share_load
+from itvms.modification import TipRelief, pair_gap, relief_profile
+from itvms.stiffness import build_table, mesh_model_for
+from itvms.table import StiffnessTable, make_table
+
+
+def test_relief_profiles_linear_and_parabolic():
+    u = np.array([-1e-3, 0.0, 1e-3, 2e-3, 4e-3, 5e-3])
+    lin = relief_profile(u, 20e-6, 4e-3, "linear")
+    par = relief_profile(u, 20e-6, 4e-3, "parabolic")
+    np.testing.assert_allclose(lin, [20e-6, 20e-6, 15e-6, 10e-6, 0.0, 0.0], rtol=1e-15, atol=1e-21)
+    np.testing.assert_allclose(par, [20e-6, 20e-6, 11.25e-6, 5e-6, 0.0, 0.0], rtol=1e-15, atol=1e-21)
+    assert np.all(relief_profile(u, 20e-6, 4e-3, "none") == 0.0)
+
+
+def test_pair_gap_sums_both_flanks_from_their_tips():
+    r = TipRelief("linear", 10e-6, 1e-3, "both")
+    g = pair_gap([0.0, 0.5e-3, 5e-3, 9.5e-3, 10e-3], 0.0, 10e-3, r)
+    np.testing.assert_allclose(g, [10e-6, 5e-6, 0.0, 5e-6, 10e-6], rtol=1e-14)
+    only_pinion = pair_gap([0.0, 10e-3], 0.0, 10e-3, dataclasses.replace(r, gear="pinion"))
+    np.testing.assert_allclose(only_pinion, [0.0, 10e-6], rtol=1e-14)
+
+
+def test_tip_relief_rejects_bad_values():
+    with pytest.raises(ConfigError, match="modification.kind"):
+        TipRelief("cubic", 1e-6, 1e-3)
+    with pytest.raises(ConfigError, match="length"):
+        TipRelief("linear", 1e-6, 0.0)
+    with pytest.raises(ConfigError, match="modification.gear"):
+        TipRelief("linear", 1e-6, 1e-3, "rack")
+
+
+def test_share_load_every_row_satisfies_the_force_balance():
+    rng = np.random.default_rng(3)
+    rows = np.repeat(np.arange(50), 3)
+    k = rng.uniform(1e8, 5e8, rows.size)
+    g = rng.uniform(0.0, 20e-6, rows.size)
+    delta, loaded = share_load(k, g, rows, 50, 2000.0)
+    force = np.bincount(rows, weights=k * np.maximum(delta[rows] - g, 0.0), minlength=50)
+    np.testing.assert_allclose(force, 2000.0, rtol=1e-12)
+    assert np.array_equal(loaded, g < delta[rows])
+
+
+def test_unmodified_mesh_is_the_sum_of_the_pairs_bit_for_bit():
+    """No relief: e = 0 exactly and k = sum of the pair stiffnesses (the model without gaps)."""
+    model = mesh_model_for(Config().with_(model={"lubrication": False, "roughness": False}))
+    c = mesh_stiffness(model, 16)
+    p = c.extras["pairs"]
+    assert np.all(c.excitation == 0.0)
+    assert np.array_equal(c.k, np.bincount(p["row"], weights=p["k"], minlength=c.k.size))
+    zero = mesh_stiffness(dataclasses.replace(model, relief=TipRelief("linear", 0.0, 1e-3)), 16)
+    assert np.array_equal(zero.k, c.k) and np.all(zero.excitation == 0.0)
+
+
+def test_relieved_mesh_force_identity():
+    model = mesh_model_for(Config().with_(model={"lubrication": False, "roughness": False}))
+    m = dataclasses.replace(model, relief=TipRelief("linear", 15e-6, 3e-3))
+    c = mesh_stiffness(m, 16)
+    p = c.extras["pairs"]
+    # F = k_m (delta - e) and the pair loads add up to F
+    np.testing.assert_allclose(c.k * (c.ste - c.excitation), c.normal_load, rtol=1e-12)
+    np.testing.assert_allclose(np.bincount(p["row"], weights=p["load"]), c.normal_load, rtol=1e-12)
+    assert np.all(c.excitation >= 0.0) and np.max(c.excitation) > 0.0
+
+
+def _relieved_cfg(**extra):
+    return Config().with_(
+        model={"lubrication": False, "roughness": False, "points_per_mesh": 16},
+        modification={"kind": "linear", "amount_um": 10.0},
+        **extra,
+    )
+
+
+def test_table_carries_the_excitation_and_round_trips(tmp_path):
+    t = build_table(_relieved_cfg())
+    assert t.has_excitation and t.metadata.excitation["unit"] == "m"
+    t.save(tmp_path / "t.npz")
+    back = StiffnessTable.load(tmp_path / "t.npz")
+    assert back == t and np.array_equal(back.excitation_m, t.excitation_m)
+    x = np.linspace(0.0, 7.0, 301)
+    np.testing.assert_array_equal(back.excitation(x), t.excitation(x))
+    f = t.excitation_evaluator()
+    np.testing.assert_allclose([f(v)[0] for v in x], t.excitation(x), rtol=1e-12, atol=1e-18)
+    t.to_csv(tmp_path / "t.csv")
+    data = np.loadtxt(tmp_path / "t.csv", delimiter=",")
+    np.testing.assert_array_equal(data[:, 4], t.excitation_m)
+
+
+def test_load_axis_table_has_one_excitation_row_per_load():
+    t = build_table(_relieved_cfg(table={"loads_N": (500.0, 2000.0)}))
+    assert t.excitation_m.shape == t.k.shape == (2, t.n_angles)
+    assert np.max(t.excitation_m[0]) > 0.0
+
+
+def test_table_without_excitation_reads_as_zero(tmp_path):
+    n = 16
+    t = make_table(np.arange(n) * 2 * np.pi / n, np.full(n, 3e8))
+    assert not t.has_excitation and np.all(t.excitation([0.1, 2.0]) == 0.0)
+    t.save(tmp_path / "old.npz")
+    with np.load(tmp_path / "old.npz") as z:
+        assert "excitation_m" not in z.files
+    assert np.all(StiffnessTable.load(tmp_path / "old.npz").excitation([1.0]) == 0.0)
+    with pytest.raises(TableError, match="excitation_m"):
+        make_table(np.arange(n) * 2 * np.pi / n, np.full(n, 3e8), excitation_m=np.zeros(n - 1))
+
+
+def test_default_config_has_no_modification():
+    from itvms.assembly import assemble
+
+    assert not assemble(Config()).modification.active
