@@ -54,9 +54,10 @@ def _lin(coefs: np.ndarray, names: list[str], const: float = 0.0) -> str:
     return src[2:] if src.startswith("+ ") else src
 
 
-def _compile(src: str, filename: str, name: str, kf: Callable):
-    """Execute generated source (made here from numbers only) and return its function ``name``."""
-    ns = {"array": np.array, "sin": math.sin, "cos": math.cos, "abs": abs, "kf": kf}
+def _compile(src: str, filename: str, name: str, kf: Callable, ef: Callable | None = None):
+    """Execute generated source (made here from numbers only) and return its function ``name``
+    (``kf``: the table's stiffness evaluator, ``ef``: its excitation evaluator or None)."""
+    ns = {"array": np.array, "sin": math.sin, "cos": math.cos, "abs": abs, "kf": kf, "ef": ef}
     exec(compile(src, filename, "exec"), ns)  # noqa: S102
     return ns[name]
 
@@ -105,6 +106,13 @@ class GearModel:
         self.table = table
         self.k_of = table.scalar_evaluator()
         self.has_load_axis = getattr(table, "load_N", None) is not None and table.n_loads > 1
+        #: the displacement excitation e(theta) of a modified pair (tip relief) and its slope, at the
+        #: nominal mesh force: ``e_of(theta) -> (e, de/dtheta)``; None = e = 0 (the table has none)
+        self.e_of = (
+            table.excitation_evaluator(params.nominal_force if self.has_load_axis else None)
+            if getattr(table, "has_excitation", False)
+            else None
+        )
         s = self.spec = self.describe(params)
         signals = tuple(x.name for x in s.signals)
         if s.state_names != self.positions or signals != self.signal_names:
@@ -178,6 +186,8 @@ class GearModel:
         """Mesh deflection ``delta = q + y1 - y2 - e(theta_a)``, m."""
         th = self.angle(t, y)
         e = self.p.ste_amplitude_m * math.sin(self.p.z_a * th) if self.p.ste_amplitude_m else 0.0
+        if self.e_of is not None:
+            e += self.e_of(th)[0]
         return float(self._c @ np.asarray(y[: self.n_dof])) - e
 
     def delta_rate(self, t: float, y) -> float:
@@ -189,6 +199,8 @@ class GearModel:
         if ea:
             za = self.p.z_a
             dd -= ea * za * self.angle_rate(y, t) * math.cos(za * self.angle(t, y))
+        if self.e_of is not None:
+            dd -= self.e_of(self.angle(t, y))[1] * self.angle_rate(y, t)
         return dd
 
     def angle_rate(self, y, t: float | None = None) -> float:
@@ -224,47 +236,70 @@ class GearModel:
             F0=p.nominal_force,
         )
 
+    def mesh_source(self, regime: int, *, force: bool = True) -> list[str]:
+        """The mesh law as source lines (8-space indent): the one definition of the mesh force.
+
+        From ``th`` (unwrapped angle of the angle gear), ``wa`` (its rate), ``d = c . z`` and
+        ``dd = c . z'`` (the deflection before the excitation) and the clamp angles ``lo``, ``hi`` of the
+        segment, it leaves ``d``, ``dd`` (deflection and rate after the excitation), ``k`` and, with
+        ``force``, ``F``: ``F = k(theta) (d + shift) + c_m dd`` with ``d = qbar - e_h(theta) - e(theta)``,
+        ``e_h`` the harmonic STE ``dynamics.ste_amplitude_um`` and ``e`` the table's displacement
+        excitation of a modified pair (Ozguven & Houser 1988); section 3 of the model document. The
+        right-hand side (:meth:`rhs_source`), the outputs and the Jacobian (:meth:`mesh_closure`) all
+        run these lines.
+        """
+        kc = self._mesh_constants(Segment(regime=regime))
+        L = []
+        if kc["ea"] != 0.0:
+            L.append(f"s = {kc['za']!r} * th")
+            L.append(f"d -= {kc['ea']!r} * sin(s)")
+            L.append(f"dd -= {kc['ea'] * kc['za']!r} * wa * cos(s)")
+        L.append("tc = lo if th < lo else (hi if th > hi else th)")
+        if self.e_of is not None:
+            L.append("e, de = ef(tc)")
+            L.append("d -= e")
+            L.append("dd -= de * wa")
+        fd = f"(d + {kc['shift']!r})" if kc["shift"] else "d"
+        if self.has_load_axis:
+            L.append(f"k = kf(tc, {kc['F0']!r})")
+            L.append(f"k = kf(tc, abs(k * {fd}))")
+            L.append(f"k = kf(tc, abs(k * {fd}))")
+        else:
+            L.append("k = kf(tc)")
+        if force:
+            L.append(f"F = k * {fd} + {kc['cm']!r} * dd" if kc["on"] else "F = 0.0")
+        return ["        " + x for x in L]
+
     def mesh_closure(self, seg: Segment) -> Callable[[float, float, float, float], tuple]:
         """Scalar mesh law for one segment: ``mesh(theta, theta_dot, qbar, qbar_dot) -> (F, k, delta)``.
 
         ``qbar = c . z`` (the deflection before the excitation), ``theta`` the unwrapped angle of
-        the angle gear. Implements section 3 of the model document.
+        the angle gear. Compiled from :meth:`mesh_source` (the source the right-hand side inlines).
         """
+        key = ("mesh", seg.regime)
+        make = self._factories.get(key)
+        if make is None:
+            src = "\n".join(
+                [
+                    "def make(lo, hi):",
+                    "    def mesh(th, wa, d, dd):",
+                    *self.mesh_source(seg.regime),
+                    "        return F, k, d",
+                    "",
+                    "    return mesh",
+                ]
+            )
+            name = f"<{self.name} mesh {REGIMES[seg.regime]}>"
+            make = self._factories[key] = _compile(src + "\n", name, "make", self.k_of, self.e_of)
         kc = self._mesh_constants(seg)
-        lo, hi, ea, za, c, on, shift, F0 = (
-            kc[k] for k in ("lo", "hi", "ea", "za", "cm", "on", "shift", "F0")
-        )
-        kf = self.k_of
-        sin, cos = math.sin, math.cos
-        load_axis = self.has_load_axis
-
-        def mesh(th: float, wa: float, qb: float, qbd: float):
-            tc = lo if th < lo else (hi if th > hi else th)
-            if ea != 0.0:
-                s = za * th
-                d = qb - ea * sin(s)
-                dd = qbd - ea * za * wa * cos(s)
-            else:
-                d = qb
-                dd = qbd
-            if load_axis:
-                k = kf(tc, F0)
-                fd = d + shift
-                k = kf(tc, abs(k * fd))
-                k = kf(tc, abs(k * fd))
-            else:
-                k = kf(tc)
-            if on:
-                return k * (d + shift) + c * dd, k, d
-            return 0.0, k, d
-
-        return mesh
+        return make(kc["lo"], kc["hi"])
 
     def jacobian(self, seg: Segment) -> Callable[[float, np.ndarray], np.ndarray]:
         """Jacobian ``d(z', z'')/d(z, z')`` of one segment's right-hand side, for the implicit methods.
 
         ``z'' = b - A z - B z' - h F_m`` with ``F_m = k(theta) delta + c_m delta'`` and ``delta = c . z - e``
-        gives ``[[0, I], [-A - k h c^T, -B - c_m h c^T]]``; the stiffness is frozen at the current angle
+        gives ``[[0, I], [-A - k h c^T, -B - c_m h c^T]]``, ``k`` from :meth:`mesh_closure` (the one mesh
+        law); the stiffness is frozen at the current angle
         (the terms of ``dk/dtheta`` and of the excitation's angle dependence are left out: a quasi-Newton
         Jacobian, which Radau/BDF/LSODA only use to converge their Newton iterations, not for accuracy).
         Without it scipy differences the right-hand side numerically (``2 n_dof`` extra evaluations per
@@ -289,12 +324,11 @@ class GearModel:
         base[nd:, nd:] = -self._B - (kc["cm"] * hc if kc["on"] else 0.0)
         if not kc["on"]:
             return lambda t, y: base
-        lo, hi, F0, kf = kc["lo"], kc["hi"], kc["F0"], self.k_of
-        load_axis = self.has_load_axis
+        mesh = self.mesh_closure(seg)
+        c = self._c
 
         def jac(t: float, y: np.ndarray) -> np.ndarray:
-            th = min(max(self.angle(t, y), lo), hi)
-            k = kf(th, F0) if load_axis else kf(th)
+            k = mesh(self.angle(t, y), self.angle_rate(y, t), float(c @ y[:nd]), float(c @ y[nd:]))[1]
             J = base.copy()
             J[nd:, :nd] -= k * hc
             return J
@@ -318,20 +352,9 @@ class GearModel:
             L.append(f"        th = {self._th_src('t', zs)}")
             L.append(f"        d = {_lin(self._c, zs)}")
             L.append(f"        dd = {_lin(self._c, vs)}")
-            if kc["ea"] != 0.0:
+            if kc["ea"] != 0.0 or self.e_of is not None:
                 L.append(f"        wa = {self._wa_src('t', vs)}")
-                L.append(f"        s = {kc['za']!r} * th")
-                L.append(f"        d -= {kc['ea']!r} * sin(s)")
-                L.append(f"        dd -= {kc['ea'] * kc['za']!r} * wa * cos(s)")
-            L.append("        tc = lo if th < lo else (hi if th > hi else th)")
-            fd = f"(d + {kc['shift']!r})" if kc["shift"] else "d"
-            if self.has_load_axis:
-                L.append(f"        k = kf(tc, {kc['F0']!r})")
-                L.append(f"        k = kf(tc, abs(k * {fd}))")
-                L.append(f"        k = kf(tc, abs(k * {fd}))")
-            else:
-                L.append("        k = kf(tc)")
-            L.append(f"        F = k * {fd} + {kc['cm']!r} * dd")
+            L += self.mesh_source(regime)
         rows = list(vs)
         for i in range(nd):
             src = _lin(-self._A[i], zs, self._b[i])
@@ -352,7 +375,7 @@ class GearModel:
         if make is None:
             src = self.rhs_source(seg.regime)
             name = f"<{self.name} rhs {REGIMES[seg.regime]}>"
-            make = self._factories[key] = _compile(src, name, "make", self.k_of)
+            make = self._factories[key] = _compile(src, name, "make", self.k_of, self.e_of)
         kc = self._mesh_constants(seg)
         return make(kc["lo"], kc["hi"])
 
@@ -369,10 +392,14 @@ class GearModel:
                 body = f"{_lin(self._c, ys)} + offset"
                 if self.p.ste_amplitude_m:
                     body += f" - {self.p.ste_amplitude_m!r} * sin({float(self.p.z_a)!r} * ({th}))"
+                if self.e_of is not None:
+                    body += f" - ef({th})[0]"
             else:
                 raise ValueError(f"what must be 'angle' or 'delta'; got {what!r}")
             src = f"def make(offset):\n    def g(t, y):\n        return {body}\n\n    return g\n"
-            make = self._factories[what] = _compile(src, f"<{self.name} {what}>", "make", self.k_of)
+            make = self._factories[what] = _compile(
+                src, f"<{self.name} {what}>", "make", self.k_of, self.e_of
+            )
         return make(float(offset))
 
     # ------------------------------------------------------------------ outputs
@@ -422,17 +449,18 @@ class GearModel:
 
     # ------------------------------------------------------------------ initial state
     def initial_state(self) -> np.ndarray:
-        """Static equilibrium at ``theta_a = 0`` (section 5): ``K_s u = f - g F0``, ``g . u = F0/k0``,
+        """Static equilibrium at ``theta_a = 0`` (section 5): ``K_s u = f - g F0``, ``g . u = F0/k0 + e(0)``,
         ``phi_a = 0``; all velocities zero."""
         s = self.spec
         p = self.p
         F0 = p.nominal_force
         k0 = self.k_of(0.0, F0) if self.has_load_axis else self.k_of(0.0)
+        e0 = self.e_of(0.0)[0] if self.e_of is not None else 0.0
         a = s.dof_names.index("phi1" if p.angle_gear == "pinion" else "phi2")
         e_a = np.zeros(len(s.dof_names))
         e_a[a] = 1.0
         A = np.vstack([s.stiffness, s.mesh, e_a])
-        rhs = np.concatenate([s.force - s.mesh * F0, [F0 / k0, 0.0]])
+        rhs = np.concatenate([s.force - s.mesh * F0, [F0 / k0 + e0, 0.0]])
         scale = np.max(np.abs(A), axis=1)
         keep = scale > 0.0  # coordinates without support (free rotations) give empty rows
         A, rhs = A[keep] / scale[keep, None], rhs[keep] / scale[keep]  # row equilibration

@@ -120,3 +120,60 @@ def test_default_config_has_no_modification():
     from itvms.assembly import assemble
 
     assert not assemble(Config()).modification.active
+
+
+# ---------------------------------------------------------------------------------------------- dynamics
+
+
+@pytest.fixture(scope="module")
+def relieved_table():
+    return build_table(_relieved_cfg())
+
+
+@pytest.mark.parametrize("name", ["1dof", "6dof", "8dof"])
+def test_mesh_force_is_k_times_deflection_minus_excitation(relieved_table, name):
+    """F = k(theta) (qbar - e(theta)) + c_m (qbar' - e'(theta) theta'), the one mesh law (Ozguven & Houser 1988)."""
+    from dynamics.models import Segment, make_model
+    from tests.support import dyn_params
+
+    t = relieved_table
+    model = make_model(dyn_params(t, {"model": name}), t)
+    seg = Segment()
+    mesh = model.mesh_closure(seg)
+    rng = np.random.default_rng(1)
+    for th in rng.uniform(0.0, 2 * np.pi, 20):
+        qb, qbd, wa = rng.normal(2e-5, 5e-6), rng.normal(0, 1e-3), model.p.omega_a
+        F, k, d = mesh(th, wa, qb, qbd)
+        e = float(t.excitation(th))
+        de = model.e_of(th)[1]
+        assert k == float(t(th))
+        np.testing.assert_allclose(d, qb - e, rtol=1e-13, atol=1e-22)
+        np.testing.assert_allclose(F, k * (qb - e) + model.p.mesh_damping * (qbd - de * wa), rtol=1e-12)
+    # the rhs uses the same law: its mesh acceleration against mesh_closure at a random state
+    y = model.initial_state() + rng.normal(0, 1e-7, model.n)
+    F_rhs = _rhs_mesh_force(model, seg, y)
+    th, wa = model.angle(0.0, y), model.angle_rate(y, 0.0)
+    F_ref = mesh(th, wa, float(model._c @ y[: model.n_dof]), float(model._c @ y[model.n_dof :]))[0]
+    np.testing.assert_allclose(F_rhs, F_ref, rtol=1e-9)
+
+
+def _rhs_mesh_force(model, seg, y):
+    """The mesh force the generated rhs applies, recovered from two evaluations (F enters linearly)."""
+    rhs = model.rhs(seg)
+    i = int(np.flatnonzero(model._h)[0])
+    z = rhs(0.0, y)
+    lin = -model._A[i] @ y[: model.n_dof] - model._B[i] @ y[model.n_dof :] + model._b[i]
+    return float((lin - z[model.n_dof + i]) / model._h[i])
+
+
+def test_initial_state_is_the_static_equilibrium_with_the_excitation(relieved_table):
+    """k(0) (qbar - e(0)) = F0 at the start (the elastic part; the damping of the moving excitation aside)."""
+    from dynamics.models import Segment, make_model
+    from tests.support import dyn_params
+
+    model = make_model(dyn_params(relieved_table), relieved_table)
+    y = model.initial_state()
+    qb = float(model._c @ y[: model.n_dof])
+    _, k, d = model.mesh_closure(Segment())(model.angle(0.0, y), model.angle_rate(y, 0.0), qb, 0.0)
+    assert relieved_table.excitation(0.0) > 0.0
+    np.testing.assert_allclose(k * d, model.p.nominal_force, rtol=1e-10)
