@@ -15,6 +15,7 @@ CHAPTERS = [
     "00-structure.md",
     "01-geometry-compliance.md",
     "02-integrated.md",
+    "tip-relief.md",
     "ehl.md",
     "contact.md",
     "table.md",

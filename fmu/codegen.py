@@ -171,6 +171,8 @@ def generate_sources(
             K=_c_array(arrays.k),
             BP=_c_array(arrays.breakpoints_rad),
             LOAD=_c_array(arrays.load_N),
+            HAS_E=int(arrays.excitation_m.size > 0),
+            E=_c_array(arrays.excitation_m),
         ),
         encoding="utf-8",
     )

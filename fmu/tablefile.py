@@ -1,9 +1,10 @@
 """The FMU's resource table file ``resources/stiffness_table.bin`` (format ``ITVMSKT1``).
 
-Little-endian: magic ``ITVMSKT1`` (8 bytes), uint32 version = 1, uint32 N (angles), uint32 B
-(breakpoints), uint32 L (load-axis points, 0 = no load axis), float64 mesh period (rad), 72-byte
-NUL-padded content hash, then float64 arrays: N angles, ``max(L, 1) x N`` stiffnesses (load rows,
-N/m), B breakpoints (rad), L loads (N); last a uint64 FNV-1a checksum of all preceding bytes. The C
+Little-endian: magic ``ITVMSKT1`` (8 bytes), uint32 version (1; 2 = with an excitation), uint32 N
+(angles), uint32 B (breakpoints), uint32 L (load-axis points, 0 = no load axis), float64 mesh period
+(rad), 72-byte NUL-padded content hash, then float64 arrays: N angles, ``max(L, 1) x N`` stiffnesses
+(load rows, N/m), B breakpoints (rad), L loads (N), in version 2 ``max(L, 1) x N`` excitations (m,
+the displacement excitation of a modified pair); last a uint64 FNV-1a checksum of all preceding bytes. The C
 reader (``fmu/c/stiffness_table.c``) applies the same checks as :class:`itvms.table.StiffnessTable`.
 """
 
@@ -12,7 +13,7 @@ from __future__ import annotations
 import math
 import os
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +32,8 @@ HEADER_SIZE = 32 + HASH_LEN
 
 @dataclass(frozen=True)
 class TableArrays:
-    """What the FMU embeds: angles (N,), k (L', N) with L' = max(L, 1), breakpoints (B,), loads (L,)."""
+    """What the FMU embeds: angles (N,), k (L', N) with L' = max(L, 1), breakpoints (B,), loads (L,),
+    the excitation e (L', N) of a modified pair or an empty array."""
 
     angle_rad: np.ndarray
     k: np.ndarray
@@ -39,6 +41,7 @@ class TableArrays:
     load_N: np.ndarray
     mesh_period_rad: float
     content_hash: str
+    excitation_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def table_arrays(table: StiffnessTable) -> TableArrays:
@@ -53,8 +56,12 @@ def table_arrays(table: StiffnessTable) -> TableArrays:
         raise TableError(f"the FMU needs an itvms.table.StiffnessTable; got {type(table).__name__}")
     k = np.atleast_2d(np.asarray(table.k, dtype=float))
     loads = np.asarray(table.load_N if table.n_loads > 1 else [], dtype=float).reshape(-1)
+    e = np.zeros(0)
+    if table.excitation_m is not None:
+        e = np.atleast_2d(np.asarray(table.excitation_m, dtype=float))
     if loads.size == 0:
         k = k[:1]
+        e = e[:1] if e.size else e
     meta = table.metadata
     mp = meta.mesh_period_rad
     if mp is None:
@@ -67,6 +74,7 @@ def table_arrays(table: StiffnessTable) -> TableArrays:
         loads,
         float(mp),
         str(table.content_hash),
+        e,
     )
 
 
@@ -85,11 +93,12 @@ def encode_table(table: StiffnessTable) -> bytes:
     hash_bytes = a.content_hash.encode("ascii")[:HASH_LEN].ljust(HASH_LEN, b"\0")
     body = (
         MAGIC
-        + struct.pack("<IIII", 1, n, nb, nl)
+        + struct.pack("<IIII", 2 if a.excitation_m.size else 1, n, nb, nl)
         + struct.pack("<d", a.mesh_period_rad)
         + hash_bytes
         + b"".join(
-            np.ascontiguousarray(x, "<f8").tobytes() for x in (a.angle_rad, a.k, a.breakpoints_rad, a.load_N)
+            np.ascontiguousarray(x, "<f8").tobytes()
+            for x in (a.angle_rad, a.k, a.breakpoints_rad, a.load_N, a.excitation_m)
         )
     )
     return body + struct.pack("<Q", fnv1a64(body))

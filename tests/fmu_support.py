@@ -22,7 +22,7 @@ from fmu.tablefile import table_arrays
 from fmu.variables import variables
 from tests.support import dyn_params
 
-__all__ = ["reference_table", "built_fmus", "TableStruct", "clib", "tmpdir"]
+__all__ = ["reference_table", "relieved_table", "TABLES", "built_fmus", "TableStruct", "clib", "tmpdir"]
 
 _TMP: list[Path] = []
 
@@ -43,10 +43,33 @@ def reference_table():
 
 
 @cache
-def built_fmus(model: str = "6dof") -> dict[int, Path]:
-    """``{2: fmi2.fmu, 3: fmi3.fmu}`` of :func:`reference_table` for ``model``, built once per process."""
-    table = reference_table()
-    out = tmpdir() / f"fmus-{model}"
+def relieved_table(load_axis: bool = False):
+    """A modified pair: the baseline (dry, 16 points per mesh) with a 10 um linear tip relief on both
+    gears, so the table carries a displacement excitation; optionally with a load axis."""
+    from itvms.config import Config
+    from itvms.stiffness import build_table
+
+    cfg = Config().with_(
+        model={"lubrication": False, "roughness": False, "points_per_mesh": 16},
+        modification={"kind": "linear", "amount_um": 10.0},
+        table={"loads_N": (1000.0, 2500.0, 4000.0) if load_axis else ()},
+    )
+    return build_table(cfg)
+
+
+TABLES = {
+    "reference": reference_table,
+    "relieved": relieved_table,
+    "relieved_loads": lambda: relieved_table(True),
+}
+
+
+@cache
+def built_fmus(model: str = "6dof", table_name: str = "reference") -> dict[int, Path]:
+    """``{2: fmi2.fmu, 3: fmi3.fmu}`` of a table of :data:`TABLES` (default :func:`reference_table`)
+    for ``model``, built once per process."""
+    table = TABLES[table_name]()
+    out = tmpdir() / f"fmus-{model}-{table_name}"
     paths = build_fmu(table, dyn_params(table, model=model), out, "both")
     return {2: paths[0], 3: paths[1]}
 
@@ -68,6 +91,8 @@ class TableStruct(ctypes.Structure):
         ("mesh_period", ctypes.c_double),
         ("hash", ctypes.c_char * 73),
         ("owned", ctypes.c_void_p),
+        ("e", ctypes.POINTER(ctypes.c_double)),
+        ("ecoef", ctypes.POINTER(ctypes.c_double)),
     ]
 
 

@@ -91,6 +91,10 @@ static Status load_embedded(Instance *c) {
     if (table_init(&c->table, EMBEDDED_N, EMBEDDED_ANGLE, EMBEDDED_K, EMBEDDED_NB, EMBEDDED_BP, EMBEDDED_NL,
                    EMBEDDED_LOAD, EMBEDDED_MESH_PERIOD, EMBEDDED_HASH, err, sizeof err) != 0)
         return fail(c, "embedded %s", err);
+    if (EMBEDDED_HAS_E && table_set_excitation(&c->table, EMBEDDED_E, err, sizeof err) != 0) {
+        table_free(&c->table);
+        return fail(c, "embedded %s", err);
+    }
     c->table_src = 0;
     return ST_OK;
 }

@@ -46,11 +46,21 @@ static double stiffness(const ModelState *s, const Table *t, double theta, doubl
     return sc * table_eval_segment(t, theta, s->seg_lo, s->seg_hi, fabs(k * fd));
 }
 
+/* the excitation of the mesh: the harmonic STE e_h = e_a sin(z_a theta_a) composed with the table's
+ * displacement excitation e_t(theta_a) of a modified pair (at the nominal force; 0 without one), and
+ * its rate (dynamics.models.GearModel.mesh_source, docs/model/dynamics.md section 3) */
+static double excitation(const ModelState *s, const Table *t, double theta, double rate, double *de) {
+    double ea = P(dynamics_ste_amplitude_m), slope;
+    double et = table_excitation_segment(t, theta, s->seg_lo, s->seg_hi, P(nominal_force), &slope);
+    *de = ea * Z_ANGLE_GEAR * rate * cos(Z_ANGLE_GEAR * theta) + slope * rate;
+    return ea * sin(Z_ANGLE_GEAR * theta) + et;
+}
+
+/* the one mesh law of the FMU: F = H (k(theta) f(delta) + c_m delta'), delta = q + y1 - y2 - e */
 static void mesh(const ModelState *s, const Table *t, double time, const double *x, Mesh *m) {
-    double rate, ea = P(dynamics_ste_amplitude_m), B = P(dynamics_backlash_m);
+    double rate, de, B = P(dynamics_backlash_m);
     angle_gear(s, time, x, &m->theta_a, &rate);
-    double e = ea * sin(Z_ANGLE_GEAR * m->theta_a);
-    double de = ea * Z_ANGLE_GEAR * rate * cos(Z_ANGLE_GEAR * m->theta_a);
+    double e = excitation(s, t, m->theta_a, rate, &de);
     m->delta = x[Q] + support_deflection(x) - e;
     m->ddelta = x[DQ] + support_deflection_rate(x) - de;
     double fd;
@@ -112,8 +122,8 @@ static void equilibrium(ModelState *s, const Table *t, double *x) {
     double theta0 = (ANGLE_GEAR == 1 ? P(operating_speed_rad_s) : omega2(s)) * s->time;
     for (int i = 0; i < NX; i++) x[i] = 0.0;
     set_segment(s, t, theta0);
-    double k0 = P(stiffness_scale) * table_eval(t, theta0, fabs(F0));
-    equilibrium_positions(s, F0, F0 / k0 + P(dynamics_ste_amplitude_m) * sin(Z_ANGLE_GEAR * theta0), x);
+    double k0 = P(stiffness_scale) * table_eval(t, theta0, fabs(F0)), de;
+    equilibrium_positions(s, F0, F0 / k0 + excitation(s, t, theta0, 0.0, &de), x);
 }
 
 ITVMS_INTERNAL void model_initialize(ModelState *s, const Table *t) {
@@ -149,9 +159,9 @@ ITVMS_INTERNAL void model_event_indicators(const ModelState *s, const Table *t, 
         z[1] = 1.0;
     }
     if (P(dynamics_backlash_m) > 0.0) {
-        double theta, rate;
+        double theta, rate, de;
         angle_gear(s, time, x, &theta, &rate);
-        double d = x[Q] + support_deflection(x) - P(dynamics_ste_amplitude_m) * sin(Z_ANGLE_GEAR * theta);
+        double d = x[Q] + support_deflection(x) - excitation(s, t, theta, rate, &de);
         z[2] = d;
         z[3] = d + P(dynamics_backlash_m);
     } else {

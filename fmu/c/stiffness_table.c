@@ -124,6 +124,7 @@ ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const d
 }
 
 ITVMS_INTERNAL void table_free(Table *t) {
+    free(t->ecoef);
     free(t->coef);
     free(t->inv_df);
     free(t->owned);
@@ -207,6 +208,96 @@ ITVMS_INTERNAL double table_eval_segment(const Table *t, double theta, double lo
     return v0 + w * (row_eval_segment(t, i + 1, theta, lo, hi) - v0);
 }
 
+ITVMS_INTERNAL int table_set_excitation(Table *t, const double *e, char *err, size_t errlen) {
+    unsigned n = t->n, rows = t->nl ? t->nl : 1;
+    for (size_t i = 0; i < (size_t)rows * n; i++) {
+        if (!isfinite(e[i])) {
+            snprintf(err, errlen, "stiffness table: excitation e[%lu] must be finite (m); got %g", (unsigned long)i, e[i]);
+            return -1;
+        }
+    }
+    double *cf = malloc(4 * (size_t)rows * n * sizeof(double));
+    if (!cf) {
+        snprintf(err, errlen, "stiffness table: out of memory");
+        return -1;
+    }
+    /* the pieces of table_init (itvms.regularise.cell_coefficients) on the breakpoints of k */
+    for (unsigned r = 0; r < rows; r++) {
+        const double *er = e + (size_t)r * n;
+        double *a = cf + 4 * (size_t)r * n, *s = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n;
+        for (unsigned i = 0; i < n; i++) {
+            a[i] = a2[i] = er[i];
+            s[i] = s2[i] = er[(i + 1) % n] - er[i];
+        }
+        for (unsigned j = 0; j < t->nb; j++) {
+            long c = (long)ceil(grid_position(t->bp[j], n)) - 1;
+            unsigned cm1 = (unsigned)((c - 1 + n) % n), c0 = (unsigned)((c + n) % n);
+            unsigned c1 = (unsigned)((c + 1) % n), c2 = (unsigned)((c + 2) % n);
+            s[c0] = er[c0] - er[cm1];
+            s2[c0] = er[c2] - er[c1];
+            a2[c0] = er[c1] - s2[c0];
+        }
+    }
+    free(t->ecoef);
+    t->e = e;
+    t->ecoef = cf;
+    return 0;
+}
+
+/* row r of the excitation and its slope d/dx (per cell), natural evaluation (row_eval) */
+static double e_row(const Table *t, unsigned r, double x, double *slope) {
+    unsigned n = t->n;
+    double fl = floor(x), d = x - fl;
+    unsigned j = cell_index(fl, n);
+    const double *cf = t->ecoef + 4 * (size_t)r * n, *bc = t->coef + 4 * (size_t)(t->nl ? t->nl : 1) * n;
+    double b = bc[j];
+    if (b < 2.0 && d >= b - (fabs(x) + n) * SNAP) {
+        *slope = cf[3 * n + j];
+        return cf[2 * n + j] + cf[3 * n + j] * d;
+    }
+    *slope = cf[n + j];
+    return cf[j] + cf[n + j] * d;
+}
+
+/* row r of the excitation held on the segment [lo, hi) (row_eval_segment) and its slope per cell */
+static double e_row_segment(const Table *t, unsigned r, double theta, double lo, double hi, double *slope) {
+    if (!isfinite(lo) || !isfinite(hi)) return e_row(t, r, theta * t->inv_h, slope);
+    unsigned n = t->n;
+    const double *cf = t->ecoef + 4 * (size_t)r * n;
+    double x = theta * t->inv_h, fl = floor(x);
+    double chi = ceil(grid_position(hi, n)) - 1.0, clo = ceil(grid_position(lo, n)) - 1.0;
+    if (theta >= hi || fl >= chi) {
+        unsigned j = cell_index(chi, n);
+        *slope = cf[n + j];
+        return cf[j] + cf[n + j] * (x - chi);
+    }
+    if (theta < lo || fl <= clo) {
+        unsigned j = cell_index(clo, n);
+        *slope = cf[3 * n + j];
+        return cf[2 * n + j] + cf[3 * n + j] * (x - clo);
+    }
+    return e_row(t, r, x, slope);
+}
+
+ITVMS_INTERNAL double table_excitation_segment(const Table *t, double theta, double lo, double hi, double F,
+                                               double *slope) {
+    if (!t->e) {
+        *slope = 0.0;
+        return 0.0;
+    }
+    double s0, s1, w;
+    if (!t->nl) {
+        double v = e_row_segment(t, 0, theta, lo, hi, &s0);
+        *slope = s0 * t->inv_h;
+        return v;
+    }
+    unsigned i = load_row(t, F, &w);
+    double v0 = e_row_segment(t, i, theta, lo, hi, &s0);
+    double v1 = e_row_segment(t, i + 1, theta, lo, hi, &s1);
+    *slope = (s0 + w * (s1 - s0)) * t->inv_h;
+    return v0 + w * (v1 - v0);
+}
+
 static uint32_t rd_u32(const unsigned char *p) {
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
@@ -248,10 +339,11 @@ ITVMS_INTERNAL int table_load_file(Table *t, const char *path, char *err, size_t
     const char *why = NULL;
     uint32_t version = rd_u32(buf + 8), n = rd_u32(buf + 12), nb = rd_u32(buf + 16), nl = rd_u32(buf + 20);
     size_t rows = nl > 1 ? nl : 1;
+    size_t ne = version == TABLE_VERSION_E ? 2 : 1; /* k rows, plus as many e rows in version 2 */
     if (memcmp(buf, TABLE_MAGIC, 8) != 0) why = "bad magic (not an itvms stiffness table)";
-    else if (version != 1) why = "unsupported format version";
+    else if (version != 1 && version != TABLE_VERSION_E) why = "unsupported format version";
     else if (n > TABLE_MAX_POINTS || nb > TABLE_MAX_POINTS || nl > TABLE_MAX_LOADS ||
-             (size_t)size != TABLE_HEADER_SIZE + 8 * ((1 + rows) * (size_t)n + nb + nl) + 8)
+             (size_t)size != TABLE_HEADER_SIZE + 8 * ((1 + rows * ne) * (size_t)n + nb + nl) + 8)
         why = "size does not match header";
     else if (rd_u64(buf + size - 8) != table_fnv1a64(buf, (size_t)size - 8)) why = "checksum mismatch";
     if (why) {
@@ -264,7 +356,7 @@ ITVMS_INTERNAL int table_load_file(Table *t, const char *path, char *err, size_t
     memcpy(hash, buf + 32, TABLE_HASH_LEN);
     hash[TABLE_HASH_LEN] = '\0';
     /* the file is little-endian; decode into an aligned array (angle, k rows, bp, loads) */
-    size_t count = (1 + rows) * (size_t)n + nb + nl;
+    size_t count = (1 + rows * ne) * (size_t)n + nb + nl;
     double *data = malloc((count ? count : 1) * sizeof(double));
     if (!data) {
         free(buf);
@@ -279,5 +371,9 @@ ITVMS_INTERNAL int table_load_file(Table *t, const char *path, char *err, size_t
         return -1;
     }
     t->owned = data;
+    if (ne == 2 && table_set_excitation(t, ld + nl, err, errlen) != 0) {
+        table_free(t);
+        return -1;
+    }
     return 0;
 }

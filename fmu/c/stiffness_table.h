@@ -14,6 +14,7 @@
 #define TABLE_TWO_PI 6.283185307179586476925286766559
 #define TABLE_FILE_NAME "stiffness_table.bin"
 #define TABLE_MAGIC "ITVMSKT1"
+#define TABLE_VERSION_E 2 /* file version of a table with an excitation (version 1: without) */
 #define TABLE_HASH_LEN 72
 #define TABLE_HEADER_SIZE (32 + TABLE_HASH_LEN)
 #define TABLE_MAX_POINTS 10000000u
@@ -33,6 +34,8 @@ typedef struct {
     double mesh_period;  /* rad of the angle gear */
     char hash[TABLE_HASH_LEN + 1];
     void *owned;         /* decoded file arrays when loaded from a file, else NULL */
+    const double *e;     /* (max(nl, 1) n) m, displacement excitation of a modified pair, or NULL (e = 0) */
+    double *ecoef;       /* its cell pieces (4 n per row, the breakpoint positions of coef) */
 } Table;
 
 /* Validate the arrays (the rules of itvms.table.StiffnessTable) and build the cell map. Returns 0,
@@ -45,6 +48,16 @@ ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const d
 ITVMS_INTERNAL int table_load_file(Table *t, const char *path, char *err, size_t errlen);
 
 ITVMS_INTERNAL void table_free(Table *t);
+
+/* Attach the displacement excitation e (same rows and grid as k, finite, m) to an initialised table
+ * (itvms.table.StiffnessTable.excitation_m). Returns 0, or -1 with a message in err. Referenced. */
+ITVMS_INTERNAL int table_set_excitation(Table *t, const double *e, char *err, size_t errlen);
+
+/* e and de/dtheta (m, m/rad) at theta on the segment [lo, hi) (as table_eval_segment) at the mesh
+ * force F: the rows around F evaluated and combined v0 + w (v1 - v0), the same operations as
+ * itvms.table.StiffnessTable.excitation_evaluator. Zeros without an excitation. */
+ITVMS_INTERNAL double table_excitation_segment(const Table *t, double theta, double lo, double hi, double F,
+                                               double *slope);
 
 /* k at the absolute angle theta (rad) and mesh force F (N, ignored without a load axis), N/m: the
  * same floating-point operations as itvms.table.StiffnessTable.scalar_evaluator (bit-identical). */

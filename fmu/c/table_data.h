@@ -3,7 +3,8 @@
  * linkage: see internal.h). It defines EMBEDDED_N (grid points), EMBEDDED_NB (breakpoints),
  * EMBEDDED_NL (load-axis points, 0 = none), EMBEDDED_ANGLE[] (rad), EMBEDDED_K[] (N/m,
  * max(NL, 1) rows of N), EMBEDDED_BP[] (rad), EMBEDDED_LOAD[] (N), EMBEDDED_MESH_PERIOD (rad) and
- * EMBEDDED_HASH (content hash of the source table). */
+ * EMBEDDED_HASH (content hash of the source table); EMBEDDED_HAS_E (1 for a modified pair) and
+ * EMBEDDED_E[] (m, the displacement excitation, rows as EMBEDDED_K; one 0.0 without one). */
 #ifndef ITVMS_TABLE_DATA_H
 #define ITVMS_TABLE_DATA_H
 

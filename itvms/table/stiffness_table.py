@@ -260,19 +260,34 @@ class StiffnessTable:
     def excitation_evaluator(self, load: float | None = None) -> Callable[[float], tuple[float, float]]:
         """A fast pure-Python ``f(theta) -> (e, de/dtheta)`` (m, m/rad) at one mesh force.
 
-        With a load axis the rows are interpolated once at ``load`` (N, required; clamped outside the
-        axis like :meth:`excitation`), which gives one piecewise-linear row on the same cells. The slope
-        is that of the evaluated piece (the right piece at a breakpoint). Zeros without an excitation.
+        With a load axis the two rows around ``load`` (N, required; clamped outside the axis like
+        :meth:`excitation`) are evaluated and combined, ``v0 + w (v1 - v0)`` (the slope likewise): the
+        operations of the FMU's ``table_excitation_segment``. The slope is that of the evaluated piece
+        (the right piece at a breakpoint). Zeros without an excitation.
         """
         a, s, a2, s2, bc = self._coef_e
-        if self.n_loads > 1:
-            if load is None:
-                raise TableError("excitation_evaluator: load (N) is required for a table with a load axis")
-            ax = self.load_N
-            i = int(np.clip(np.searchsorted(ax, load, side="right") - 1, 0, ax.size - 2))
-            w = float(np.clip((load - ax[i]) / (ax[i + 1] - ax[i]), 0.0, 1.0))
-            a, s, a2, s2 = (x[i : i + 1] + w * (x[i + 1 : i + 2] - x[i : i + 1]) for x in (a, s, a2, s2))
-        return _value_and_slope((a[0], s[0], a2[0], s2[0], bc), self.n_angles)
+        if self.n_loads <= 1:
+            return _value_and_slope((a[0], s[0], a2[0], s2[0], bc), self.n_angles)
+        if load is None:
+            raise TableError("excitation_evaluator: load (N) is required for a table with a load axis")
+        F = self.load_N.tolist()
+        if load >= F[-1]:
+            i, w = len(F) - 2, 1.0
+        elif load > F[0]:
+            i = bisect.bisect_right(F, load) - 1
+            w = (load - F[i]) * (1.0 / (F[i + 1] - F[i]))
+        else:
+            i, w = 0, 0.0
+        f0 = _value_and_slope((a[i], s[i], a2[i], s2[i], bc), self.n_angles, per_cell=True)
+        f1 = _value_and_slope((a[i + 1], s[i + 1], a2[i + 1], s2[i + 1], bc), self.n_angles, per_cell=True)
+        inv_h = self.n_angles / TWO_PI
+
+        def value_and_slope(theta: float) -> tuple[float, float]:
+            v0, d0 = f0(theta)
+            v1, d1 = f1(theta)
+            return v0 + w * (v1 - v0), (d0 + w * (d1 - d0)) * inv_h
+
+        return value_and_slope
 
     def __call__(self, theta, load=None, *, raw: bool = False) -> np.ndarray:
         """Evaluate the stiffness, N/m, periodic in ``theta``.
@@ -617,12 +632,17 @@ def _scalar_function(coef: tuple[np.ndarray, ...], n: int, load_N: np.ndarray | 
     return k_of_theta_load
 
 
-def _value_and_slope(coef: tuple[np.ndarray, ...], n: int) -> Callable[[float], tuple[float, float]]:
-    """Pure-Python ``f(theta) -> (value, d value / d theta)`` of one row of cell coefficients."""
+def _value_and_slope(
+    coef: tuple[np.ndarray, ...], n: int, *, per_cell: bool = False
+) -> Callable[[float], tuple[float, float]]:
+    """Pure-Python ``f(theta) -> (value, slope)`` of one row of cell coefficients; the slope is
+    d value / d theta (per rad), or per cell with ``per_cell``."""
     a, s, a2, s2, bc = coef
     inv_h = n / TWO_PI
+    scale = 1.0 if per_cell else inv_h
     bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]
-    A, S, A2, S2 = a.tolist(), s.tolist(), a2.tolist(), s2.tolist()
+    A, A2 = a.tolist(), a2.tolist()
+    S, S2 = s.tolist(), s2.tolist()
     floor = math.floor
 
     def value_and_slope(theta: float) -> tuple[float, float]:
@@ -632,8 +652,8 @@ def _value_and_slope(coef: tuple[np.ndarray, ...], n: int) -> Callable[[float], 
         j = fl % n
         b = bcl[j]
         if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-            return A2[j] + S2[j] * d, S2[j] * inv_h
-        return A[j] + S[j] * d, S[j] * inv_h
+            return A2[j] + S2[j] * d, S2[j] * scale
+        return A[j] + S[j] * d, S[j] * scale
 
     return value_and_slope
 

@@ -118,7 +118,7 @@ def test_segment_evaluation_extends_the_branch(lib, tmp_path):
         (lambda d: b"XXXXXXXX" + d[8:], "bad magic"),
         (lambda d: d[:-9], "size"),
         (lambda d: d[:200] + bytes([d[200] ^ 1]) + d[201:], "checksum"),
-        (lambda d: d[:8] + (2).to_bytes(4, "little") + d[12:], "version"),
+        (lambda d: d[:8] + (3).to_bytes(4, "little") + d[12:], "version"),
         (lambda d: b"", "corrupt"),
     ],
 )

@@ -177,3 +177,32 @@ def test_initial_state_is_the_static_equilibrium_with_the_excitation(relieved_ta
     _, k, d = model.mesh_closure(Segment())(model.angle(0.0, y), model.angle_rate(y, 0.0), qb, 0.0)
     assert relieved_table.excitation(0.0) > 0.0
     np.testing.assert_allclose(k * d, model.p.nominal_force, rtol=1e-10)
+
+
+@pytest.mark.parametrize("load_axis", [False, True])
+def test_fmu_table_file_carries_the_excitation_bit_for_bit(tmp_path, load_axis):
+    """Version-2 table file: the C reader's e and de/dtheta are the Python evaluator's, bit for bit."""
+    import ctypes
+
+    from fmu.tablefile import write_table_file
+    from tests.fmu_support import TableStruct, clib, relieved_table
+
+    table = relieved_table(load_axis)
+    lib = clib()
+    f = lib.table_excitation_segment
+    f.argtypes = [ctypes.POINTER(TableStruct)] + [ctypes.c_double] * 4 + [ctypes.POINTER(ctypes.c_double)]
+    f.restype = ctypes.c_double
+    path = write_table_file(table, tmp_path / "t.bin")
+    t = TableStruct()
+    err = ctypes.create_string_buffer(512)
+    assert lib.table_load_file(ctypes.byref(t), str(path).encode(), err, 512) == 0, err.value
+    try:
+        assert bool(t.e)
+        F = 1800.0
+        py = table.excitation_evaluator(F if load_axis else None)
+        slope = ctypes.c_double()
+        for th in np.linspace(-1.0, 8.0, 997):
+            v = f(ctypes.byref(t), th, -np.inf, np.inf, F, ctypes.byref(slope))
+            assert (v, slope.value) == py(float(th))
+    finally:
+        lib.table_free(ctypes.byref(t))

@@ -22,7 +22,7 @@ from fmpy.fmi2 import FMU2Model
 
 from dynamics.models import MODELS, Segment, make_model
 from fmu.variables import state_names
-from tests.fmu_support import built_fmus, reference_table
+from tests.fmu_support import TABLES, built_fmus
 from tests.support import dyn_params
 
 #: relative tolerance on each derivative, of its scale (see the module docstring)
@@ -46,12 +46,19 @@ def _me(path, tmp_path):
     return fmu, md
 
 
-@pytest.mark.parametrize("model", list(MODELS))
-def test_c_derivatives_are_the_python_rhs(model, tmp_path):
-    table = reference_table()
+@pytest.mark.parametrize(
+    "model, table_name",
+    [(m, "reference") for m in MODELS] + [(m, "relieved") for m in MODELS] + [("6dof", "relieved_loads")],
+)
+def test_c_derivatives_are_the_python_rhs(model, table_name, tmp_path):
+    """Also for a modified pair (tip relief: the table's displacement excitation e enters the mesh
+    force, with and without a load axis)."""
+    table = TABLES[table_name]()
     params = dyn_params(table, model=model)
     m = make_model(params, table)
-    fmu, md = _me(built_fmus(model)[2], tmp_path)
+    if table_name != "reference":
+        assert m.e_of is not None and np.max(np.abs(table.excitation_m)) > 1e-6
+    fmu, md = _me(built_fmus(model, table_name)[2], tmp_path)
     try:
         # the FMU's states are the Python model's positions and velocities, in order
         assert md.numberOfContinuousStates == m.n
