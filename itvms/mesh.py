@@ -272,6 +272,18 @@ def share_load(k, gap, rows, n_rows: int, force: float) -> tuple[np.ndarray, np.
     k = np.asarray(k, dtype=float)
     g = np.asarray(gap, dtype=float)
     r = np.asarray(rows, dtype=np.intp)
+    if not (k.shape == g.shape == r.shape and k.ndim == 1):
+        raise ValueError(
+            f"share_load: k, gap, rows must be 1-D of one length; got {k.shape}, {g.shape}, {r.shape}"
+        )
+    if not (math.isfinite(force) and force > 0.0):
+        raise ValueError(f"share_load: force must be finite and > 0 N; got {force!r}")
+    if not (np.all(np.isfinite(k)) and np.all(k > 0.0)):
+        raise ValueError("share_load: every pair stiffness k must be finite and > 0 N/m")
+    if not (np.all(np.isfinite(g)) and np.all(g >= 0.0)):
+        raise ValueError("share_load: every gap must be finite and >= 0 m")
+    if r.size and (r.min() < 0 or r.max() >= n_rows):
+        raise ValueError(f"share_load: rows must be in [0, {n_rows}); got {r.min()}..{r.max()}")
     order = np.lexsort((g, r))
     rs, gs, ks = r[order], g[order], k[order]
     counts = np.bincount(rs, minlength=n_rows)

@@ -30,6 +30,7 @@ import numpy as np
 from itvms._version import __version__
 from itvms.atomic import atomic_write
 from itvms.errors import TableError
+from itvms.table.evaluation import evaluate_cells, scalar_function, value_and_slope_function
 from itvms.table.regularise import TWO_PI, cell_coefficients, check_segments, revolution_integral
 from itvms.table.table_metadata import TableMetadata
 
@@ -45,9 +46,6 @@ TABLE_FORMAT = "itvms-stiffness-table"
 TABLE_FORMAT_VERSION = 1
 DISCONTINUITY_KINDS = ("surface_crack", "contact_transition")
 
-#: a sample within this many cells (times (|theta/h| + N)) below a breakpoint evaluates to its right
-#: side, so that unwrapped breakpoint angles p + 2 pi n (rounded) are right-continuous as well
-_SNAP = 1e-14
 #: relative tolerance on the angle grid against the canonical ``arange(N) * 2 pi / N``
 GRID_RTOL = 1e-9
 _ARRAY_KEYS = ("angle_rad", "k_raw", "k", "breakpoints_rad")
@@ -255,7 +253,7 @@ class StiffnessTable:
         ndarray
             ``e`` with the broadcast shape of ``theta`` and ``load``, m.
         """
-        return _evaluate(self, self._coef_e, theta, load)
+        return evaluate_cells(self, self._coef_e, theta, load)
 
     def excitation_evaluator(self, load: float | None = None) -> Callable[[float], tuple[float, float]]:
         """A fast pure-Python ``f(theta) -> (e, de/dtheta)`` (m, m/rad) at one mesh force.
@@ -266,8 +264,8 @@ class StiffnessTable:
         (the right piece at a breakpoint). Zeros without an excitation.
         """
         a, s, a2, s2, bc = self._coef_e
-        if self.n_loads <= 1:
-            return _value_and_slope((a[0], s[0], a2[0], s2[0], bc), self.n_angles)
+        if self.load_N is None or self.n_loads <= 1:
+            return value_and_slope_function((a[0], s[0], a2[0], s2[0], bc), self.n_angles)
         if load is None:
             raise TableError("excitation_evaluator: load (N) is required for a table with a load axis")
         F = self.load_N.tolist()
@@ -278,8 +276,10 @@ class StiffnessTable:
             w = (load - F[i]) * (1.0 / (F[i + 1] - F[i]))
         else:
             i, w = 0, 0.0
-        f0 = _value_and_slope((a[i], s[i], a2[i], s2[i], bc), self.n_angles, per_cell=True)
-        f1 = _value_and_slope((a[i + 1], s[i + 1], a2[i + 1], s2[i + 1], bc), self.n_angles, per_cell=True)
+        f0 = value_and_slope_function((a[i], s[i], a2[i], s2[i], bc), self.n_angles, per_cell=True)
+        f1 = value_and_slope_function(
+            (a[i + 1], s[i + 1], a2[i + 1], s2[i + 1], bc), self.n_angles, per_cell=True
+        )
         inv_h = self.n_angles / TWO_PI
 
         def value_and_slope(theta: float) -> tuple[float, float]:
@@ -307,7 +307,7 @@ class StiffnessTable:
         ndarray
             ``k`` with the broadcast shape of ``theta`` and ``load``, N/m.
         """
-        return _evaluate(self, self._coef_raw if raw else self._coef, theta, load)
+        return evaluate_cells(self, self._coef_raw if raw else self._coef, theta, load)
 
     def scalar_evaluator(self, *, raw: bool = False) -> Callable[..., float]:
         """A fast pure-Python ``f(theta, load=None) -> float`` (N/m) for ODE right-hand sides.
@@ -317,7 +317,7 @@ class StiffnessTable:
         grid: no numpy call per evaluation. Bad input (NaN/inf angle or load, missing load) raises
         :class:`TableError`.
         """
-        return _scalar_function(self._coef_raw if raw else self._coef, self.n_angles, self.load_N)
+        return scalar_function(self._coef_raw if raw else self._coef, self.n_angles, self.load_N)
 
     def mean(self, *, raw: bool = False) -> float | np.ndarray:
         """Revolution mean ``(1/2pi) * integral of k over [0, 2pi)`` of the evaluated curve, N/m.
@@ -519,143 +519,6 @@ class StiffnessTable:
 
 # ---------------------------------------------------------------------------------------------
 # helpers
-
-
-def _evaluate(table: StiffnessTable, coef: tuple[np.ndarray, ...], theta, load) -> np.ndarray:
-    """Vectorised evaluation of one array of ``table`` from its cell coefficients ``coef``."""
-    a, s, a2, s2, bc = coef
-    th = np.asarray(theta, dtype=float)
-    n = table.n_angles
-    if not np.all(np.isfinite(th)):
-        raise TableError("theta must be finite (rad); got a NaN or infinite angle")
-    x = th * (n / TWO_PI)
-    fl = np.floor(x)
-    d = x - fl
-    j = np.mod(fl, n).astype(np.intp)
-    right = d >= bc[j] - (np.abs(x) + n) * _SNAP
-    if table.load_N is None or table.n_loads == 1:
-        out = np.where(right, a2[0, j] + s2[0, j] * d, a[0, j] + s[0, j] * d)
-        return np.asarray(out, dtype=float)
-    if load is None:
-        raise TableError(
-            f"load (mesh force, N) is required: the table has a load axis of {table.n_loads} "
-            f"points {table.load_N[0]:.6g}..{table.load_N[-1]:.6g} N"
-        )
-    f = np.asarray(load, dtype=float)
-    if not np.all(np.isfinite(f)):
-        raise TableError("load must be finite (N); got a NaN or infinite mesh force")
-    f, j, d, right = np.broadcast_arrays(f, j, d, right)
-    ax = table.load_N
-    i = np.clip(np.searchsorted(ax, f, side="right") - 1, 0, ax.size - 2)
-    inv_df = 1.0 / np.diff(ax)  # same operations as the scalar path
-    w = np.clip((f - ax[i]) * inv_df[i], 0.0, 1.0)
-    v0 = np.where(right, a2[i, j] + s2[i, j] * d, a[i, j] + s[i, j] * d)
-    v1 = np.where(right, a2[i + 1, j] + s2[i + 1, j] * d, a[i + 1, j] + s[i + 1, j] * d)
-    return np.asarray(v0 + w * (v1 - v0), dtype=float)
-
-
-def _scalar_function(coef: tuple[np.ndarray, ...], n: int, load_N: np.ndarray | None) -> Callable[..., float]:
-    """Pure-Python scalar evaluation from cell coefficients (see :meth:`StiffnessTable.scalar_evaluator`)."""
-    a, s, a2, s2, bc = coef
-    n_loads = 1 if load_N is None else int(load_N.size)
-    inv_h = n / TWO_PI
-    bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]  # 9.0: never reached (d < 1)
-    floor = math.floor
-
-    def _bad_theta(theta):
-        return TableError(f"theta must be a finite angle (rad); got {theta!r}")
-
-    # coefficients interleaved per cell (and row): one cell's numbers sit next to each other
-    # in memory, index 2 (j L + i) -> a, +1 -> s, +2 / +3 -> a, s of the next load row
-    C = np.stack([a.T, s.T], axis=-1).ravel().tolist()
-    C2 = np.stack([a2.T, s2.T], axis=-1).ravel().tolist()
-
-    if load_N is None or n_loads == 1:
-
-        def k_of_theta(theta: float, load: float | None = None) -> float:
-            try:
-                x = theta * inv_h
-                fl = floor(x)
-            except (TypeError, ValueError, OverflowError):
-                raise _bad_theta(theta) from None
-            d = x - fl
-            j = fl % n
-            b = bcl[j]
-            o = 2 * j
-            if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-                return C2[o] + C2[o + 1] * d
-            return C[o] + C[o + 1] * d
-
-        return k_of_theta
-
-    F = load_N.tolist()
-    f0, f_last = F[0], F[-1]
-    inv_df = [1.0 / (F[i + 1] - F[i]) for i in range(len(F) - 1)]
-    stride = 2 * n_loads
-    last = 2 * (n_loads - 2)
-    bisect_right = bisect.bisect_right
-
-    # load: a mesh force in N; anything else (None, NaN, a string) raises TableError below
-    def k_of_theta_load(theta: float, load: Any = None) -> float:
-        try:
-            x = theta * inv_h
-            fl = floor(x)
-        except (TypeError, ValueError, OverflowError):
-            raise _bad_theta(theta) from None
-        d = x - fl
-        j = fl % n
-        try:
-            if load >= f_last:
-                o = j * stride + last
-                w = 1.0
-            elif load > f0:
-                i = bisect_right(F, load) - 1
-                o = j * stride + 2 * i
-                w = (load - F[i]) * inv_df[i]
-            elif load <= f0:
-                o = j * stride
-                w = 0.0
-            else:
-                raise TypeError
-        except TypeError:
-            raise TableError(
-                f"load must be a finite mesh force (N) for a table with a load axis of {n_loads} points; "
-                f"got {load!r}"
-            ) from None
-        b = bcl[j]
-        if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-            v0 = C2[o] + C2[o + 1] * d
-            return v0 + w * (C2[o + 2] + C2[o + 3] * d - v0)
-        v0 = C[o] + C[o + 1] * d
-        return v0 + w * (C[o + 2] + C[o + 3] * d - v0)
-
-    return k_of_theta_load
-
-
-def _value_and_slope(
-    coef: tuple[np.ndarray, ...], n: int, *, per_cell: bool = False
-) -> Callable[[float], tuple[float, float]]:
-    """Pure-Python ``f(theta) -> (value, slope)`` of one row of cell coefficients; the slope is
-    d value / d theta (per rad), or per cell with ``per_cell``."""
-    a, s, a2, s2, bc = coef
-    inv_h = n / TWO_PI
-    scale = 1.0 if per_cell else inv_h
-    bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]
-    A, A2 = a.tolist(), a2.tolist()
-    S, S2 = s.tolist(), s2.tolist()
-    floor = math.floor
-
-    def value_and_slope(theta: float) -> tuple[float, float]:
-        x = theta * inv_h
-        fl = floor(x)
-        d = x - fl
-        j = fl % n
-        b = bcl[j]
-        if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-            return A2[j] + S2[j] * d, S2[j] * scale
-        return A[j] + S[j] * d, S[j] * scale
-
-    return value_and_slope
 
 
 def _version() -> str:

@@ -7,6 +7,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from itvms.config import Config
 from itvms.errors import ConfigError, TableError
@@ -206,3 +208,43 @@ def test_fmu_table_file_carries_the_excitation_bit_for_bit(tmp_path, load_axis):
             assert (v, slope.value) == py(float(th))
     finally:
         lib.table_free(ctypes.byref(t))
+
+
+def test_example_config_loads_with_a_long_linear_relief():
+    from pathlib import Path
+
+    from itvms.assembly import assemble
+    from itvms.config import load_config
+
+    cfg = load_config(Path(__file__).resolve().parents[2] / "configs" / "tip_relief.toml")
+    r = assemble(cfg).modification
+    assert (r.kind, r.gear, r.amount, r.length) == ("linear", "both", 12.2e-6, 7.31e-3)
+    pair = assemble(cfg).pair()
+    # the length of the example is the long relief: tip to the point of single contact, (eps - 1) p_b
+    assert r.length == pytest.approx((pair.contact_ratio - 1.0) * pair.base_pitch, rel=1e-3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    k=st.lists(st.floats(1e7, 1e10), min_size=1, max_size=4),
+    g=st.lists(st.floats(0.0, 5e-5), min_size=4, max_size=4),
+    force=st.floats(1.0, 1e5),
+)
+def test_share_load_properties(k, g, force):
+    """Force balance, loaded = gap below the approach, the approach grows with the force."""
+    gaps = np.array(g[: len(k)])
+    rows = np.zeros(len(k), dtype=int)
+    delta, loaded = share_load(k, gaps, rows, 1, force)
+    assert delta[0] > gaps.min()
+    np.testing.assert_allclose(np.sum(np.array(k) * np.maximum(delta[0] - gaps, 0.0)), force, rtol=1e-9)
+    assert np.array_equal(loaded, gaps < delta[0])
+    assert share_load(k, gaps, rows, 1, 2.0 * force)[0][0] > delta[0]
+
+
+def test_share_load_rejects_bad_input():
+    with pytest.raises(ValueError, match="force must be finite and > 0 N"):
+        share_load([1e8], [0.0], [0], 1, -1.0)
+    with pytest.raises(ValueError, match="gap"):
+        share_load([1e8], [-1e-6], [0], 1, 1.0)
+    with pytest.raises(ValueError, match="every row"):
+        share_load([1e8], [0.0], [0], 2, 1.0)
