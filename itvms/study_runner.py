@@ -92,7 +92,9 @@ def _compute_group(key: Config, jobs, shared_rec) -> list[dict[str, Any]]:
     pair = ka.pair()
     contact = contact_model_for(key)
     healthy = mesh_stiffness(
-        build_mesh_model(pair, ka.material, ka.crack, ka.operating.torque, contact), ppm, angle_gear=gear
+        build_mesh_model(pair, ka.material, ka.crack, ka.operating.torque, contact, relief=ka.modification),
+        ppm,
+        angle_gear=gear,
     )
     shared = time.perf_counter() - t0
     n_shared = len(shared_rec)
@@ -102,7 +104,9 @@ def _compute_group(key: Config, jobs, shared_rec) -> list[dict[str, Any]]:
         a = assemble(cfg)
         start = len(shared_rec)
         try:
-            model = build_mesh_model(a.pair(), a.material, a.crack, a.operating.torque, contact)
+            model = build_mesh_model(
+                a.pair(), a.material, a.crack, a.operating.torque, contact, relief=a.modification
+            )
         except CrackError as exc:
             # a crack the tooth model does not cover (e.g. leaving the tooth): a refused row, not a crash
             out.append({"label": label, "refused": str(exc)})
