@@ -131,6 +131,20 @@ class StiffnessResult:
             "max_reduction_single_pct": float(np.max(red[single])) if single.any() else 0.0,
             "max_reduction_double_pct": float(np.max(red[double])) if double.any() else 0.0,
         }
+        r = self.assembly.modification
+        if (
+            r.active
+        ):  # the loaded static transmission error of the relieved pair (docs/MODEL.md, "Tip relief")
+            out["modification"] = {
+                "kind": r.kind,
+                "gear": r.gear,
+                "amount_m": r.amount,
+                "length_m": r.length,
+                "healthy_ste_peak_to_peak_m": float(np.ptp(h.ste)),
+                "cracked_ste_peak_to_peak_m": float(np.ptp(c.ste)),
+                "healthy_excitation_max_m": float(np.max(h.excitation)),
+                "cracked_excitation_max_m": float(np.max(c.excitation)),
+            }
         out.update(self.extras.get("summary", {}))
         return out
 

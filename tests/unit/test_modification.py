@@ -248,3 +248,16 @@ def test_share_load_rejects_bad_input():
         share_load([1e8], [-1e-6], [0], 1, 1.0)
     with pytest.raises(ValueError, match="every row"):
         share_load([1e8], [0.0], [0], 2, 1.0)
+
+
+def test_stiffness_summary_reports_the_loaded_ste_of_a_relieved_pair():
+    from itvms.stiffness import compute_stiffness
+
+    s = compute_stiffness(_relieved_cfg()).summary()["modification"]
+    assert s["kind"] == "linear" and s["amount_m"] == 10e-6
+    assert 0.0 < s["healthy_excitation_max_m"] <= 10e-6
+    assert s["healthy_ste_peak_to_peak_m"] > 0.0
+    assert (
+        "modification"
+        not in compute_stiffness(_relieved_cfg().with_(modification={"kind": "none"})).summary()
+    )
