@@ -22,6 +22,7 @@ from itvms.contact.contact_map import asperity_summary, build_contact_map
 from itvms.contact.hertz import dry_hertz_stiffness
 from itvms.geometry import GearPair
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
+from itvms.modification import TipRelief
 from itvms.table import make_table
 
 __all__ = [
@@ -130,6 +131,20 @@ class StiffnessResult:
             "max_reduction_single_pct": float(np.max(red[single])) if single.any() else 0.0,
             "max_reduction_double_pct": float(np.max(red[double])) if double.any() else 0.0,
         }
+        r = self.assembly.modification
+        if (
+            r.active
+        ):  # the loaded static transmission error of the relieved pair (docs/MODEL.md, "Tip relief")
+            out["modification"] = {
+                "kind": r.kind,
+                "gear": r.gear,
+                "amount_m": r.amount,
+                "length_m": r.length,
+                "healthy_ste_peak_to_peak_m": float(np.ptp(h.ste)),
+                "cracked_ste_peak_to_peak_m": float(np.ptp(c.ste)),
+                "healthy_excitation_max_m": float(np.max(h.excitation)),
+                "cracked_excitation_max_m": float(np.max(c.excitation)),
+            }
         out.update(self.extras.get("summary", {}))
         return out
 
@@ -207,7 +222,12 @@ def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshMode
 
 def _mesh_model(a: Assembly, contact: ContactModel | None, pair=None) -> MeshModel:
     return build_mesh_model(
-        a.pair() if pair is None else pair, a.material, a.crack, a.operating.torque, contact
+        a.pair() if pair is None else pair,
+        a.material,
+        a.crack,
+        a.operating.torque,
+        contact,
+        relief=a.modification,
     )
 
 
@@ -352,6 +372,23 @@ def _table_metadata(a: Assembly, pair, label: str) -> dict:
     }
 
 
+def excitation_record(relief: TipRelief, normal_load: float) -> dict:
+    """The ``excitation`` entry of the table metadata: unit, definition and the relief it comes from."""
+    return {
+        "unit": "m",
+        "definition": "e = delta - F/k_m: loaded static transmission error minus the elastic approach of "
+        "the loaded pairs (Ozguven & Houser 1988), so that F = k_m (delta - e); dynamics evaluates it at "
+        "the nominal mesh force",
+        "relief": {
+            "kind": relief.kind,
+            "gear": relief.gear,
+            "amount_m": relief.amount,
+            "length_m": relief.length,
+        },
+        "normal_load_N": float(normal_load),
+    }
+
+
 def healthy_of(cfg: Config) -> Config:
     """The same run without the crack (``crack.type = "none"``)."""
     return cfg.with_(crack={"type": "none"})
@@ -423,9 +460,18 @@ def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg,
     width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
     meta = _table_metadata(a, pair, a.model.label)
     meta.update(extra_metadata or {})
+    excitation = None
+    if a.modification.active:  # the displacement excitation e of the relieved pair (per load)
+        excitation = (
+            curve.excitation
+            if load_axis is None
+            else np.vstack([_curve(a, load=F)[0].excitation for F in load_axis])
+        )
+        meta["excitation"] = excitation_record(a.modification, curve.normal_load)
     return make_table(
         curve.angle,
         k_raw,
+        excitation_m=excitation,
         load_N=load_axis,
         discontinuities=list(curve.discontinuities),
         metadata=meta,
