@@ -23,6 +23,13 @@ from itvms.contact.hertz import dry_hertz_stiffness
 from itvms.docstrings import fill
 from itvms.geometry import GearPair
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
+from itvms.stiffness_summary import (
+    CURVE_STATS_KEYS,
+    curve_stats,
+    excitation_record,
+    film_summary,
+    partner_effect,
+)
 from itvms.table import make_table
 
 __all__ = [
@@ -47,9 +54,6 @@ cfg : itvms.config.Config
     Run configuration.
 healthy : bool
     The healthy pair instead of the cracked one.""",
-    "healthy": """\
-healthy, cracked : itvms.mesh.MeshCurve
-    The two curves over one revolution.""",
     "cfg": """\
 cfg : itvms.config.Config
     Run configuration.""",
@@ -168,101 +172,22 @@ class StiffnessResult:
             "max_reduction_single_pct": float(np.max(red[single])) if single.any() else 0.0,
             "max_reduction_double_pct": float(np.max(red[double])) if double.any() else 0.0,
         }
+        r = self.assembly.modification
+        if (
+            r.active
+        ):  # the loaded static transmission error of the relieved pair (docs/MODEL.md, "Tip relief")
+            out["modification"] = {
+                "kind": r.kind,
+                "gear": r.gear,
+                "amount_m": r.amount,
+                "length_m": r.length,
+                "healthy_ste_peak_to_peak_m": float(np.ptp(h.ste)),
+                "cracked_ste_peak_to_peak_m": float(np.ptp(c.ste)),
+                "healthy_excitation_max_m": float(np.max(h.excitation)),
+                "cracked_excitation_max_m": float(np.max(c.excitation)),
+            }
         out.update(self.extras.get("summary", {}))
         return out
-
-
-#: keys of :func:`curve_stats` (window_statistic_unit)
-CURVE_STATS_KEYS = (
-    "revolution_mean_N_per_m",
-    "revolution_min_N_per_m",
-    "revolution_max_N_per_m",
-    "meshing_interval_mean_N_per_m",
-    "meshing_interval_min_N_per_m",
-    "meshing_interval_max_N_per_m",
-    "single_region_mean_N_per_m",
-    "double_region_mean_N_per_m",
-)
-
-
-def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray) -> dict[str, float]:
-    """Statistics of one stiffness curve ``k`` (N/m) over the named windows (:data:`CURVE_STATS_KEYS`).
-
-    ``revolution_*``: all samples (one revolution of the angle gear); ``meshing_interval_*``: the
-    samples of ``single | double`` (the cracked tooth's meshing interval); ``single_region_mean`` /
-    ``double_region_mean``: the means over ``single`` / ``double``
-    (:meth:`itvms.mesh.MeshCurve.region_masks`). Apply the same masks to healthy and cracked curves.
-
-    Parameters
-    ----------
-    k : numpy.ndarray
-        Mesh stiffness over one revolution, N/m.
-    single, double : numpy.ndarray of bool
-        Samples of the single- and double-contact regions of the cracked tooth's meshing interval.
-
-    Returns
-    -------
-    curve_stats : dict
-        ``{name: value}`` of :data:`CURVE_STATS_KEYS`, N/m.
-    """
-    k = np.asarray(k, dtype=float)
-    interval = single | double
-    out = {}
-    for window, sel in (("revolution", np.ones_like(k, dtype=bool)), ("meshing_interval", interval)):
-        v = k[sel]
-        out[f"{window}_mean_N_per_m"] = float(np.mean(v)) if v.size else math.nan
-        out[f"{window}_min_N_per_m"] = float(np.min(v)) if v.size else math.nan
-        out[f"{window}_max_N_per_m"] = float(np.max(v)) if v.size else math.nan
-    for region, sel in (("single", single), ("double", double)):
-        out[f"{region}_region_mean_N_per_m"] = float(np.mean(k[sel])) if sel.any() else math.nan
-    return out
-
-
-#: what the ``film`` entry of the summary is, per contact model (docs/INTERFACES.md)
-FILM_DEFINITIONS = {
-    "lubricated": (
-        "ehl_mean_film_thickness",
-        "mean film thickness over the Hertz zone of the smooth-surface isothermal EHL line-contact "
-        "solution (numerical Reynolds solve) at each tooth pair's contact point and load",
-    ),
-    "lubricated+rough": (
-        "mean_plane_separation",
-        "gap between the mean planes of the rough surfaces (GW separation + summit height) from "
-        "Johnson load sharing: the smooth EHL film of the fluid share of the load at the reduced "
-        "modulus of that share, the asperities carrying the rest; thicker than the smooth-EHL film",
-    ),
-}
-
-
-@fill(_DOC)
-def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) -> dict:
-    """The ``film`` entry of the summary: which film, its definition and its range (m) over every
-    tooth pair in contact during the revolution, healthy and cracked.
-
-    Parameters
-    ----------
-    contact : ContactModel
-        The lubricated contact model of the run.
-    %(healthy)s
-    label : str
-        Model label (:func:`model_label`).
-
-    Returns
-    -------
-    film_summary : dict
-        Film name, definition and its range, m, healthy and cracked.
-    """
-    quantity, definition = FILM_DEFINITIONS[label]
-    lo_c, hi_c = contact.film_range(cracked)
-    lo_h, hi_h = contact.film_range(healthy)
-    return {
-        "quantity": quantity,
-        "definition": definition,
-        "healthy_min_m": lo_h,
-        "healthy_max_m": hi_h,
-        "cracked_min_m": lo_c,
-        "cracked_max_m": hi_c,
-    }
 
 
 @fill(_DOC)
@@ -285,7 +210,12 @@ def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshMode
 
 def _mesh_model(a: Assembly, contact: ContactModel | None, pair=None) -> MeshModel:
     return build_mesh_model(
-        a.pair() if pair is None else pair, a.material, a.crack, a.operating.torque, contact
+        a.pair() if pair is None else pair,
+        a.material,
+        a.crack,
+        a.operating.torque,
+        contact,
+        relief=a.modification,
     )
 
 
@@ -360,46 +290,6 @@ def _curve(a: Assembly, *, load: float | None = None) -> tuple[MeshCurve, GearPa
     pair = a.pair()
     model = _mesh_model(a, _contact_model(a, load), pair)
     return mesh_stiffness(model, a.model.points_per_mesh, angle_gear=a.crack.gear, load=load), pair
-
-
-@fill(_DOC)
-def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str, float]:
-    """Load and film of the healthy tooth pair meshing beside the cracked one (double contact).
-
-    The paper (abstract, section 3.1) states that, combined with the healthy tooth, the crack raises
-    the contact load and thins the oil film. Here it follows from the load sharing: at the same angle
-    the healthy partner of the (softer) cracked pair carries more load than in the healthy mesh, so its
-    film is thinner. Returned: the largest relative load increase and film change of the partner (%).
-
-    Parameters
-    ----------
-    %(healthy)s
-    contact : ContactModel or None
-        The lubricated contact model (None: dry, no film).
-
-    Returns
-    -------
-    partner_effect : dict
-        The largest relative load increase and film change of the partner pair, %.
-    """
-    ph, pc = healthy.extras["pairs"], cracked.extras["pairs"]
-    ct = cracked.crack_tooth
-    sel_c = pc["tooth"] != ct
-    rows_dbl = np.intersect1d(pc["row"][pc["tooth"] == ct], pc["row"][sel_c])
-    if rows_dbl.size == 0:
-        return {}
-    mc = sel_c & np.isin(pc["row"], rows_dbl)
-    mh = (ph["tooth"] != ct) & np.isin(ph["row"], rows_dbl)
-    key_c = pc["row"][mc] * 100000 + pc["tooth"][mc]
-    key_h = ph["row"][mh] * 100000 + ph["tooth"][mh]
-    oc, oh = np.argsort(key_c), np.argsort(key_h)
-    load_c, load_h = pc["load"][mc][oc], ph["load"][mh][oh]
-    s_pos = pc["s"][mc][oc]
-    film_c, film_h = contact.film(s_pos, load_c), contact.film(s_pos, load_h)
-    return {
-        "partner_load_increase_pct_max": float(np.max((load_c - load_h) / load_h) * 100.0),
-        "partner_film_change_pct_min": float(np.min((film_c - film_h) / film_h) * 100.0),
-    }
 
 
 def _table_metadata(a: Assembly, pair, label: str) -> dict:
@@ -557,9 +447,18 @@ def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg,
     width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
     meta = _table_metadata(a, pair, a.model.label)
     meta.update(extra_metadata or {})
+    excitation = None
+    if a.modification.active:  # the displacement excitation e of the relieved pair (per load)
+        excitation = (
+            curve.excitation
+            if load_axis is None
+            else np.vstack([_curve(a, load=F)[0].excitation for F in load_axis])
+        )
+        meta["excitation"] = excitation_record(a.modification, curve.normal_load)
     return make_table(
         curve.angle,
         k_raw,
+        excitation_m=excitation,
         load_N=load_axis,
         discontinuities=list(curve.discontinuities),
         metadata=meta,

@@ -40,12 +40,16 @@ from itvms.config.stiffness_keys import (
     CRACK_SIZE_KEYS,
     CRACK_STARTS,
     DEFAULT_CRACK_LOCATION_PCT,
+    MODIFICATION_KINDS,
+    MODIFICATION_LENGTH_KEYS,
+    MODIFIED_GEARS,
     CrackConfig,
     EHLConfig,
     GearConfig,
     LubricantConfig,
     MaterialConfig,
     ModelConfig,
+    ModificationConfig,
     OperatingConfig,
     RackConfig,
     SurfaceConfig,
@@ -67,6 +71,7 @@ __all__ = [
     "EHLConfig",
     "ModelConfig",
     "TableConfig",
+    "ModificationConfig",
     "DynamicsConfig",
     "SensorConfig",
     "SENSOR_SIGNALS",
@@ -89,6 +94,9 @@ __all__ = [
     "DYNAMICS_MODELS",
     "DYNAMICS_METHODS",
     "DYNAMICS_ENGINES",
+    "MODIFICATION_KINDS",
+    "MODIFIED_GEARS",
+    "MODIFICATION_LENGTH_KEYS",
 ]
 
 #: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
@@ -113,6 +121,7 @@ class Config:
     ehl: EHLConfig = field(default_factory=EHLConfig)
     model: ModelConfig = field(default_factory=ModelConfig)
     table: TableConfig = field(default_factory=TableConfig)
+    modification: ModificationConfig = field(default_factory=ModificationConfig)
     dynamics: DynamicsConfig = field(default_factory=DynamicsConfig)
     sensor: SensorConfig = field(default_factory=SensorConfig)
 
@@ -373,7 +382,8 @@ def table_config(cfg: Config) -> Config:
     ``never`` are reset; keys marked ``lubricated`` (they enter the oil film: the speed through the
     entrainment speed, ``[lubricant]``, ``[ehl]``, ``[surface]``) are reset when
     ``model.lubrication = false``. A crack of type ``none`` or of size 0 (``crack.size``) is the healthy tooth
-    (``itvms.crack.build_crack`` returns None), so only its gear and tooth index remain. Two
+    (``itvms.crack.build_crack`` returns None), so only its gear and tooth index remain. A modification
+    of kind ``none`` or amount 0 is the unmodified tooth (all ``[modification]`` keys reset). Two
     configurations with the same :func:`table_config` build the same table.
 
     Parameters
@@ -400,4 +410,6 @@ def table_config(cfg: Config) -> Config:
     out = replace(cfg, **changes)
     if cfg.crack.type == "none" or cfg.crack.size_value == 0.0:
         out = replace(out, crack=CrackConfig(type="none", gear=cfg.crack.gear, tooth=cfg.crack.tooth))
+    if cfg.modification.kind == "none" or cfg.modification.amount_um == 0.0:
+        out = replace(out, modification=ModificationConfig())
     return out

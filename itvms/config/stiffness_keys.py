@@ -1,6 +1,6 @@
 """The keys the stiffness model reads: the gear pair (``[gear]``, ``[rack]``, ``[material]``,
 ``[operating]``), the contact (``[lubricant]``, ``[surface]``, ``[ehl]``, ``[model]``, ``[table]``) and
-the crack (``[crack]``), each declared once with :func:`itvms.keys.key` (collected in
+the crack (``[crack]``) and the profile modification (``[modification]``), each declared once with :func:`itvms.keys.key` (collected in
 :data:`itvms.config.KEYS`; the vibration run's keys are in :mod:`itvms.config.dynamics_keys`).
 """
 
@@ -382,3 +382,64 @@ class CrackConfig:
                     f"crack.location_pct = {self.location_pct!r} conflicts with crack.start = 'base_circle' "
                     "(the start point is the base-circle point); unset one of them"
                 )
+
+
+# ---- [modification]: tip relief (ISO 21771:2007; itvms.modification) --------------------------------
+#: values of ``modification.kind``, ``modification.gear`` and ``modification.length_by`` (the key that
+#: sets the length of the relief)
+MODIFICATION_KINDS = ("none", "linear", "parabolic")
+MODIFIED_GEARS = ("pinion", "wheel", "both")
+MODIFICATION_LENGTH_KEYS = ("length_pct", "length_mm")
+
+
+@dataclass(frozen=True)
+class ModificationConfig:
+    """Profile modification: linear or parabolic tip relief (ISO 21771:2007, :mod:`itvms.modification`).
+
+    ``amount_um`` is the relief C_alpha_a at the tip; its length L_C_alpha_a is measured along the
+    line of action from the tip contact point (= base radius x roll angle), set by ``length_pct`` (% of
+    the path of contact g_alpha) or ``length_mm`` (``length_by``). ``kind = "none"`` (default) is the
+    paper's unmodified pair.
+    """
+
+    kind: str = key(
+        "none",
+        unit="",
+        choices=MODIFICATION_KINDS,
+        table=_A,
+        doc="tip relief shape along the line of action: none (paper), linear or parabolic (ISO 21771)",
+    )
+    gear: str = key("both", unit="", choices=MODIFIED_GEARS, table=_A, doc="gear(s) whose teeth are relieved")
+    amount_um: float = key(
+        0.0,
+        unit="um",
+        lo=0.0,
+        hi=1000.0,
+        table=_A,
+        doc="tip relief C_alpha_a at the tip circle, normal to the flank",
+    )
+    length_by: str = key(
+        "length_pct",
+        unit="",
+        choices=MODIFICATION_LENGTH_KEYS,
+        table=_A,
+        doc="the key that sets the relief length: length_pct or length_mm",
+    )
+    length_pct: float = key(
+        20.0,
+        unit="pct",
+        lo=0.0,
+        hi=100.0,
+        lo_open=True,
+        table=_A,
+        doc="relief length L_C_alpha_a along the line of action, % of the path of contact g_alpha",
+    )
+    length_mm: float = key(
+        1.0,
+        unit="mm",
+        lo=0.0,
+        hi=1000.0,
+        lo_open=True,
+        table=_A,
+        doc="relief length L_C_alpha_a along the line of action (= r_b x roll angle), mm",
+    )

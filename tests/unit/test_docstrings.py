@@ -36,6 +36,7 @@ CHECKED = (
     "itvms.keys",
     "itvms.plausibility",
     "itvms.stiffness",
+    "itvms.stiffness_summary",
     "itvms.plots",
     "itvms.plots.stiffness",
     "itvms.plots.studies",
