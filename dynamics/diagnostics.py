@@ -22,6 +22,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.signal import resample
 
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -44,6 +45,18 @@ __all__ = [
     "compare",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "signal": """\
+x : array_like
+    Signal samples (any unit).""",
+    "tsa": """\
+tsa : array_like
+    Time-synchronous average over one revolution of the cracked gear (signal unit).
+z : int
+    Teeth of the cracked gear.""",
+}
+
 
 def _signal(x, name: str = "x") -> np.ndarray:
     a = np.asarray(x, dtype=float)
@@ -54,22 +67,54 @@ def _signal(x, name: str = "x") -> np.ndarray:
     return a
 
 
+@fill(_DOC)
 def rms(x) -> float:
-    """Root mean square of the zero-mean signal."""
+    """Root mean square of the zero-mean signal.
+
+    Parameters
+    ----------
+    %(signal)s
+
+    Returns
+    -------
+    rms : float
+        RMS (unit of ``x``).
+    """
     a = _signal(x)
     return float(np.sqrt(np.mean((a - a.mean()) ** 2)))
 
 
+@fill(_DOC)
 def peak_to_peak(x) -> float:
-    """``max(x) - min(x)``."""
+    """``max(x) - min(x)``.
+
+    Parameters
+    ----------
+    %(signal)s
+
+    Returns
+    -------
+    pp : float
+        Peak-to-peak (unit of ``x``).
+    """
     a = _signal(x)
     return float(a.max() - a.min())
 
 
+@fill(_DOC)
 def kurtosis(x) -> float:
     """Normalised fourth moment ``N sum (x - xbar)^4 / (sum (x - xbar)^2)^2`` (3 for a Gaussian).
 
     A constant signal has no defined kurtosis: returns 0.0.
+
+    Parameters
+    ----------
+    %(signal)s
+
+    Returns
+    -------
+    kurtosis : float
+        Kurtosis (dimensionless).
     """
     a = _signal(x)
     d = a - a.mean()
@@ -79,8 +124,19 @@ def kurtosis(x) -> float:
     return float(a.size * np.sum(d**4) / s2**2)
 
 
+@fill(_DOC)
 def crest_factor(x) -> float:
-    """``max |x - xbar| / RMS`` (0.0 for a constant signal)."""
+    """``max |x - xbar| / RMS`` (0.0 for a constant signal).
+
+    Parameters
+    ----------
+    %(signal)s
+
+    Returns
+    -------
+    crest : float
+        Crest factor (dimensionless).
+    """
     a = _signal(x)
     d = a - a.mean()
     r = math.sqrt(float(np.mean(d * d)))
@@ -124,6 +180,22 @@ def spectral_markers(mesh_hz: float, shaft_hz: float, fmax: float, *, sidebands:
     """Frequencies of the mesh harmonics and their shaft-order sidebands up to ``fmax``, Hz.
 
     Returns ``{"harmonics": [n f_m], "sidebands": [n f_m +- j f_s for j = 1..sidebands]}``.
+
+    Parameters
+    ----------
+    mesh_hz : float
+        Mesh frequency f_m, Hz.
+    shaft_hz : float
+        Shaft frequency f_s, Hz.
+    fmax : float
+        Upper frequency, Hz.
+    sidebands : int
+        Sidebands on each side of a harmonic.
+
+    Returns
+    -------
+    spectral_markers : dict
+        ``{"harmonics": [...], "sidebands": [...]}``, Hz.
     """
     if not (mesh_hz > 0 and shaft_hz > 0 and fmax > 0):
         raise ConfigError(f"mesh_hz, shaft_hz, fmax must be > 0; got {mesh_hz!r}, {shaft_hz!r}, {fmax!r}")
@@ -167,7 +239,7 @@ def time_synchronous_average(x, angle, *, n_per_rev: int | None = None) -> tuple
 
     Returns
     -------
-    (tsa, revolutions)
+    time_synchronous_average : (tsa, revolutions)
         The average (``tsa[i]`` at angle ``angle[0] + 2 pi i / n``); ``revolutions = 0`` (and an
         empty array) when the record does not hold one complete revolution.
     """
@@ -217,8 +289,19 @@ def _mesh_orders(n: int, z: int) -> list[int]:
     return list(range(z, n // 2 + 1, z))
 
 
+@fill(_DOC)
 def difference_signal(tsa, z: int) -> np.ndarray:
-    """TSA minus DC, shaft order 1, mesh orders ``n z`` and their first-order sidebands (Lebold 2000)."""
+    """TSA minus DC, shaft order 1, mesh orders ``n z`` and their first-order sidebands (Lebold 2000).
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    d : numpy.ndarray
+        The difference signal (unit of the TSA).
+    """
     a = _signal(tsa, "tsa")
     orders = {0, 1}
     for m in _mesh_orders(a.size, z):
@@ -226,14 +309,36 @@ def difference_signal(tsa, z: int) -> np.ndarray:
     return _remove_orders(a, orders)
 
 
+@fill(_DOC)
 def residual_signal(tsa, z: int) -> np.ndarray:
-    """TSA minus DC, shaft order 1 and the mesh orders ``n z`` (Lebold 2000)."""
+    """TSA minus DC, shaft order 1 and the mesh orders ``n z`` (Lebold 2000).
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    r : numpy.ndarray
+        The residual signal (unit of the TSA).
+    """
     a = _signal(tsa, "tsa")
     return _remove_orders(a, {0, 1, *_mesh_orders(a.size, z)})
 
 
+@fill(_DOC)
 def fm0(tsa, z: int) -> float:
-    """``FM0 = PP(TSA) / sum_n A(n z)``, A = amplitude of the TSA spectrum at the mesh orders."""
+    """``FM0 = PP(TSA) / sum_n A(n z)``, A = amplitude of the TSA spectrum at the mesh orders.
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    fm0 : float
+        FM0 (dimensionless).
+    """
     a = _signal(tsa, "tsa")
     X = np.fft.rfft(a)
     amp = 2.0 * np.abs(X[_mesh_orders(a.size, z)]) / a.size
@@ -241,14 +346,36 @@ def fm0(tsa, z: int) -> float:
     return 0.0 if s == 0.0 else peak_to_peak(a) / s
 
 
+@fill(_DOC)
 def fm4(tsa, z: int) -> float:
-    """``FM4`` = kurtosis of the difference signal (3 for a healthy, Gaussian-like remainder)."""
+    """``FM4`` = kurtosis of the difference signal (3 for a healthy, Gaussian-like remainder).
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    fm4 : float
+        FM4 (dimensionless).
+    """
     return kurtosis(difference_signal(tsa, z))
 
 
+@fill(_DOC)
 def regular_signal(tsa, z: int) -> np.ndarray:
     """The regular meshing components of the TSA: mesh orders ``n z`` and their first-order sidebands
-    ``n z +- 1`` only (Lebold 2000, the part the energy ratio compares the difference signal with)."""
+    ``n z +- 1`` only (Lebold 2000, the part the energy ratio compares the difference signal with).
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    regular : numpy.ndarray
+        The regular components (unit of the TSA).
+    """
     a = _signal(tsa, "tsa")
     keep: set[int] = set()
     for m in _mesh_orders(a.size, z):
@@ -259,18 +386,39 @@ def regular_signal(tsa, z: int) -> np.ndarray:
     return np.fft.irfft(np.where(mask, X, 0.0), n=a.size)
 
 
+@fill(_DOC)
 def energy_ratio(tsa, z: int) -> float:
     """``ER = RMS(d) / RMS(regular meshing components)`` (Swansson 1980; Lebold 2000); 0.0 when the
-    regular part vanishes."""
+    regular part vanishes.
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    er : float
+        ER (dimensionless).
+    """
     reg = rms(regular_signal(tsa, z))
     return 0.0 if reg == 0.0 else rms(difference_signal(tsa, z)) / reg
 
 
+@fill(_DOC)
 def nb4(tsa, z: int) -> float:
     """``NB4``: kurtosis of the envelope of the TSA band-passed about the primary mesh order ``z``
     (orders ``z/2 < k < 3z/2``), one record (Zakrajsek, Handschuh & Decker 1994; Lebold 2000).
 
     The envelope is the modulus of the analytic signal (positive orders of the band, doubled).
+
+    Parameters
+    ----------
+    %(tsa)s
+
+    Returns
+    -------
+    nb4 : float
+        NB4 (dimensionless).
     """
     a = _signal(tsa, "tsa")
     X = np.fft.fft(a - a.mean())
@@ -280,11 +428,23 @@ def nb4(tsa, z: int) -> float:
     return kurtosis(env)
 
 
+@fill(_DOC)
 def na4(tsa, z: int, *, baseline_residuals: Sequence | None = None) -> float:
     """``NA4 = N sum (r - rbar)^4 / [mean_j var_j(r)]^2`` (Lebold 2000).
 
     ``baseline_residuals``: residual signals of the earlier records of the run ensemble (their
     variances join the average in the denominator); without them NA4 is the kurtosis of ``r``.
+
+    Parameters
+    ----------
+    %(tsa)s
+    baseline_residuals : sequence of array_like, optional
+        Residual signals of the earlier records (unit of the TSA).
+
+    Returns
+    -------
+    na4 : float
+        NA4 (dimensionless).
     """
     r = residual_signal(tsa, z)
     d = r - r.mean()
@@ -298,6 +458,7 @@ def na4(tsa, z: int, *, baseline_residuals: Sequence | None = None) -> float:
     return float(np.mean(d**4) / v**2)
 
 
+@fill(_DOC)
 def indicators(x, angle, z: int) -> dict[str, float | int | None]:
     """All indicators of one signal: rms, peak_to_peak, kurtosis, crest_factor, fm0, fm4, na4.
 
@@ -306,6 +467,19 @@ def indicators(x, angle, z: int) -> dict[str, float | int | None]:
     ``difference_rms_ratio`` = RMS(d) / RMS(TSA): for a healthy simulated pair the difference
     signal is only integration error (ratio ~1e-6) and its kurtosis (FM4) carries no information;
     measured signals have noise there (FM4 ~ 3).
+
+    Parameters
+    ----------
+    %(signal)s
+    angle : array_like
+        Angle of the cracked gear at the samples, rad.
+    z : int
+        Teeth of the cracked gear.
+
+    Returns
+    -------
+    indicators : dict
+        ``{name: value}``: rms and peak_to_peak in the unit of ``x``, the others dimensionless.
     """
     a = _signal(x)
     out: dict[str, float | int | None] = {
@@ -335,7 +509,20 @@ def compare(
     cracked: Mapping[str, float],
     keys: Sequence[str] = ("rms", "peak_to_peak", "kurtosis", "crest_factor", "fm0", "fm4", "na4"),
 ) -> str:
-    """Side-by-side text table of healthy vs cracked indicators (with the ratio)."""
+    """Side-by-side text table of healthy vs cracked indicators (with the ratio).
+
+    Parameters
+    ----------
+    healthy, cracked : mapping
+        ``{name: value}`` of the two runs.
+    keys : sequence of str
+        Indicators shown, in order.
+
+    Returns
+    -------
+    compare : str
+        The table.
+    """
     w = max([14] + [len(k) + 2 for k in keys])
     lines = [f"{'indicator':<{w}}{'healthy':>14}{'cracked':>14}{'ratio':>10}"]
     for k in keys:

@@ -20,10 +20,18 @@ import numpy as np
 
 from fmu.errors import FMUBuildError
 from itvms.atomic import atomic_write_bytes
+from itvms.docstrings import fill
 from itvms.errors import TableError
 from itvms.table import StiffnessTable
 
 __all__ = ["TableArrays", "table_arrays", "encode_table", "write_table_file", "fnv1a64", "MAGIC", "HASH_LEN"]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "table": """\
+table : itvms.table.StiffnessTable
+    Mesh stiffness, N/m over rad.""",
+}
 
 MAGIC = b"ITVMSKT1"
 HASH_LEN = 72
@@ -44,8 +52,18 @@ class TableArrays:
     excitation_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
+@fill(_DOC)
 def table_arrays(table: StiffnessTable) -> TableArrays:
     """The arrays of ``table`` that the FMU embeds (regularised ``k``; the load axis if L > 1).
+
+    Parameters
+    ----------
+    %(table)s
+
+    Returns
+    -------
+    table_arrays : TableArrays
+        Angle (rad), k (N/m), breakpoints (rad), load axis (N).
 
     Raises
     ------
@@ -79,15 +97,37 @@ def table_arrays(table: StiffnessTable) -> TableArrays:
 
 
 def fnv1a64(data: bytes) -> int:
-    """64-bit FNV-1a hash of ``data`` (the table file checksum)."""
+    """64-bit FNV-1a hash of ``data`` (the table file checksum).
+
+    Parameters
+    ----------
+    data : bytes
+        The bytes.
+
+    Returns
+    -------
+    fnv1a64 : int
+        The hash.
+    """
     h = 14695981039346656037
     for b in data:  # a plain loop is fast enough for table sizes (a few 10 kB)
         h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
     return h
 
 
+@fill(_DOC)
 def encode_table(table: StiffnessTable) -> bytes:
-    """The bytes of the table file of ``table``."""
+    """The bytes of the table file of ``table``.
+
+    Parameters
+    ----------
+    %(table)s
+
+    Returns
+    -------
+    encode_table : bytes
+        The table file.
+    """
     a = table_arrays(table)
     n, nb, nl = a.angle_rad.size, a.breakpoints_rad.size, a.load_N.size
     hash_bytes = a.content_hash.encode("ascii")[:HASH_LEN].ljust(HASH_LEN, b"\0")
@@ -104,8 +144,21 @@ def encode_table(table: StiffnessTable) -> bytes:
     return body + struct.pack("<Q", fnv1a64(body))
 
 
+@fill(_DOC)
 def write_table_file(table: StiffnessTable, path: str | os.PathLike) -> Path:
-    """Write the table file of ``table`` to ``path`` atomically; return ``path``."""
+    """Write the table file of ``table`` to ``path`` atomically; return ``path``.
+
+    Parameters
+    ----------
+    %(table)s
+    path : path
+        The table file.
+
+    Returns
+    -------
+    write_table_file : pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     atomic_write_bytes(path, encode_table(table), error=FMUBuildError)
     return path

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from itvms.atomic import atomic_write
+from itvms.docstrings import fill
 from itvms.ensemble import QUANTILES
 from itvms.study_defs import CRACK_TYPES, Case, StudyDef
 from itvms.study_runner import CaseCurves
@@ -30,6 +31,19 @@ __all__ = [
     "sensitivity_table",
     "path_table",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "study_cases_curves_model": """\
+study : StudyDef
+    The study.
+cases : sequence of Case
+    The study's cases.
+curves : mapping
+    ``{case id: CaseCurves}`` (N/m).
+model : str
+    Model label.""",
+}
 
 
 @dataclass(frozen=True)
@@ -136,6 +150,7 @@ def _notes(result_notes: Sequence[str]) -> str:
     return "; ".join(result_notes)
 
 
+@fill(_DOC)
 def reduction_table(
     study: StudyDef,
     cases: Sequence[Case],
@@ -151,6 +166,19 @@ def reduction_table(
     tooth model refuses (its numbers are NaN). With ``realisations`` (an ensemble over roughness
     seeds) the statistics are the means over the realisations and :data:`BAND_COLUMNS` add their
     5 % / 95 % quantiles.
+
+    Parameters
+    ----------
+    %(study_cases_curves_model)s
+    refused : mapping, optional
+        ``{case id: reason}`` of refused cases.
+    realisations : mapping, optional
+        ``{case id: [CaseCurves, ...]}`` of an ensemble.
+
+    Returns
+    -------
+    reduction_table : Table
+        Reduction ratios (%), region means and peaks (N/m).
     """
     refused = refused or {}
     rows = []
@@ -200,10 +228,22 @@ SENSITIVITY_COLUMNS = (
 
 
 def relative_variation(k_high: float, k_low: float) -> float:
-    """(k_high - k_low) / k_low * 100 (the paper's Tables 5-6 measure)."""
+    """(k_high - k_low) / k_low * 100 (the paper's Tables 5-6 measure).
+
+    Parameters
+    ----------
+    k_high, k_low : float
+        The two stiffness values, N/m.
+
+    Returns
+    -------
+    relative_variation : float
+        The variation, %.
+    """
     return (k_high - k_low) / k_low * 100.0
 
 
+@fill(_DOC)
 def sensitivity_table(
     study: StudyDef,
     cases: Sequence[Case],
@@ -216,6 +256,17 @@ def sensitivity_table(
 
     The ends are the first and last computed cases (refused cases are left out); in an ensemble the
     region statistics are the means over the realisations.
+
+    Parameters
+    ----------
+    %(study_cases_curves_model)s
+    realisations : mapping, optional
+        ``{case id: [CaseCurves, ...]}`` of an ensemble.
+
+    Returns
+    -------
+    sensitivity_table : Table
+        Relative variations, %.
     """
 
     def stats(key: str) -> dict[str, float]:
@@ -267,6 +318,20 @@ def path_table(cases: Sequence[Case], curves: Mapping[str, CaseCurves], model: s
     The wall times are those of the cracked curve (cracked-tooth compliance + load-shared mesh
     stiffness, the part the path changes), measured once in the worker: noisy when other cases run
     on the same cores (``benchmarks/bench_studies.py`` times them in isolation).
+
+    Parameters
+    ----------
+    cases : sequence of Case
+        The study's cases.
+    curves : mapping
+        ``{case id: CaseCurves}`` (N/m).
+    model : str
+        Model label.
+
+    Returns
+    -------
+    path_table : Table
+        Differences (N/m, %) and wall times (s).
     """
     rows = []
     for ct in CRACK_TYPES:

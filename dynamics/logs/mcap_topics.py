@@ -20,6 +20,7 @@ import numpy as np
 from dynamics.logs.codec import TIME, Field, MessageDef
 from dynamics.logs.recording import CaseLog, Recording
 from dynamics.logs.units import display_unit, level_db
+from itvms.docstrings import fill
 
 __all__ = [
     "BLOCK_S",
@@ -39,6 +40,16 @@ __all__ = [
     "VIEW_TOPICS",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "case": """\
+case : CaseLog
+    The case.""",
+    "case2": """\
+case : str
+    Case name.""",
+}
+
 #: simulated seconds per signals message (20 messages per simulated second at most)
 BLOCK_S = 0.05
 TIME_TOPIC = "/time"
@@ -54,18 +65,53 @@ VIEW_TOPICS = {
 MARKERS = {"spectrum": "/markers/spectrum", "average": "/markers/average", "stiffness": "/markers/stiffness"}
 
 
+@fill(_DOC)
 def signals_topic(case: str) -> str:
-    """Topic of the signal blocks of a case, e.g. ``/cracked/signals``."""
+    """Topic of the signal blocks of a case, e.g. ``/cracked/signals``.
+
+    Parameters
+    ----------
+    %(case2)s
+
+    Returns
+    -------
+    signals_topic : str
+        The topic.
+    """
     return f"/{case}/signals"
 
 
+@fill(_DOC)
 def delta_topic(case: str) -> str:
-    """Topic of ΔDTE (this case minus the reference case), e.g. ``/cracked/delta_dte``."""
+    """Topic of ΔDTE (this case minus the reference case), e.g. ``/cracked/delta_dte``.
+
+    Parameters
+    ----------
+    %(case2)s
+
+    Returns
+    -------
+    delta_topic : str
+        The topic.
+    """
     return f"/{case}/delta_dte"
 
 
+@fill(_DOC)
 def view_topic(case: str, view: str) -> str:
-    """Topic of a diagnostic view of a case, e.g. ``/cracked/spectrum``."""
+    """Topic of a diagnostic view of a case, e.g. ``/cracked/spectrum``.
+
+    Parameters
+    ----------
+    %(case2)s
+    view : str
+        View name.
+
+    Returns
+    -------
+    view_topic : str
+        The topic.
+    """
     return f"/{case}/{view}"
 
 
@@ -99,13 +145,37 @@ LOG = MessageDef(
 LOG_INFO = 2
 
 
+@fill(_DOC)
 def signals_def(case: CaseLog, type_name: str = "Signals") -> MessageDef:
-    """Message of a signal block: ``t_s`` and one display-unit array per logged signal."""
+    """Message of a signal block: ``t_s`` and one display-unit array per logged signal.
+
+    Parameters
+    ----------
+    %(case)s
+    type_name : str
+        ROS 2 type name.
+
+    Returns
+    -------
+    signals_def : MessageDef
+        The message definition (fields in display units).
+    """
     return _arrays(type_name, ["t_s", *(c.field for c in case.channels)])
 
 
 def block_len(t: np.ndarray) -> int:
-    """Samples per signal block: :data:`BLOCK_S` of simulated time (at least 1)."""
+    """Samples per signal block: :data:`BLOCK_S` of simulated time (at least 1).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times, s.
+
+    Returns
+    -------
+    block_len : int
+        Samples per block.
+    """
     if t.size < 2:
         return max(1, t.size)
     dt = float(t[-1] - t[0]) / (t.size - 1)
@@ -113,7 +183,24 @@ def block_len(t: np.ndarray) -> int:
 
 
 def spike_series(x: np.ndarray, marks: Sequence[float], height: float, base: float = 0.0) -> np.ndarray:
-    """``base`` over the axis ``x`` with ``height`` at the sample nearest each mark inside it."""
+    """``base`` over the axis ``x`` with ``height`` at the sample nearest each mark inside it.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The axis (e.g. angle, deg).
+    marks : sequence of float
+        Mark positions on the axis.
+    height : float
+        Value at the marks.
+    base : float
+        Value elsewhere.
+
+    Returns
+    -------
+    spike_series : numpy.ndarray
+        The series (unit of ``height``).
+    """
     out = np.full(x.size, float(base))
     if x.size == 0:
         return out
@@ -127,7 +214,24 @@ def window_series(
     x: np.ndarray, window: tuple[float, float], lo: float, hi: float, period: float = 360.0
 ) -> np.ndarray:
     """A bracket over the window of ``x`` (deg, mod ``period``): ``hi`` inside, ``lo`` at the two samples
-    just outside it (the bracket's legs), NaN elsewhere (not drawn)."""
+    just outside it (the bracket's legs), NaN elsewhere (not drawn).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Angle axis, deg.
+    window : tuple of float
+        Window start and end, deg.
+    lo, hi : float
+        Values of the legs and inside.
+    period : float
+        Period of the axis, deg.
+
+    Returns
+    -------
+    window_series : numpy.ndarray
+        The bracket series (NaN where not drawn).
+    """
     a, b = window
     inside = np.mod(x - a, period) <= (b - a)
     out = np.where(inside, hi, np.nan)
@@ -138,8 +242,19 @@ def window_series(
     return out
 
 
+@fill(_DOC)
 def suffix(case: CaseLog) -> str:
-    """Field suffix of the vibration signal's unit (``m_s2``), with a leading ``_`` (or ``""``)."""
+    """Field suffix of the vibration signal's unit (``m_s2``), with a leading ``_`` (or ``""``).
+
+    Parameters
+    ----------
+    %(case)s
+
+    Returns
+    -------
+    suffix : str
+        The suffix.
+    """
     v = case.views
     assert v is not None
     d = display_unit(v.unit)
@@ -147,7 +262,18 @@ def suffix(case: CaseLog) -> str:
 
 
 def view_messages(rec: Recording) -> list[tuple[str, MessageDef, dict[str, np.ndarray]]]:
-    """Every view message of a recording as ``(topic, type, values)`` (display units; axes first)."""
+    """Every view message of a recording as ``(topic, type, values)`` (display units; axes first).
+
+    Parameters
+    ----------
+    rec : Recording
+        The recording.
+
+    Returns
+    -------
+    view_messages : list of tuple
+        ``(topic, MessageDef, values)``.
+    """
     out: list[tuple[str, MessageDef, dict[str, np.ndarray]]] = []
     cases = [c for c in rec.cases if c.views is not None]
     axes_done: set[str] = set()
@@ -267,7 +393,18 @@ def _stiffness(cases, out, axis, window) -> None:
         )
 
 
+@fill(_DOC)
 def type_name(case: str) -> str:
-    """A ROS 2 type-name part (CamelCase alphanumerics) from a case name."""
+    """A ROS 2 type-name part (CamelCase alphanumerics) from a case name.
+
+    Parameters
+    ----------
+    %(case2)s
+
+    Returns
+    -------
+    type_name : str
+        The type-name part.
+    """
     parts = [p for p in re.split(r"[^A-Za-z0-9]+", case) if p]
     return "".join(p[:1].upper() + p[1:] for p in parts) or "Case"

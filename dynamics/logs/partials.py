@@ -16,6 +16,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from itvms.docstrings import fill
+
 __all__ = [
     "Partial",
     "PartialFileWarning",
@@ -24,6 +26,13 @@ __all__ = [
     "partials_warning",
     "warn_partials",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "directories": """\
+*directories : path
+    Directories to look in.""",
+}
 
 _PARTIAL = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]+\.partial$")
 
@@ -72,7 +81,7 @@ def find_partials(directory: str | os.PathLike, *, target: str | os.PathLike | N
 
     Returns
     -------
-    list[Partial]
+    find_partials : list[Partial]
     """
     d = Path(directory)
     if not d.is_dir():
@@ -88,7 +97,18 @@ def find_partials(directory: str | os.PathLike, *, target: str | os.PathLike | N
 
 
 def remove_stale_partials(target: str | os.PathLike) -> list[Path]:
-    """Remove the stale partials of ``target`` (writer no longer running); returns the removed paths."""
+    """Remove the stale partials of ``target`` (writer no longer running); returns the removed paths.
+
+    Parameters
+    ----------
+    target : path
+        The file whose partials are looked for.
+
+    Returns
+    -------
+    remove_stale_partials : list of pathlib.Path
+        The removed files.
+    """
     t = Path(target)
     removed = []
     for part in find_partials(t.parent, target=t):
@@ -101,8 +121,19 @@ def remove_stale_partials(target: str | os.PathLike) -> list[Path]:
     return removed
 
 
+@fill(_DOC)
 def partials_warning(*directories: str | os.PathLike) -> str | None:
-    """One line naming the left-over partials of ``directories`` (``None`` when there are none)."""
+    """One line naming the left-over partials of ``directories`` (``None`` when there are none).
+
+    Parameters
+    ----------
+    %(directories)s
+
+    Returns
+    -------
+    partials_warning : str or None
+        The warning text.
+    """
     parts = [p for d in directories for p in find_partials(d)]
     if not parts:
         return None
@@ -117,8 +148,19 @@ def partials_warning(*directories: str | os.PathLike) -> str | None:
     )
 
 
+@fill(_DOC)
 def warn_partials(*directories: str | os.PathLike) -> str | None:
-    """Emit :func:`partials_warning` of ``directories`` as a :class:`PartialFileWarning`; returns it."""
+    """Emit :func:`partials_warning` of ``directories`` as a :class:`PartialFileWarning`; returns it.
+
+    Parameters
+    ----------
+    %(directories)s
+
+    Returns
+    -------
+    warn_partials : str or None
+        The warning text.
+    """
     import warnings
 
     text = partials_warning(*directories)

@@ -32,9 +32,26 @@ from scipy.special import pbdv
 from itvms.checks import positive
 from itvms.contact.elastoplastic import critical_interference, normal_density, plasticity_index, summit_nodes
 from itvms.contact.surface import SurfaceStats
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = ["gw_integral", "gw_load", "gw_stiffness", "gw_area_fraction", "GreenwoodWilliamson"]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "stats_E_star_A_n": """\
+stats : SurfaceStats
+    Composite surface statistics (n, β, σ_s).
+E_star : float
+    Hertz contact modulus E* = E'/2, Pa.
+A_n : float
+    Nominal contact area, m².""",
+    "d_stats": """\
+d : float
+    Separation between the mean plane of the summits and the flat, m.
+stats : SurfaceStats
+    Composite surface statistics (n, β, σ_s).""",
+}
 
 _SQRT_2PI = math.sqrt(2.0 * math.pi)
 #: above this standardised separation every F_k underflows to 0 (exp(-t²/2) < 1e-300)
@@ -52,6 +69,11 @@ def gw_integral(k: float, t: float) -> float:
         Exponent, k > -1 (0.5, 1 and 1.5 are the GW stiffness, area and load).
     t : float
         Standardised separation d / σ_s.
+
+    Returns
+    -------
+    gw_integral : float
+        F_k(t) (dimensionless).
 
     Notes
     -----
@@ -81,6 +103,7 @@ def _check(name: str, v: float, unit: str) -> float:
     return float(v)
 
 
+@fill(_DOC)
 def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     """Asperity load W_a at separation d, N.
 
@@ -88,12 +111,12 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     ----------
     d : float
         Separation between the mean plane of the summits and the flat, m (may be negative).
-    stats : SurfaceStats
-        Composite surface statistics (n, β, σ_s).
-    E_star : float
-        Hertz contact modulus E* = E'/2, Pa.
-    A_n : float
-        Nominal contact area, m².
+    %(stats_E_star_A_n)s
+
+    Returns
+    -------
+    gw_load : float
+        W_a, N.
     """
     E_star = _check("E_star", E_star, "Pa")
     A_n = _check("A_n (nominal area)", A_n, "m^2")
@@ -102,8 +125,21 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     return c * gw_integral(1.5, d / s)
 
 
+@fill(_DOC)
 def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
-    """Asperity normal contact stiffness k_r = -dW_a/dd at separation d, N/m (arguments: :func:`gw_load`)."""
+    """Asperity normal contact stiffness k_r = -dW_a/dd at separation d, N/m (arguments: :func:`gw_load`).
+
+    Parameters
+    ----------
+    d : float
+        Separation between the mean plane of the summits and the flat, m.
+    %(stats_E_star_A_n)s
+
+    Returns
+    -------
+    gw_stiffness : float
+        k_r, N/m.
+    """
     E_star = _check("E_star", E_star, "Pa")
     A_n = _check("A_n (nominal area)", A_n, "m^2")
     s = stats.sigma_s
@@ -111,10 +147,20 @@ def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> fl
     return c * gw_integral(0.5, d / s)
 
 
+@fill(_DOC)
 def gw_area_fraction(d: float, stats: SurfaceStats) -> float:
     """Real-to-nominal contact area ratio τ = A_r / A_n = π n β σ_s F_1(d/σ_s) (-).
 
     Not clipped: GW (no interaction between summits) becomes meaningless as τ approaches 1.
+
+    Parameters
+    ----------
+    %(d_stats)s
+
+    Returns
+    -------
+    gw_area_fraction : float
+        τ (dimensionless).
     """
     s = stats.sigma_s
     return math.pi * stats.n_asperity * stats.beta * s * gw_integral(1.0, d / s)

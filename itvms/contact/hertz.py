@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 
 from itvms.checks import positive
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -25,12 +26,37 @@ __all__ = [
     "dry_hertz_stiffness",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "w_R_E_reduced": """\
+w : float
+    Load per unit face width, N/m.
+R : float
+    Equivalent radius of curvature, m.
+E_reduced : float
+    EHL reduced modulus E' (= 2 E*), Pa.""",
+}
+
 
 def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float | None = None) -> float:
     """EHL reduced modulus E' = 2 / [(1 - ν1²)/E1 + (1 - ν2²)/E2], Pa (the paper's E_e).
 
     Note the factor 2: E' is twice the Hertz contact modulus E* of Johnson (1985). Gear 2 defaults to gear 1;
     with one material E' = E/(1 - ν²) (Table 1 steel, 212 GPa and 0.289: 231.3 GPa).
+
+    Parameters
+    ----------
+    E1 : float
+        Young's modulus of gear 1, Pa.
+    nu1 : float
+        Poisson's ratio of gear 1.
+    E2, nu2 : float, optional
+        The same of gear 2 (default: gear 1's).
+
+    Returns
+    -------
+    reduced_modulus : float
+        E', Pa.
     """
     E1 = positive("E1", E1, "Pa")
     E2 = E1 if E2 is None else positive("E2", E2, "Pa")
@@ -41,17 +67,18 @@ def reduced_modulus(E1: float, nu1: float, E2: float | None = None, nu2: float |
     return 2.0 / ((1.0 - nu1**2) / E1 + (1.0 - nu2**2) / E2)
 
 
+@fill(_DOC)
 def hertz_half_width(w: float, R: float, E_reduced: float) -> float:
     """Hertz half-width of a line contact b_H = (8 w R / (π E'))^(1/2), m.
 
     Parameters
     ----------
-    w : float
-        Load per unit face width, N/m.
-    R : float
-        Equivalent radius of curvature, m.
-    E_reduced : float
-        EHL reduced modulus E' (= 2 E*), Pa.
+    %(w_R_E_reduced)s
+
+    Returns
+    -------
+    hertz_half_width : float
+        b_H, m.
     """
     w = positive("w (load per unit length)", w, "N/m")
     R = positive("R (equivalent radius)", R, "m")
@@ -59,18 +86,39 @@ def hertz_half_width(w: float, R: float, E_reduced: float) -> float:
     return math.sqrt(8.0 * w * R / (math.pi * E_reduced))
 
 
+@fill(_DOC)
 def hertz_line_contact(w: float, R: float, E_reduced: float) -> tuple[float, float]:
     """Hertz half-width b_H and peak pressure p_H = 2 w / (π b_H) of a line contact, (m, Pa).
 
     The pressure is p_H (1 - x²/b_H²)^(1/2); arguments as :func:`hertz_half_width` (Johnson 1985,
     Eqs. 4.43 and 4.45 with E* = E'/2).
+
+    Parameters
+    ----------
+    %(w_R_E_reduced)s
+
+    Returns
+    -------
+    hertz_line_contact : tuple of float
+        ``(b_H, p_H)``: half-width, m, and peak pressure, Pa.
     """
     b = hertz_half_width(w, R, E_reduced)
     return b, 2.0 * w / (math.pi * b)
 
 
+@fill(_DOC)
 def hertz_max_pressure(w: float, R: float, E_reduced: float) -> float:
-    """Maximum Hertz pressure p_H = 2 w / (π b_H), Pa (mean pressure over the zone is w / (2 b_H))."""
+    """Maximum Hertz pressure p_H = 2 w / (π b_H), Pa (mean pressure over the zone is w / (2 b_H)).
+
+    Parameters
+    ----------
+    %(w_R_E_reduced)s
+
+    Returns
+    -------
+    hertz_max_pressure : float
+        p_H, Pa.
+    """
     return hertz_line_contact(w, R, E_reduced)[1]
 
 
@@ -87,6 +135,11 @@ def dry_hertz_stiffness(E: float, nu: float, face_width: float) -> float:
         Poisson ratio, in [0, 0.5).
     face_width : float
         Face width b, m.
+
+    Returns
+    -------
+    dry_hertz_stiffness : float
+        k_h, N/m.
     """
     E = positive("E (Young's modulus)", E, "Pa")
     face_width = positive("face_width", face_width, "m")

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from itvms.docstrings import fill
 from itvms.plots import STIFFNESS_LABEL, legend_outside, save_figure, shade_contact, wrapped_deg
 from itvms.plots import pyplot as _plt
 
@@ -23,9 +24,25 @@ __all__ = [
     "plot_contact_modes",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "window_periods_return_figure": """\
+window_periods : float
+    Shown mesh periods.
+return_figure : bool
+    Leave the figure open and return it too.""",
+    "return_figure": """\
+return_figure : bool
+    Leave the figure open and return it too.""",
+    "path": """\
+path : path
+    Image file (PNG).""",
+}
+
 _XLABEL = "rotation angle of the cracked gear (°)"
 
 
+@fill(_DOC)
 def plot_curves(
     path: str | Path,
     curves: Mapping[str, tuple[np.ndarray, np.ndarray]],
@@ -44,6 +61,30 @@ def plot_curves(
     contact spans are shaded and the cracked tooth's meshing interval is marked (see
     :func:`itvms.plots.shade_contact`); otherwise thin lines mark the mesh periods. The legend sits to
     the right of the axes. Returns the path (and the open figure when ``return_figure``).
+
+    Parameters
+    ----------
+    %(path)s
+    curves : mapping
+        ``{label: (angle_rad, k_N_per_m)}``.
+    title : str
+        Figure title.
+    mesh_period_deg : float, optional
+        Mesh period, deg.
+    window_deg : tuple of float, optional
+        Shown angle range, deg.
+    styles : sequence of str, optional
+        Line styles per curve.
+    ylabel : str
+        Y-axis label.
+    meshing_interval_deg : float, optional
+        The cracked tooth's meshing interval, deg.
+    %(return_figure)s
+
+    Returns
+    -------
+    plot_curves : pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
     fig, ax = plt.subplots(figsize=(9.0, 4.0), dpi=130, layout="constrained")
@@ -72,11 +113,24 @@ def _meshing_interval_deg(curve) -> float:
     return math.degrees(curve.contact_ratio * curve.mesh_period)
 
 
+@fill(_DOC)
 def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_figure: bool = False):
     """Healthy vs cracked curve of a :class:`itvms.stiffness.StiffnessResult` around the cracked tooth.
 
     Shades the double-tooth contact spans and marks the cracked tooth's meshing interval. Returns the
     path (and the open figure when ``return_figure``).
+
+    Parameters
+    ----------
+    %(path)s
+    result : itvms.stiffness.StiffnessResult
+        Healthy and cracked curves (N/m over rad).
+    %(window_periods_return_figure)s
+
+    Returns
+    -------
+    plot_healthy_cracked : pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     h, c = result.healthy, result.cracked
     T = math.degrees(c.mesh_period)
@@ -94,6 +148,7 @@ def plot_healthy_cracked(path, result, *, window_periods: float = 3.0, return_fi
     )
 
 
+@fill(_DOC)
 def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return_figure: bool = False):
     """Ensemble mean of the healthy and cracked curves with their shaded 5–95 % bands.
 
@@ -101,6 +156,20 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
     narrow band is readable. ``result`` (a :class:`itvms.stiffness.StiffnessResult`, any realisation)
     gives the mesh period and the meshing interval; ``ensemble`` is an
     :class:`itvms.ensemble.EnsembleResult`. Returns the path (and the open figure when ``return_figure``).
+
+    Parameters
+    ----------
+    %(path)s
+    result : itvms.stiffness.StiffnessResult
+        Any realisation (mesh period, meshing interval).
+    ensemble : itvms.ensemble.EnsembleResult
+        The ensemble (N/m).
+    %(window_periods_return_figure)s
+
+    Returns
+    -------
+    plot_ensemble : pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
     c = result.cracked
@@ -146,6 +215,7 @@ def plot_ensemble(path, result, ensemble, *, window_periods: float = 3.0, return
     return save_figure(fig, path, return_figure=return_figure)
 
 
+@fill(_DOC)
 def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool = False):
     """Paper Figs 6/7 analogue: (a)-(c) healthy vs cracked per model, (d) cracked under the three models.
 
@@ -153,6 +223,20 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
     Double-tooth contact spans are shaded and the cracked tooth's meshing interval is marked in every
     panel; the legends are figure-level, below the panels. Returns the path (and the open figure when
     ``return_figure``).
+
+    Parameters
+    ----------
+    %(path)s
+    results : mapping
+        ``{model label: StiffnessResult}``.
+    crack_type : str
+        ``"root"`` or ``"surface"``.
+    %(return_figure)s
+
+    Returns
+    -------
+    plot_model_comparison : pathlib.Path or tuple
+        The path, or ``(path, figure)`` with ``return_figure``.
     """
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.2), dpi=120, sharex=True, layout="constrained")
@@ -193,12 +277,26 @@ def plot_model_comparison(path, results, crack_type: str, *, return_figure: bool
     return save_figure(fig, path, return_figure=return_figure)
 
 
+@fill(_DOC)
 def plot_contact_modes(path, results: Mapping[str, StiffnessResult], *, title: str | None = None) -> Path:
     """Dry / paper / series I-TVMS over the mesh cycle: (a) healthy, (b) cracked (``model.contact`` modes).
 
     ``results`` maps a legend label (e.g. ``"dry (Hertz)"``, ``"paper (default): k_r + k_o"``,
     ``"series: Hertz + (k_r + k_o)"``) to an :class:`itvms.stiffness.StiffnessResult`; the window spans one
     mesh period before to 2.5 after the cracked tooth enters contact. The legend sits below the panels.
+
+    Parameters
+    ----------
+    %(path)s
+    results : mapping
+        ``{legend label: StiffnessResult}``.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    plot_contact_modes : pathlib.Path
+        ``path``.
     """
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), dpi=120, sharey=True)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from itvms.checks import positive
 from itvms.contact.ehl.lubricant import Lubricant, roelands_alpha
+from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
 __all__ = [
@@ -26,6 +27,13 @@ __all__ = [
     "dowson_higginson_hmin",
     "dimensionless_groups",
 ]
+
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "w": """\
+w, R, u, E_reduced : float
+    Load per length [N/m], reduced radius [m], entrainment (mean) speed [m/s], reduced modulus [Pa].""",
+}
 
 
 #: Pan & Hamrock (1989) central film h_c/R = C W^eW U^eU G^eG as (C, eW, eU, eG)
@@ -48,12 +56,34 @@ def _alpha_eta0(alpha, eta0) -> tuple[float, float]:
 
 
 def dimensionless_groups(w: float, R: float, u: float, E_reduced: float, eta0: float, alpha: float):
-    """Return (W, U, G) = (w/(E'R), eta0 u/(E'R), alpha E'), all dimensionless."""
+    """The dimensionless load, speed and material groups of a line contact (Dowson & Higginson 1966).
+
+    Parameters
+    ----------
+    w : float
+        Load per unit length, N/m.
+    R : float
+        Reduced radius of curvature, m.
+    u : float
+        Entrainment (mean rolling) speed, m/s.
+    E_reduced : float
+        Reduced modulus E', Pa.
+    eta0 : float
+        Ambient viscosity, Pa s.
+    alpha : float
+        Pressure-viscosity coefficient, 1/Pa.
+
+    Returns
+    -------
+    dimensionless_groups : tuple of float
+        ``(W, U, G) = (w/(E'R), eta0 u/(E'R), alpha E')``, all dimensionless.
+    """
     w, R, u = positive("w", w), positive("R", R), positive("u", u)
     E, eta0, alpha = positive("E_reduced", E_reduced), positive("eta0", eta0), positive("alpha", alpha)
     return w / (E * R), eta0 * u / (E * R), alpha * E
 
 
+@fill(_DOC)
 def pan_hamrock(
     w: float, R: float, u: float, E_reduced: float, alpha: float | Lubricant, *, eta0: float | None = None
 ) -> tuple[float, float]:
@@ -64,8 +94,7 @@ def pan_hamrock(
 
     Parameters
     ----------
-    w, R, u, E_reduced : float
-        Load per length [N/m], reduced radius [m], entrainment (mean) speed [m/s], reduced modulus [Pa].
+    %(w)s
     alpha : float or Lubricant
         Pressure-viscosity coefficient [1/Pa], or a :class:`Lubricant`, in which case
         alpha = :func:`roelands_alpha` (lubricant) and eta0 = lubricant.eta0_Pas.
@@ -89,12 +118,24 @@ def pan_hamrock(
     return hc, hmin
 
 
+@fill(_DOC)
 def dowson_higginson_hmin(
     w: float, R: float, u: float, E_reduced: float, alpha: float | Lubricant, *, eta0: float | None = None
 ) -> float:
     """Minimum film thickness of a smooth line contact, Dowson-Higginson: h_min/R = 2.65 U^0.70 G^0.54 W^-0.13.
 
-    Arguments as :func:`pan_hamrock`; returns h_min [m].
+    Parameters
+    ----------
+    %(w)s
+    alpha : float or Lubricant
+        Pressure-viscosity coefficient [1/Pa], or a :class:`Lubricant` (as in :func:`pan_hamrock`).
+    eta0 : float, optional
+        Ambient viscosity [Pa s]; required (keyword) when ``alpha`` is a number.
+
+    Returns
+    -------
+    dowson_higginson_hmin : float
+        h_min [m].
 
     References
     ----------
