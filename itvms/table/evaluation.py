@@ -94,43 +94,51 @@ def scalar_function(coef: tuple[np.ndarray, ...], n: int, load_N: np.ndarray | N
         ``f(theta, load=None) -> float`` (unit of the array); bad input raises :class:`TableError`.
     """
     a, s, a2, s2, bc = coef
-    n_loads = 1 if load_N is None else int(load_N.size)
     inv_h = n / TWO_PI
     bcl = [float(v) if math.isfinite(v) else 9.0 for v in bc]  # 9.0: never reached (d < 1)
-    floor = math.floor
-
-    def _bad_theta(theta):
-        return TableError(f"theta must be a finite angle (rad); got {theta!r}")
-
     # coefficients interleaved per cell (and row): one cell's numbers sit next to each other
     # in memory, index 2 (j L + i) -> a, +1 -> s, +2 / +3 -> a, s of the next load row
     C = np.stack([a.T, s.T], axis=-1).ravel().tolist()
     C2 = np.stack([a2.T, s2.T], axis=-1).ravel().tolist()
+    if load_N is None or int(load_N.size) == 1:
+        return _angle_function(C, C2, bcl, n, inv_h)
+    return _angle_load_function(C, C2, bcl, n, inv_h, load_N.tolist())
 
-    if load_N is None or n_loads == 1:
 
-        def k_of_theta(theta: float, load: float | None = None) -> float:
-            try:
-                x = theta * inv_h
-                fl = floor(x)
-            except (TypeError, ValueError, OverflowError):
-                raise _bad_theta(theta) from None
-            d = x - fl
-            j = fl % n
-            b = bcl[j]
-            o = 2 * j
-            if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
-                return C2[o] + C2[o + 1] * d
-            return C[o] + C[o + 1] * d
+def _bad_theta(theta: Any) -> TableError:
+    return TableError(f"theta must be a finite angle (rad); got {theta!r}")
 
-        return k_of_theta
 
-    F = load_N.tolist()
+def _angle_function(C: list, C2: list, bcl: list, n: int, inv_h: float) -> Callable[..., float]:
+    """``k(theta)`` of a table without a load axis (:func:`scalar_function`)."""
+    floor = math.floor
+
+    def k_of_theta(theta: float, load: float | None = None) -> float:
+        try:
+            x = theta * inv_h
+            fl = floor(x)
+        except (TypeError, ValueError, OverflowError):
+            raise _bad_theta(theta) from None
+        d = x - fl
+        j = fl % n
+        b = bcl[j]
+        o = 2 * j
+        if b < 2.0 and d >= b - ((x if x >= 0.0 else -x) + n) * _SNAP:
+            return C2[o] + C2[o + 1] * d
+        return C[o] + C[o + 1] * d
+
+    return k_of_theta
+
+
+def _angle_load_function(C: list, C2: list, bcl: list, n: int, inv_h: float, F: list) -> Callable[..., float]:
+    """``k(theta, load)`` of a table with a load axis ``F`` (N), linear in the load (:func:`scalar_function`)."""
+    n_loads = len(F)
     f0, f_last = F[0], F[-1]
     inv_df = [1.0 / (F[i + 1] - F[i]) for i in range(len(F) - 1)]
     stride = 2 * n_loads
     last = 2 * (n_loads - 2)
     bisect_right = bisect.bisect_right
+    floor = math.floor
 
     # load: a mesh force in N; anything else (None, NaN, a string) raises TableError below
     def k_of_theta_load(theta: float, load: Any = None) -> float:
