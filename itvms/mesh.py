@@ -410,6 +410,12 @@ def mesh_stiffness(
         Total normal mesh force, N (default: T / r_b1).
     tol, max_iter : float, int
         Convergence of the fixed point of a load-dependent contact compliance.
+
+    Returns
+    -------
+    MeshCurve
+        The angle grid (rad), the mesh stiffness ``k`` (N/m), the pair loads (N), the excitation
+        ``e`` (m) and the exact angles of the discontinuities.
     """
     pair = model.pair
     gear_name = angle_gear or model.crack_gear

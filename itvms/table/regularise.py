@@ -62,13 +62,34 @@ def smoothstep(t: np.ndarray) -> np.ndarray:
 
     ``phi(0) = phi'(0) = phi'(1) = 0``, ``phi(1) = 1`` and ``phi(1 - t) = 1 - phi(t)`` (antisymmetric
     about ``t = 1/2``).
+
+    Parameters
+    ----------
+    t : array_like
+        Position across a blend window, dimensionless (0 at its start, 1 at its end).
+
+    Returns
+    -------
+    ndarray
+        ``phi(t)``, dimensionless, in [0, 1], the shape of ``t``.
     """
     t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
     return t * t * (3.0 - 2.0 * t)
 
 
 def bump(s: np.ndarray) -> np.ndarray:
-    """C1 mean-correction shape ``psi(s) = (1 - s^2)^2`` on [-1, 1], zero outside (psi = psi' = 0 at ±1)."""
+    """C1 mean-correction shape ``psi(s) = (1 - s^2)^2`` on [-1, 1], zero outside (psi = psi' = 0 at ±1).
+
+    Parameters
+    ----------
+    s : array_like
+        Position across a blend window, dimensionless (-1 at its start, 0 at the jump, 1 at its end).
+
+    Returns
+    -------
+    ndarray
+        ``psi(s)``, dimensionless, in [0, 1], the shape of ``s``.
+    """
     s = np.asarray(s, dtype=float)
     return np.where(np.abs(s) < 1.0, (1.0 - s * s) ** 2, 0.0)
 
@@ -84,7 +105,20 @@ SNAP_CELLS = 1e-9
 def grid_position(p: float, n: int) -> float:
     """Position ``p / h`` of the angle ``p`` on an ``n``-point grid, in cells, snapped to an integer
     when within ``SNAP_CELLS`` of one (so a breakpoint computed at a sample angle sits on that sample,
-    whatever the rounding; that sample then carries the right-hand value)."""
+    whatever the rounding; that sample then carries the right-hand value).
+
+    Parameters
+    ----------
+    p : float
+        Angle, rad.
+    n : int
+        Grid points over one revolution.
+
+    Returns
+    -------
+    float
+        Position in cells, ``p n / (2 pi)``, snapped to an integer within ``SNAP_CELLS``.
+    """
     x = float(p) * n / TWO_PI
     r = round(x)
     return float(r) if abs(x - r) <= SNAP_CELLS else x
@@ -99,6 +133,20 @@ def check_segments(breakpoints: np.ndarray, n: int, *, name: str = "discontinuit
     """Raise :class:`TableError` unless every smooth segment between breakpoints holds >= 2 samples.
 
     The one-sided extrapolation at a breakpoint needs two samples on each side.
+
+    Parameters
+    ----------
+    breakpoints : array_like
+        Breakpoint angles, rad.
+    n : int
+        Grid points over one revolution.
+    name : str
+        Name of the breakpoints in the error message.
+
+    Raises
+    ------
+    TableError
+        If a segment between two breakpoints holds fewer than two samples.
     """
     bps = np.sort(np.asarray(breakpoints, dtype=float))
     if bps.size == 0:
@@ -158,6 +206,18 @@ def revolution_integral(k: np.ndarray, breakpoints: np.ndarray) -> np.ndarray:
 
     ``I = h sum_j [a beta + s beta^2/2 + a2 (1 - beta) + s2 (1 - beta^2)/2]`` with ``beta = min(bc, 1)``;
     linear in the samples for a fixed breakpoint set.
+
+    Parameters
+    ----------
+    k : ndarray, shape (L, N) or (N,)
+        Samples of the table over one revolution (one row per load), N/m.
+    breakpoints : ndarray
+        Breakpoint angles, rad.
+
+    Returns
+    -------
+    ndarray, shape (L,)
+        Integral of each row over one revolution, N/m * rad.
     """
     a, s, a2, s2, bc = cell_coefficients(np.atleast_2d(k), breakpoints)
     beta = np.minimum(bc, 1.0)
@@ -176,6 +236,20 @@ def plan_windows(discontinuities, width_rad: float, blend_kinds: set[str]) -> li
     A window is centred on its jump with half-width ``width_rad / 2``. Where it would reach another
     discontinuity (blended or not) it is shrunk symmetrically to half the distance to the nearest one
     (periodic distance), so windows never overlap each other nor another jump.
+
+    Parameters
+    ----------
+    discontinuities : sequence of dict
+        The table's discontinuities (``angle_rad``, ``kind``).
+    width_rad : float
+        Full width of a blend window, rad (<= 0: no windows).
+    blend_kinds : set of str
+        The kinds of discontinuity to blend (e.g. ``{"surface_crack"}``).
+
+    Returns
+    -------
+    list of BlendWindow
+        One window per blended discontinuity, shrunk where it would reach another one.
     """
     if width_rad <= 0.0 or not discontinuities:
         return []
@@ -204,6 +278,20 @@ def refine_factor(windows: list[BlendWindow], n: int, oversample: int | None) ->
 
     ``oversample=None`` picks the smallest such factor (1 without windows); an explicit factor is
     checked and a :class:`TableError` raised if it is too small.
+
+    Parameters
+    ----------
+    windows : list of BlendWindow
+        The blend windows (:func:`plan_windows`).
+    n : int
+        Grid points over one revolution.
+    oversample : int or None
+        Explicit refinement factor, or None to pick the smallest sufficient one.
+
+    Returns
+    -------
+    int
+        Refinement factor, >= 1.
     """
     if not windows:
         need = 1
@@ -235,6 +323,20 @@ def refine(k: np.ndarray, breakpoints: np.ndarray, m: int) -> np.ndarray:
 
     Each fine sample is the evaluation-contract value of the coarse table, so the evaluated curve
     (including the one-sided pieces at breakpoints) is unchanged; coarse samples are copied bit-exactly.
+
+    Parameters
+    ----------
+    k : ndarray, shape (L, N)
+        Samples of the table, N/m (or the unit of the array).
+    breakpoints : ndarray
+        Breakpoint angles, rad.
+    m : int
+        Integer refinement factor, >= 1.
+
+    Returns
+    -------
+    ndarray, shape (L, N m)
+        The samples on the refined grid, same unit as ``k``.
     """
     if m == 1:
         return k.copy()

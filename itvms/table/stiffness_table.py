@@ -52,6 +52,18 @@ _ARRAY_KEYS = ("angle_rad", "k_raw", "k", "breakpoints_rad")
 
 
 def canonical_grid(n: int) -> np.ndarray:
+    """The table's angle grid: ``n`` equally spaced angles from 0 over one revolution.
+
+    Parameters
+    ----------
+    n : int
+        Grid points over one revolution.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``2 pi j / n``, rad.
+    """
     return np.arange(n, dtype=float) * (TWO_PI / n)
 
 
@@ -62,11 +74,34 @@ def _json_default(o: Any) -> Any:
 
 
 def canonical_json(obj: Any) -> str:
+    """Canonical JSON of ``obj`` (sorted keys, no spaces, no NaN), the form the content hash reads.
+
+    Parameters
+    ----------
+    obj : object
+        A JSON-serialisable object (arrays as lists).
+
+    Returns
+    -------
+    str
+        The JSON text.
+    """
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False, default=_json_default)
 
 
 def normalise_metadata(metadata: Mapping[str, Any] | TableMetadata | None) -> dict:
-    """The metadata as a canonical JSON object (a :class:`TableMetadata` as its dict)."""
+    """The metadata as a canonical JSON object (a :class:`TableMetadata` as its dict).
+
+    Parameters
+    ----------
+    metadata : mapping, TableMetadata or None
+        The table's metadata.
+
+    Returns
+    -------
+    dict
+        The metadata as plain JSON types (empty for None).
+    """
     if metadata is None:
         return {}
     if isinstance(metadata, TableMetadata):
@@ -547,6 +582,15 @@ def _atomic_write(path: Path, write: Callable, *, binary: bool) -> None:
 
 
 def check_loads(loads: np.ndarray, name: str = "load_N") -> None:
+    """Raise :class:`TableError` unless ``loads`` is a 1-D, finite, positive, increasing load axis.
+
+    Parameters
+    ----------
+    loads : ndarray
+        Mesh forces of the load axis, N.
+    name : str
+        Name of the array in the error message.
+    """
     if loads.ndim != 1 or loads.size < 1:
         raise TableError(f"{name} must be a 1-D array of >= 1 mesh forces (N); got shape {loads.shape}")
     if not np.all(np.isfinite(loads)) or np.any(loads <= 0.0):
@@ -556,6 +600,15 @@ def check_loads(loads: np.ndarray, name: str = "load_N") -> None:
 
 
 def check_stiffness(name: str, v: np.ndarray) -> None:
+    """Raise :class:`TableError` naming the first sample of ``v`` that is not finite and > 0.
+
+    Parameters
+    ----------
+    name : str
+        Name of the array in the error message.
+    v : ndarray
+        Stiffness samples, N/m.
+    """
     bad = ~np.isfinite(v) | (v <= 0.0)
     if np.any(bad):
         idx = np.unravel_index(int(np.flatnonzero(bad.ravel())[0]), v.shape)
