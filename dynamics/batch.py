@@ -23,7 +23,7 @@ stacked error norm is the RMS over the ``B`` cases, so one case's local error ma
 times the tolerance of a single run.
 
 Batchable: constant speed, no backlash (one contact regime), no shooting, engine ``dop853``, tables
-without a load axis on one angle grid. :func:`simulate_batch` runs anything else one case at a time.
+without a load axis or a displacement excitation, on one angle grid. :func:`simulate_batch` runs anything else one case at a time.
 """
 
 from __future__ import annotations
@@ -84,6 +84,8 @@ def batch_reason(models: Sequence[GearModel], engine: str = "dop853", shooting: 
             return "the cases need one model and a constant speed"
         if m.p.backlash_m != 0.0 or m.has_load_axis:
             return "backlash or a load axis (not batched)"
+        if getattr(m, "e_of", None) is not None:
+            return "a table with a displacement excitation (not batched)"
         if m.p.omega_a != m0.p.omega_a or m.table.n_angles != m0.table.n_angles:
             return "the cases need one speed and one angle grid"
         if not all(np.array_equal(getattr(m, a), getattr(m0, a)) for a in _SHARED):

@@ -32,7 +32,7 @@ import numpy as np
 
 from dynamics.models import LINEAR, GearModel
 from itvms.table import TWO_PI
-from itvms.table.stiffness_table import _SNAP
+from itvms.table.evaluation import _SNAP
 
 __all__ = ["python_rhs", "c_rhs"]
 

@@ -66,6 +66,20 @@ def start_values(
     :func:`dynamics.models.make_model` (static equilibrium at t = 0). ``overrides`` replaces values by
     FMU variable name.
 
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m.
+    params : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    overrides : mapping, optional
+        ``{FMU variable: value}`` (SI).
+
+    Returns
+    -------
+    start_values : dict
+        ``{FMU variable: value}`` (SI).
+
     Raises
     ------
     ConfigError
@@ -236,7 +250,7 @@ def build_fmu(
 
     Returns
     -------
-    list of Path
+    build_fmu : list of Path
 
     Raises
     ------

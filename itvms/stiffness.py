@@ -20,8 +20,16 @@ from itvms.config import Config
 from itvms.contact.conjunction import SeriesContact
 from itvms.contact.contact_map import asperity_summary, build_contact_map
 from itvms.contact.hertz import dry_hertz_stiffness
+from itvms.docstrings import fill
 from itvms.geometry import GearPair
 from itvms.mesh import ContactModel, MeshCurve, MeshModel, build_mesh_model, mesh_stiffness
+from itvms.stiffness_summary import (
+    CURVE_STATS_KEYS,
+    curve_stats,
+    excitation_record,
+    film_summary,
+    partner_effect,
+)
 from itvms.table import make_table
 
 __all__ = [
@@ -39,18 +47,52 @@ __all__ = [
     "table_from_curves",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "cfg_healthy": """\
+cfg : itvms.config.Config
+    Run configuration.
+healthy : bool
+    The healthy pair instead of the cracked one.""",
+    "cfg": """\
+cfg : itvms.config.Config
+    Run configuration.""",
+}
 
+
+@fill(_DOC)
 def model_label(cfg: Config) -> str:
-    """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``."""
+    """'dry', 'lubricated' or 'lubricated+rough' from ``[model]``.
+
+    Parameters
+    ----------
+    %(cfg)s
+
+    Returns
+    -------
+    model_label : str
+        The label.
+    """
     return assemble(cfg).model.label
 
 
+@fill(_DOC)
 def contact_model_for(cfg: Config, load: float | None = None) -> ContactModel | None:
     """The contact model named by ``[model]`` of ``cfg`` (None = dry Hertz, built by the mesh layer).
 
-    ``load``: the total normal mesh force the contact map is built around, N (default: that of the
-    operating torque). The contact does not depend on the crack, so the map is cached per set of
-    contact inputs (healthy and cracked curves, and studies over crack parameters, share it).
+    The contact does not depend on the crack, so the map is cached per set of contact inputs
+    (healthy and cracked curves, and studies over crack parameters, share it).
+
+    Parameters
+    ----------
+    %(cfg)s
+    load : float, optional
+        Total normal mesh force the contact map is built around, N (default: that of the operating torque).
+
+    Returns
+    -------
+    contact_model_for : ContactModel or None
+        The lubricated contact model (contact map), None for the dry Hertz contact.
     """
     return _contact_model(assemble(cfg), load)
 
@@ -130,84 +172,50 @@ class StiffnessResult:
             "max_reduction_single_pct": float(np.max(red[single])) if single.any() else 0.0,
             "max_reduction_double_pct": float(np.max(red[double])) if double.any() else 0.0,
         }
+        r = self.assembly.modification
+        if (
+            r.active
+        ):  # the loaded static transmission error of the relieved pair (docs/MODEL.md, "Tip relief")
+            out["modification"] = {
+                "kind": r.kind,
+                "gear": r.gear,
+                "amount_m": r.amount,
+                "length_m": r.length,
+                "healthy_ste_peak_to_peak_m": float(np.ptp(h.ste)),
+                "cracked_ste_peak_to_peak_m": float(np.ptp(c.ste)),
+                "healthy_excitation_max_m": float(np.max(h.excitation)),
+                "cracked_excitation_max_m": float(np.max(c.excitation)),
+            }
         out.update(self.extras.get("summary", {}))
         return out
 
 
-#: keys of :func:`curve_stats` (window_statistic_unit)
-CURVE_STATS_KEYS = (
-    "revolution_mean_N_per_m",
-    "revolution_min_N_per_m",
-    "revolution_max_N_per_m",
-    "meshing_interval_mean_N_per_m",
-    "meshing_interval_min_N_per_m",
-    "meshing_interval_max_N_per_m",
-    "single_region_mean_N_per_m",
-    "double_region_mean_N_per_m",
-)
-
-
-def curve_stats(k: np.ndarray, single: np.ndarray, double: np.ndarray) -> dict[str, float]:
-    """Statistics of one stiffness curve ``k`` (N/m) over the named windows (:data:`CURVE_STATS_KEYS`).
-
-    ``revolution_*``: all samples (one revolution of the angle gear); ``meshing_interval_*``: the
-    samples of ``single | double`` (the cracked tooth's meshing interval); ``single_region_mean`` /
-    ``double_region_mean``: the means over ``single`` / ``double``
-    (:meth:`itvms.mesh.MeshCurve.region_masks`). Apply the same masks to healthy and cracked curves.
-    """
-    k = np.asarray(k, dtype=float)
-    interval = single | double
-    out = {}
-    for window, sel in (("revolution", np.ones_like(k, dtype=bool)), ("meshing_interval", interval)):
-        v = k[sel]
-        out[f"{window}_mean_N_per_m"] = float(np.mean(v)) if v.size else math.nan
-        out[f"{window}_min_N_per_m"] = float(np.min(v)) if v.size else math.nan
-        out[f"{window}_max_N_per_m"] = float(np.max(v)) if v.size else math.nan
-    for region, sel in (("single", single), ("double", double)):
-        out[f"{region}_region_mean_N_per_m"] = float(np.mean(k[sel])) if sel.any() else math.nan
-    return out
-
-
-#: what the ``film`` entry of the summary is, per contact model (docs/INTERFACES.md)
-FILM_DEFINITIONS = {
-    "lubricated": (
-        "ehl_mean_film_thickness",
-        "mean film thickness over the Hertz zone of the smooth-surface isothermal EHL line-contact "
-        "solution (numerical Reynolds solve) at each tooth pair's contact point and load",
-    ),
-    "lubricated+rough": (
-        "mean_plane_separation",
-        "gap between the mean planes of the rough surfaces (GW separation + summit height) from "
-        "Johnson load sharing: the smooth EHL film of the fluid share of the load at the reduced "
-        "modulus of that share, the asperities carrying the rest; thicker than the smooth-EHL film",
-    ),
-}
-
-
-def film_summary(contact, healthy: MeshCurve, cracked: MeshCurve, label: str) -> dict:
-    """The ``film`` entry of the summary: which film, its definition and its range (m) over every
-    tooth pair in contact during the revolution, healthy and cracked."""
-    quantity, definition = FILM_DEFINITIONS[label]
-    lo_c, hi_c = contact.film_range(cracked)
-    lo_h, hi_h = contact.film_range(healthy)
-    return {
-        "quantity": quantity,
-        "definition": definition,
-        "healthy_min_m": lo_h,
-        "healthy_max_m": hi_h,
-        "cracked_min_m": lo_c,
-        "cracked_max_m": hi_c,
-    }
-
-
+@fill(_DOC)
 def mesh_model_for(cfg: Config, contact: ContactModel | None = None) -> MeshModel:
-    """:func:`itvms.mesh.build_mesh_model` of ``cfg``, dry unless ``contact`` is given."""
+    """:func:`itvms.mesh.build_mesh_model` of ``cfg``, dry unless ``contact`` is given.
+
+    Parameters
+    ----------
+    %(cfg)s
+    contact : ContactModel, optional
+        The lubricated contact model (None: dry Hertz).
+
+    Returns
+    -------
+    mesh_model_for : itvms.mesh.MeshModel
+        The mesh model (geometry, compliance, crack and contact; SI).
+    """
     return _mesh_model(assemble(cfg), contact)
 
 
 def _mesh_model(a: Assembly, contact: ContactModel | None, pair=None) -> MeshModel:
     return build_mesh_model(
-        a.pair() if pair is None else pair, a.material, a.crack, a.operating.torque, contact
+        a.pair() if pair is None else pair,
+        a.material,
+        a.crack,
+        a.operating.torque,
+        contact,
+        relief=a.modification,
     )
 
 
@@ -227,7 +235,7 @@ def compute_stiffness(
 
     Returns
     -------
-    StiffnessResult
+    compute_stiffness : StiffnessResult
         Curves in N/m; :meth:`StiffnessResult.summary` reduces them.
     """
     a = assemble(cfg)
@@ -284,34 +292,6 @@ def _curve(a: Assembly, *, load: float | None = None) -> tuple[MeshCurve, GearPa
     return mesh_stiffness(model, a.model.points_per_mesh, angle_gear=a.crack.gear, load=load), pair
 
 
-def partner_effect(healthy: MeshCurve, cracked: MeshCurve, contact) -> dict[str, float]:
-    """Load and film of the healthy tooth pair meshing beside the cracked one (double contact).
-
-    The paper (abstract, section 3.1) states that, combined with the healthy tooth, the crack raises
-    the contact load and thins the oil film. Here it follows from the load sharing: at the same angle
-    the healthy partner of the (softer) cracked pair carries more load than in the healthy mesh, so its
-    film is thinner. Returned: the largest relative load increase and film change of the partner (%).
-    """
-    ph, pc = healthy.extras["pairs"], cracked.extras["pairs"]
-    ct = cracked.crack_tooth
-    sel_c = pc["tooth"] != ct
-    rows_dbl = np.intersect1d(pc["row"][pc["tooth"] == ct], pc["row"][sel_c])
-    if rows_dbl.size == 0:
-        return {}
-    mc = sel_c & np.isin(pc["row"], rows_dbl)
-    mh = (ph["tooth"] != ct) & np.isin(ph["row"], rows_dbl)
-    key_c = pc["row"][mc] * 100000 + pc["tooth"][mc]
-    key_h = ph["row"][mh] * 100000 + ph["tooth"][mh]
-    oc, oh = np.argsort(key_c), np.argsort(key_h)
-    load_c, load_h = pc["load"][mc][oc], ph["load"][mh][oh]
-    s_pos = pc["s"][mc][oc]
-    film_c, film_h = contact.film(s_pos, load_c), contact.film(s_pos, load_h)
-    return {
-        "partner_load_increase_pct_max": float(np.max((load_c - load_h) / load_h) * 100.0),
-        "partner_film_change_pct_min": float(np.min((film_c - film_h) / film_h) * 100.0),
-    }
-
-
 def _table_metadata(a: Assembly, pair, label: str) -> dict:
     """Metadata of a stiffness table (docs/INTERFACES.md section 1; typed by :class:`itvms.table.TableMetadata`)."""
     geo = pair.summary()
@@ -352,11 +332,23 @@ def _table_metadata(a: Assembly, pair, label: str) -> dict:
     }
 
 
+@fill(_DOC)
 def healthy_of(cfg: Config) -> Config:
-    """The same run without the crack (``crack.type = "none"``)."""
+    """The same run without the crack (``crack.type = "none"``).
+
+    Parameters
+    ----------
+    %(cfg)s
+
+    Returns
+    -------
+    healthy_of : itvms.config.Config
+        The configuration with ``crack.type = "none"``.
+    """
     return cfg.with_(crack={"type": "none"})
 
 
+@fill(_DOC)
 def raw_table_curves(
     cfg: Config,
     *,
@@ -366,9 +358,21 @@ def raw_table_curves(
 ):
     """The unregularised curves of a stiffness table: ``(curve, k_raw, load_axis, pair)``.
 
-    ``curve`` is the curve at the operating torque (angle grid and discontinuities), ``k_raw`` its k
-    (shape (M,)) or, with a load axis ``loads_N`` (N; default ``cfg.table.loads_N``), one curve per
-    load (shape (n_loads, M)); ``load_axis`` is None without a load axis.
+    ``curve``: the curve at the operating torque (angle grid, discontinuities); ``k_raw``: its k, shape
+    (M,), or with a load axis one curve per load, shape (n_loads, M); ``load_axis``: None without one.
+
+    Parameters
+    ----------
+    %(cfg_healthy)s
+    loads_N : sequence of float, optional
+        Load axis, total normal mesh force, N (default ``cfg.table.loads_N``).
+    result : StiffnessResult, optional
+        A result of ``cfg`` already computed (reused for the curve at the operating torque).
+
+    Returns
+    -------
+    raw_table_curves : tuple
+        ``(curve, k_raw, load_axis, pair)``: the MeshCurve, k in N/m, the load axis in N (or None), the GearPair.
     """
     if healthy:
         cfg = healthy_of(cfg)
@@ -384,6 +388,7 @@ def raw_table_curves(
     return curve, curve.k, None, pair
 
 
+@fill(_DOC)
 def table_from_curves(
     cfg: Config,
     k_raw,
@@ -398,6 +403,25 @@ def table_from_curves(
     ``k_raw`` has the shape :func:`raw_table_curves` returns for the same ``loads_N``; the angle grid,
     discontinuities and metadata are those of ``cfg`` (healthy if ``healthy``), ``extra_metadata``
     is merged into the metadata.
+
+    Parameters
+    ----------
+    %(cfg)s
+    k_raw : array_like
+        Raw mesh stiffness, N/m, shape (M,) or (n_loads, M).
+    healthy : bool
+        Use the healthy pair's grid and metadata.
+    loads_N : sequence of float, optional
+        Load axis, N.
+    regularise_deg : float, optional
+        Width of the regularisation of the discontinuities, deg (default ``cfg.table.regularise_deg``).
+    extra_metadata : dict, optional
+        Merged into the table's metadata.
+
+    Returns
+    -------
+    table_from_curves : itvms.table.StiffnessTable
+        The table (k in N/m over the angle of the angle gear, rad).
     """
     if healthy:
         cfg = healthy_of(cfg)
@@ -423,9 +447,18 @@ def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg,
     width = a.table.regularise_deg if regularise_deg is None else float(regularise_deg)
     meta = _table_metadata(a, pair, a.model.label)
     meta.update(extra_metadata or {})
+    excitation = None
+    if a.modification.active:  # the displacement excitation e of the relieved pair (per load)
+        excitation = (
+            curve.excitation
+            if load_axis is None
+            else np.vstack([_curve(a, load=F)[0].excitation for F in load_axis])
+        )
+        meta["excitation"] = excitation_record(a.modification, curve.normal_load)
     return make_table(
         curve.angle,
         k_raw,
+        excitation_m=excitation,
         load_N=load_axis,
         discontinuities=list(curve.discontinuities),
         metadata=meta,
@@ -434,6 +467,7 @@ def _make(a: Assembly, curve: MeshCurve, k_raw, load_axis, pair, regularise_deg,
     )
 
 
+@fill(_DOC)
 def build_table(
     cfg: Config,
     *,
@@ -444,9 +478,21 @@ def build_table(
 ):
     """Stiffness table of the configured pair (cracked, or ``healthy``) for the dynamics and the FMU.
 
-    ``cfg`` is the run configuration. ``loads_N`` (total normal mesh force
-    values, N) adds a load axis; default ``cfg.table.loads_N``, empty = one curve at the operating
-    torque. ``regularise_deg`` defaults to ``cfg.table.regularise_deg``.
+    Parameters
+    ----------
+    %(cfg_healthy)s
+    loads_N : sequence of float, optional
+        Total normal mesh force values, N, of a load axis (default ``cfg.table.loads_N``; empty: one
+        curve at the operating torque).
+    regularise_deg : float, optional
+        Regularisation width, deg (default ``cfg.table.regularise_deg``).
+    result : StiffnessResult, optional
+        A result of ``cfg`` already computed.
+
+    Returns
+    -------
+    build_table : itvms.table.StiffnessTable
+        The table (k in N/m over the angle of the angle gear, rad; load axis in N).
     """
     curve, k_raw, load_axis, pair = raw_table_curves(cfg, healthy=healthy, loads_N=loads_N, result=result)
     a = assemble(healthy_of(cfg) if healthy else cfg)

@@ -24,8 +24,8 @@ RATE = 51200.0
 
 @pytest.fixture(scope="module")
 def baseline(tmp_path_factory):
-    from itvms.app import fmu as fmu_cli
-    from itvms.app.simulate import simulate_run
+    from itvms.app import cmd_fmu as fmu_cli
+    from itvms.pipeline.simulation import simulate_run
     from itvms.stiffness import build_table
 
     cfg = load_config(overrides=["dynamics.warmup_revs=0", "dynamics.duration_s=0.04"])
@@ -50,8 +50,8 @@ def test_fmu_with_no_start_values_reproduces_the_default_simulate_run(tmp_path):
     """Default `itvms simulate` (3 warm-up revolutions, then the record): the FMU started at t = 0 with its
     defaults runs the same warm-up inside its initialisation (dynamics.warmup_revs), so FMU time t
     corresponds to the record at t."""
-    from itvms.app import fmu as fmu_cli
-    from itvms.app.simulate import simulate_run
+    from itvms.app import cmd_fmu as fmu_cli
+    from itvms.pipeline.simulation import simulate_run
     from itvms.stiffness import build_table
 
     cfg = load_config(overrides=["dynamics.duration_s=0.03"])
