@@ -37,8 +37,8 @@ SET = [
 
 
 def _cases():
-    from itvms.app.simulate import params_for
     from itvms.config import load_config
+    from itvms.pipeline.simulation import params_for
     from itvms.stiffness import build_table
 
     cfgs = [load_config(overrides=[*SET, f"crack.depth_pct={d}"]) for d in DEPTHS]

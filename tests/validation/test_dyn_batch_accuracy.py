@@ -21,8 +21,8 @@ import pytest
 from dynamics.acquisition import SensorChain
 from dynamics.batch import simulate_batch
 from dynamics.integrate import simulate
-from itvms.app.simulate import params_for
 from itvms.config import load_config
+from itvms.pipeline.simulation import params_for
 from itvms.stiffness import build_table
 
 pytestmark = pytest.mark.slow
