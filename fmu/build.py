@@ -74,6 +74,8 @@ def start_values(
         Model parameters (SI).
     overrides : mapping, optional
         ``{FMU variable: value}`` (SI).
+    run : dynamics.run.RunSettings, optional
+        The scipy path's run settings (``dynamics.warmup_revs``, revolutions); default: the keys'.
 
     Returns
     -------
