@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from scipy.signal import upfirdn
 
-from dynamics.filters import AntiAliasFilter, design_antialias, interpolation_kernel, sdof_path
+from dynamics.filters import AntiAliasFilter, SdofPath, design_antialias, interpolation_kernel
 from dynamics.noise import seed_from
 from itvms.errors import ConfigError
 
@@ -282,32 +282,86 @@ def displacement_channel(result, chain: SensorChain) -> str:
     return chain.signal_for(result.params.model)
 
 
+#: internal samples of the measurement chain sampled and filtered at once: a long record is processed
+#: in blocks of this size (multiples of the oversampling factor), so the memory of the internal record
+#: (``f_int = M f_s``, e.g. 409.6 kHz) stays bounded whatever the duration
+INTERNAL_BLOCK = 1 << 18
+
+
+class _InternalRecord:
+    """The dense channel on the internal grid ``t0 + i / fs_int``, ``i < n``, read block by block;
+    before the recorded span the channel is continued by odd reflection about its first value
+    (warned)."""
+
+    def __init__(self, dense, name: str, t0: float, n: int, fs_int: float) -> None:
+        self.dense, self.name, self.t0, self.n, self.fs_int = dense, name, t0, n, fs_int
+        lo, hi = dense.span
+        self.lo = lo
+        self.warnings: list[str] = []
+        t_first, t_last = t0 + 0.0 / fs_int, t0 + (n - 1) / fs_int
+        if t_last > hi + 1e-12:
+            raise ConfigError(
+                f"the dense record ends at {hi:.6g} s, before the chain's post-roll to {t_last:.6g} s "
+                "(simulate with the chain's simulate_options)"
+            )
+        self.reflect = not t_first >= lo - 1e-12
+        if self.reflect:
+            if 2.0 * lo - t_first > hi:
+                raise ConfigError("the dense record is too short for the chain's pre-roll")
+            self.u0 = float(dense.sample(np.array([lo]), name)[0])
+            self.warnings.append(
+                f"measurement: the warm-up ({-lo:.3g} s before the record) is shorter than the chain's "
+                f"pre-roll ({-t0:.3g} s); the displacement is continued backwards by odd reflection"
+            )
+
+    def block(self, i0: int, i1: int) -> np.ndarray:
+        """Samples ``i0 <= i < i1``."""
+        t = self.t0 + np.arange(i0, i1) / self.fs_int
+        if not self.reflect:
+            return self.dense.sample(t, self.name)
+        inside = t >= self.lo
+        u = np.empty(t.size)
+        u[inside] = self.dense.sample(t[inside], self.name)
+        if not inside.all():
+            u[~inside] = 2.0 * self.u0 - self.dense.sample(2.0 * self.lo - t[~inside], self.name)
+        return u
+
+
 def _internal_record(dense, name: str, t0: float, n: int, fs_int: float) -> tuple[np.ndarray, list[str]]:
-    """The dense channel on ``t0 + i / fs_int``, ``i < n``; before the recorded span the channel is
-    continued by odd reflection about its first value (warned)."""
-    t = t0 + np.arange(n) / fs_int
-    lo, hi = dense.span
-    warn: list[str] = []
-    if t[-1] > hi + 1e-12:
-        raise ConfigError(
-            f"the dense record ends at {hi:.6g} s, before the chain's post-roll to {t[-1]:.6g} s "
-            "(simulate with the chain's simulate_options)"
-        )
-    if t[0] >= lo - 1e-12:
-        return dense.sample(t, name), warn
-    inside = t >= lo
-    u = np.empty(n)
-    u[inside] = dense.sample(t[inside], name)
-    u0 = float(dense.sample(np.array([lo]), name)[0])
-    mirror = 2.0 * lo - t[~inside]
-    if mirror.max() > hi:
-        raise ConfigError("the dense record is too short for the chain's pre-roll")
-    u[~inside] = 2.0 * u0 - dense.sample(mirror, name)
-    warn.append(
-        f"measurement: the warm-up ({-lo:.3g} s before the record) is shorter than the chain's pre-roll "
-        f"({-t0:.3g} s); the displacement is continued backwards by odd reflection"
-    )
-    return u, warn
+    """The dense channel on ``t0 + i / fs_int``, ``i < n``, whole (:class:`_InternalRecord`)."""
+    rec = _InternalRecord(dense, name, t0, n, fs_int)
+    return rec.block(0, n), rec.warnings
+
+
+def decimate_blocks(g: np.ndarray, M: int, blocks, n_in: int, k0: int, n_out: int) -> np.ndarray:
+    """``upfirdn(g, u, 1, M)[k0 : k0 + n_out]`` of a long input ``u`` (``n_in`` samples) given block
+    by block: ``blocks(i0, i1)`` returns ``u[i0:i1]``, called once per block in increasing order (a
+    recursive stage before the FIR may keep its state between calls).
+
+    Output ``k`` is ``sum_j g[j] u[k M - j]`` (``u = 0`` outside ``[0, n_in)``): each block is
+    filtered with the last ``ceil((len(g) - 1) / M) M`` samples of the previous one in front (zeros
+    before the first), so every output sees the same taps and samples as in the one-shot filter.
+    """
+    P = -(-(g.size - 1) // M)  # outputs of a block that reach back into the previous one
+    T = P * M
+    B = max(M, INTERNAL_BLOCK // M * M)
+    out = np.empty(n_out)
+    tail = np.zeros(T)
+    k_end = k0 + n_out
+    for s in range(0, n_in, B):
+        if s // M >= k_end:
+            break
+        e = min(s + B, n_in)
+        x = np.concatenate([tail, blocks(s, e)])
+        # outputs whose newest sample k M lies in [s, s + B): k = s / M ... ; x[0] is u[s - T]
+        ka = s // M
+        kb = (s + B) // M if e < n_in else -(-(n_in + g.size - 1) // M)
+        lo, hi = max(ka, k0), min(kb, k_end)
+        if hi > lo:
+            y = upfirdn(g, x, 1, M)
+            out[lo - k0 : hi - k0] = y[lo - ka + P : hi - ka + P]
+        tail = x[x.size - T :] if T else x[:0]
+    return out
 
 
 def measure(result, chain: SensorChain | None = None, key: str = "record") -> Measurement:
@@ -344,12 +398,17 @@ def filtered_stream(
     m = chain.margin(fs)
     i0 = m * M + D + (-2 * D) % M  # internal index of record time 0; (i0 + D) % M == 0
     n_int = i0 + (n - 1 + m) * M + D + 1
-    u, warns = _internal_record(source, name, -i0 / aa.internal_rate, n_int, aa.internal_rate)
+    rec = _InternalRecord(source, name, -i0 / aa.internal_rate, n_int, aa.internal_rate)
+    blocks = rec.block
     if chain.path == "sdof":
-        u = sdof_path(u, aa.internal_rate, chain.path_frequency_hz, chain.path_damping_ratio)
-    # upfirdn: out[k] = sum_j g[j] u[k M - j], centred on u[k M - D]; stream sample k sits at i0 + (k - m) M
+        path = SdofPath(aa.internal_rate, chain.path_frequency_hz, chain.path_damping_ratio)
+
+        def blocks(j0: int, j1: int) -> np.ndarray:
+            return path(rec.block(j0, j1))
+
+    # out[k] = sum_j g[j] u[k M - j], centred on u[k M - D]; stream sample k sits at i0 + (k - m) M
     n0 = (i0 - m * M + D) // M
-    return upfirdn(aa.acceleration, u, 1, M)[n0 : n0 + n + 2 * m].copy(), m, warns
+    return decimate_blocks(aa.acceleration, M, blocks, n_int, n0, n + 2 * m), m, rec.warnings
 
 
 def digitise(

@@ -129,7 +129,8 @@ class StepLog:
         self.t_lo = float(t_lo)
         self.t_hi = float(t_hi)
         self.names = tuple(names)
-        self._pieces: list[tuple[np.ndarray, np.ndarray, np.ndarray, tuple[Channel, ...], Any]] = []
+        self._pieces: list[tuple[np.ndarray, dict[str, np.ndarray]]] = []
+        self._units: dict[str, str] = {}
         self._cur: _Piece | None = None
         self._rhs: Callable | None = None
         self._model: Any = None  # the GearModel of the open segment
@@ -158,7 +159,12 @@ class StepLog:
         p.y.append(np.array(y, dtype=float))
 
     def close(self) -> None:
-        """End the open segment: evaluate the derivatives at its step ends and keep it as a piece."""
+        """End the open segment: evaluate the derivatives at its step ends and keep its channels.
+
+        Only the channels' values and derivatives at the step ends are kept (``3 x channels`` numbers
+        per step); the states and their derivatives are dropped here, so the record grows with the
+        channels, not with the model's states.
+        """
         p, rhs, model = self._cur, self._rhs, self._model
         self._cur = None
         if p is None or rhs is None or len(p.t) < 2 or p.t[-1] <= self.t_lo or p.t[0] >= self.t_hi:
@@ -167,27 +173,32 @@ class StepLog:
         Y = np.array(p.y).T  # (n, k)
         F = np.array([rhs(tk, yk) for tk, yk in zip(p.t, p.y, strict=True)]).T
         self.nfev += t.size
-        self._pieces.append((t, Y, F, channels_for(model, self.names), model))
+        chans = channels_for(model, self.names)
+        if not self._units:
+            self._units = {ch.name: ch.unit for ch in chans}
+        self._pieces.append((t, _channel_values(t, Y, F, chans, model)))
 
     def finish(self, t_ref: float = 0.0) -> DenseRecord:
         """The :class:`DenseRecord` of the collected pieces on the time axis ``t - t_ref``."""
-        pieces = []
-        for t, Y, F, chans, model in self._pieces:
-            nd = Y.shape[0] // 2
-            Z, V, A = Y[:nd], Y[nd:], F[nd:]
-            vals = {}
-            for ch in chans:
-                c0, c1, c2 = ch.w @ Z, ch.w @ V, ch.w @ A
-                if ch.angle:
-                    c0 = c0 + model.nominal_angle(t)
-                    c1 = c1 + model.nominal_speed(t)
-                    c2 = c2 + model._alpha_a
-                vals[ch.name] = np.vstack([c0, c1, c2])
-            pieces.append((t - t_ref, vals))
-        units = {}
-        if self._pieces:
-            units = {ch.name: ch.unit for ch in self._pieces[0][3]}
-        return DenseRecord(pieces=tuple(pieces), units=units, nfev=self.nfev)
+        pieces = tuple((t - t_ref, vals) for t, vals in self._pieces)
+        self._pieces = []  # the record owns them now (a log is finished once)
+        return DenseRecord(pieces=pieces, units=dict(self._units), nfev=self.nfev)
+
+
+def _channel_values(t: np.ndarray, Y: np.ndarray, F: np.ndarray, chans, model) -> dict[str, np.ndarray]:
+    """Value, first and second derivative ``(3, k)`` of each channel at the step ends ``t`` of one
+    piece from the states ``Y = [z, z']`` and their derivatives ``F = [z', z'']`` (``(n, k)``)."""
+    nd = Y.shape[0] // 2
+    Z, V, A = Y[:nd], Y[nd:], F[nd:]
+    vals = {}
+    for ch in chans:
+        c0, c1, c2 = ch.w @ Z, ch.w @ V, ch.w @ A
+        if ch.angle:
+            c0 = c0 + model.nominal_angle(t)
+            c1 = c1 + model.nominal_speed(t)
+            c2 = c2 + model._alpha_a
+        vals[ch.name] = np.vstack([c0, c1, c2])
+    return vals
 
 
 @dataclass(frozen=True, eq=False)

@@ -40,6 +40,7 @@ __all__ = [
     "design_antialias",
     "second_derivative_weights",
     "sdof_path",
+    "SdofPath",
     "InterpolationKernel",
     "interpolation_kernel",
 ]
@@ -200,18 +201,36 @@ def design_antialias(
     )
 
 
+class SdofPath:
+    """The single-DOF transmissibility with natural frequency ``fn`` Hz and damping ratio ``zeta`` at
+    the rate ``fs`` Hz (bilinear transform pre-warped at ``fn``), applied to a stream block by block:
+    the filter starts in the steady state of the first sample and keeps its state between calls, so
+    the blocks give the samples of one call on the whole stream."""
+
+    def __init__(self, fs: float, fn: float, zeta: float) -> None:
+        if not (0.0 < fn < 0.5 * fs):
+            raise ConfigError(f"sensor.path_frequency_hz must be in (0, {0.5 * fs:g}) Hz; got {fn!r}")
+        if not (0.0 < zeta <= 1.0):
+            raise ConfigError(f"sensor.path_damping_ratio must be in (0, 1]; got {zeta!r}")
+        wn = 2.0 * fs * math.tan(math.pi * fn / fs)  # pre-warped
+        self.b, self.a = bilinear([2.0 * zeta * wn, wn * wn], [1.0, 2.0 * zeta * wn, wn * wn], fs=fs)
+        self._zi: np.ndarray | None = None
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        """The next block of the filtered stream."""
+        if x.size == 0:
+            return np.empty(0)
+        if self._zi is None:
+            self._zi = lfilter_zi(self.b, self.a) * x[0]
+        y, self._zi = lfilter(self.b, self.a, x, zi=self._zi)
+        return y
+
+
 def sdof_path(x: np.ndarray, fs: float, fn: float, zeta: float) -> np.ndarray:
     """``x`` (uniform at ``fs`` Hz) through the single-DOF transmissibility with natural frequency
     ``fn`` Hz and damping ratio ``zeta`` (bilinear transform pre-warped at ``fn``); the filter starts
-    in the steady state of the first sample."""
-    if not (0.0 < fn < 0.5 * fs):
-        raise ConfigError(f"sensor.path_frequency_hz must be in (0, {0.5 * fs:g}) Hz; got {fn!r}")
-    if not (0.0 < zeta <= 1.0):
-        raise ConfigError(f"sensor.path_damping_ratio must be in (0, 1]; got {zeta!r}")
-    wn = 2.0 * fs * math.tan(math.pi * fn / fs)  # pre-warped
-    b, a = bilinear([2.0 * zeta * wn, wn * wn], [1.0, 2.0 * zeta * wn, wn * wn], fs=fs)
-    y, _ = lfilter(b, a, x, zi=lfilter_zi(b, a) * x[0])
-    return y
+    in the steady state of the first sample (:class:`SdofPath` on the whole record)."""
+    return SdofPath(fs, fn, zeta)(x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,7 +258,7 @@ class InterpolationKernel:
         h = 2.0 * fc * np.sinc(2.0 * fc * tau) * w
         return h / np.sum(h, axis=1, keepdims=True)
 
-    def __call__(self, x: np.ndarray, u: np.ndarray, chunk: int = 32768) -> np.ndarray:
+    def __call__(self, x: np.ndarray, u: np.ndarray, chunk: int = 4096) -> np.ndarray:
         """``x`` (uniform samples along its last axis; several records may be stacked) read at the
         fractional sample positions ``u`` (``K - 1 <= u <= x.shape[-1] - K - 1``)."""
         K = self.half_width

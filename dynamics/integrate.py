@@ -289,8 +289,7 @@ class Integrator:
         if i_s:  # pragma: no cover - defensive
             raise ConfigError(f"sample times before the start time {t!r}")
         ts_list = ts.tolist()
-        chunks: list[dict] = []
-        state_chunks: list[np.ndarray] = []
+        record = _SampleRecord(t_samples, m)
         same_time_events = 0
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # scipy warns on idid < 0; we raise instead
@@ -371,10 +370,9 @@ class Integrator:
                             i_s += 1
                         if target >= t1:
                             break
+                _release(r)
                 if seg_t:
-                    Y = np.array(seg_y).T
-                    chunks.append(m.outputs(seg, np.array(seg_t), Y))
-                    state_chunks.append(Y)
+                    record.add(m, seg, np.array(seg_t), np.array(seg_y).T)
                 if not hit:
                     t = t1
                     y = np.array(r.y)
@@ -399,7 +397,7 @@ class Integrator:
                 t = t_new
                 if not np.all(np.isfinite(y)):
                     raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
-        return y, _samples(t_samples, i_s, chunks, state_chunks, m)
+        return y, record.finish(i_s)
 
     def _after_event(self, kind: str, t_new: float, t: float, same_time: int, g: int | None, regime: int):
         """Count the event ``kind`` found at ``t_new`` (after ``t``); return the updated
@@ -472,6 +470,7 @@ class Integrator:
         if not abs(step) <= 1e-13 * max(1.0, abs(tk)):  # pragma: no cover - not converged
             tk = hi
             yk = state(tk)
+        _release(r)
         return tk, yk
 
     def _run_solve_ivp(self, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
@@ -479,8 +478,7 @@ class Integrator:
         t, y, g, regime = self._start(t0, y0)
         ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
         i_s = 0
-        chunks: list[dict] = []
-        state_chunks: list[np.ndarray] = []
+        record = _SampleRecord(t_samples, m)
         p = m.p
         t_rev = p.revolution_period
         same_time_events = 0
@@ -535,9 +533,7 @@ class Integrator:
             n_got = len(sol.t)
             got = min(n_got, n_s)
             if got:
-                Y = sol.y[:, :got]
-                chunks.append(m.outputs(seg, np.asarray(sol.t[:got]), Y))
-                state_chunks.append(Y.copy())
+                record.add(m, seg, np.asarray(sol.t[:got]), sol.y[:, :got])
                 i_s += got
             if sol.status == 1:
                 hit = [i for i, te in enumerate(sol.t_events) if te.size]
@@ -554,16 +550,56 @@ class Integrator:
                 y = np.array(sol.y[:, n_got - 1], dtype=float)
             if not np.all(np.isfinite(y)):
                 raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
-        return y, _samples(t_samples, i_s, chunks, state_chunks, m)
+        return y, record.finish(i_s)
 
 
-def _samples(t_samples, n_recorded: int, chunks: list[dict], state_chunks: list[np.ndarray], m: GearModel):
-    """The recorded samples of a run (None without sample times), checked complete."""
-    if t_samples is None:
-        return None
-    if n_recorded != np.size(t_samples):  # pragma: no cover - defensive
-        raise ConvergenceError(f"recorded {n_recorded} of {np.size(t_samples)} samples")
-    return _concat(chunks, state_chunks, m)
+def _release(r: ode) -> None:
+    """Drop the work arrays, the callback and the solver state of a finished ``scipy.integrate.ode``
+    DOP853 integrator: each one stays referenced after its last call (one per segment and per event
+    location), so their buffers would otherwise grow with the length of the run."""
+    it = r._integrator
+    it.call_args = None
+    it.work = None
+    it.iwork = None
+    it.solout = None
+
+
+class _SampleRecord:
+    """The outputs and states of a run at its sample times, written in place segment by segment
+    (preallocated: no per-segment pieces kept and joined at the end)."""
+
+    def __init__(self, t_samples, m: GearModel) -> None:
+        self.n = -1 if t_samples is None else int(np.size(t_samples))
+        self.i = 0
+        self.out: dict[str, np.ndarray] | None = None
+        self.states = np.empty((m.n, max(self.n, 0)))
+        self.names = tuple(m.output_units)
+
+    def add(self, m: GearModel, seg: Segment, t: np.ndarray, Y: np.ndarray) -> None:
+        """The samples at the times ``t`` of segment ``seg`` with the states ``Y`` (n, len(t))."""
+        if self.n < 0:
+            return
+        vals = m.outputs(seg, t, Y)
+        if self.out is None:
+            self.out = {k: np.empty(self.n, dtype=np.asarray(v).dtype) for k, v in vals.items()}
+        i, j = self.i, self.i + t.size
+        for k, v in vals.items():
+            a = self.out[k]
+            if not np.can_cast(np.asarray(v).dtype, a.dtype, casting="safe"):
+                a = self.out[k] = a.astype(np.result_type(a, v))
+            a[i:j] = v
+        self.states[:, i:j] = Y
+        self.i = j
+
+    def finish(self, n_recorded: int):
+        """The recorded samples (None without sample times), checked complete."""
+        if self.n < 0:
+            return None
+        if n_recorded != self.n or self.i != self.n:  # pragma: no cover - defensive
+            raise ConvergenceError(f"recorded {n_recorded} of {self.n} samples")
+        out = dict(self.out) if self.out is not None else {k: np.empty(0) for k in self.names}
+        out["_states"] = self.states
+        return out
 
 
 def _log_steps(log: StepLog, rhs, m: GearModel, sol) -> None:
@@ -592,16 +628,6 @@ def _time_to_angle(dtheta: float, speed: float, alpha: float) -> float:
     if disc < 0.0 or speed + math.sqrt(max(disc, 0.0)) <= 0.0:
         return math.inf
     return 2.0 * dtheta / (speed + math.sqrt(disc))
-
-
-def _concat(chunks: list[dict], state_chunks: list[np.ndarray], m: GearModel) -> dict:
-    if not chunks:
-        out = {k: np.empty(0) for k in m.output_units}
-        out["_states"] = np.empty((m.n, 0))
-        return out
-    out = {k: np.concatenate([c[k] for c in chunks]) for k in chunks[0]}
-    out["_states"] = np.concatenate(state_chunks, axis=1)
-    return out
 
 
 # ---------------------------------------------------------------------------------------- shooting

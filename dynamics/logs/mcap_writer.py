@@ -23,7 +23,7 @@ import json
 import math
 import os
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, Literal
 
@@ -106,12 +106,22 @@ class _CaseStream:
         self.n = 0
         self.t_last = -math.inf
 
-    def write(self, t: np.ndarray, values: Mapping[str, np.ndarray], block: int) -> None:
-        """Write samples ``t`` (display-unit ``values`` by field) as blocks of ``block`` samples."""
+    def write(
+        self,
+        t: np.ndarray,
+        values: Mapping[str, np.ndarray] | Callable[[int, int], Mapping[str, np.ndarray]],
+        block: int,
+    ) -> None:
+        """Write samples ``t`` (display-unit ``values`` by field) as blocks of ``block`` samples.
+
+        ``values`` is a mapping of whole arrays or ``values(i0, i1)``, the fields of the samples
+        ``i0 <= i < i1``: then only one block is converted at a time (no whole scaled copies).
+        """
+        get = values if callable(values) else (lambda i0, i1: {k: v[i0:i1] for k, v in values.items()})
         for i0 in range(0, t.size, block):
             i1 = min(i0 + block, t.size)
             ns = self.epoch + round(float(t[i0]) * 1e9)
-            msg = {"t_s": t[i0:i1], **{k: v[i0:i1] for k, v in values.items()}}
+            msg = {"t_s": t[i0:i1], **get(i0, i1)}
             self.f.message(self.cid, ns, msg)
             if self.tid is not None:
                 self.f.message(self.tid, ns, {"t_s": t[i0:i1]})
@@ -184,16 +194,17 @@ def _write_signals(f: McapFile, rec: Recording) -> int:
         suffix = types.setdefault(key, "" if not types else str(len(types) + 1))
         stream = _CaseStream(f, c, rec.start_epoch_ns, suffix, time_axis=i == 0)
         with gc_paused():
-            stream.write(c.t, {ch.field: c.display_values(ch.name) for ch in c.channels}, block)
+            stream.write(c.t, c.display_block, block)
         n = max(n, stream.n)
         if i > 0 and "dte" in c.signals and "dte" in ref.signals:
-            d = c.signals["dte"][1] - ref.signals["dte"][1]
+            dte, dte_ref = c.signals["dte"][1], ref.signals["dte"][1]
             cid = f.channel(delta_topic(c.name), DELTA)
             for i0 in range(0, c.t.size, block):
+                i1 = i0 + block
                 f.message(
                     cid,
                     rec.start_epoch_ns + round(float(c.t[i0]) * 1e9),
-                    {"delta_dte_um": d[i0 : i0 + block] * 1e6},
+                    {"delta_dte_um": (dte[i0:i1] - dte_ref[i0:i1]) * 1e6},
                 )
     return n
 

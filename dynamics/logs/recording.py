@@ -87,6 +87,15 @@ class CaseLog:
         v = self.signals[name][1]
         return v if c.display.scale == 1.0 else v * c.display.scale
 
+    def display_block(self, i0: int, i1: int) -> dict[str, np.ndarray]:
+        """The logged signals of the samples ``i0 <= i < i1`` in their display units, by field (what
+        the writers send block by block instead of whole scaled copies)."""
+        out = {}
+        for c in self.channels:
+            v = self.signals[c.name][1][i0:i1]
+            out[c.field] = v if c.display.scale == 1.0 else v * c.display.scale
+        return out
+
 
 @dataclass(frozen=True, eq=False)
 class Recording:

@@ -4,7 +4,8 @@ Entities (format 3; ``docs/model/logs.md``):
 
 * ``/<case>/signals``: one struct component ``itvms.Signals:values`` with a float32 field per logged
   signal in its display unit (``dte_um`` ...), sent with ``send_columns`` against ONE time column on
-  the duration timeline ``sim_time`` (ns since the end of the warm-up);
+  the duration timeline ``sim_time`` (ns since the end of the warm-up), in chunks of
+  :data:`SEND_BLOCK` samples (the record is streamed, never copied whole);
 * ``/<case>/delta_dte``: ΔDTE to the first case, µm (struct ``itvms.Delta:values``, same timeline);
 * ``/<case>/spectrum``, ``/<case>/average/{tsa,residual,difference}``, ``/<case>/stiffness/k``: static
   ``BarChart`` over order / angle (deg); markers under ``/markers``;
@@ -55,13 +56,33 @@ def _struct(pa, fields: dict[str, np.ndarray]):
     )
 
 
-def _signals(rec_stream, rr, pa, c: CaseLog, time_col) -> None:
-    st = _struct(pa, {ch.field: c.display_values(ch.name) for ch in c.channels})
-    rec_stream.send_columns(
-        entity(c.name, "signals"),
-        indexes=time_col,
-        columns=rr.DynamicArchetype.columns(archetype="itvms.Signals", components={"values": st}),
-    )
+#: samples per ``send_columns`` call of the time histories: the columns go out in chunks of this
+#: many samples (1.28 s at 51.2 kHz), so no whole-record float32 copy is built
+SEND_BLOCK = 65536
+
+
+def _signals(rec_stream, rr, pa, c: CaseLog, ref: CaseLog, t: np.ndarray) -> None:
+    """The time histories of case ``c`` (and its ΔDTE to ``ref``) in chunks of :data:`SEND_BLOCK`."""
+    delta = c is not ref and "dte" in c.signals and "dte" in ref.signals
+    for i0 in range(0, t.size, SEND_BLOCK):
+        i1 = min(i0 + SEND_BLOCK, t.size)
+        time_col = [rr.TimeColumn(TIMELINE, duration=t[i0:i1])]
+        st = _struct(pa, c.display_block(i0, i1))
+        rec_stream.send_columns(
+            entity(c.name, "signals"),
+            indexes=time_col,
+            columns=rr.DynamicArchetype.columns(archetype="itvms.Signals", components={"values": st}),
+        )
+        if delta:
+            d = (c.signals["dte"][1][i0:i1] - ref.signals["dte"][1][i0:i1]) * 1e6
+            rec_stream.send_columns(
+                entity(c.name, "delta_dte"),
+                indexes=time_col,
+                columns=rr.DynamicArchetype.columns(
+                    archetype="itvms.Delta", components={"values": _struct(pa, {"delta_dte_um": d})}
+                ),
+            )
+        rec_stream.flush()  # to the file before the next chunk: rerun's queue holds at most one
 
 
 def _bars(
@@ -286,17 +307,8 @@ def write_recording_rrd(
         rs.log(
             "/run/metadata", rr.TextDocument(_metadata_markdown(rec), media_type="text/markdown"), static=True
         )
-        time_col = [rr.TimeColumn(TIMELINE, duration=rec.t)]
-        ref = rec.reference
         for c in rec.cases:
-            _signals(rs, rr, pa, c, time_col)
-            if c is not ref and "dte" in c.signals and "dte" in ref.signals:
-                d = _struct(pa, {"delta_dte_um": (c.signals["dte"][1] - ref.signals["dte"][1]) * 1e6})
-                rs.send_columns(
-                    entity(c.name, "delta_dte"),
-                    indexes=time_col,
-                    columns=rr.DynamicArchetype.columns(archetype="itvms.Delta", components={"values": d}),
-                )
+            _signals(rs, rr, pa, c, rec.reference, rec.t)
         _views(rs, rr, rec)
         rs.send_property(
             STATUS_PROPERTY,
