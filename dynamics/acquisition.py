@@ -399,12 +399,15 @@ def filtered_stream(
     i0 = m * M + D + (-2 * D) % M  # internal index of record time 0; (i0 + D) % M == 0
     n_int = i0 + (n - 1 + m) * M + D + 1
     rec = _InternalRecord(source, name, -i0 / aa.internal_rate, n_int, aa.internal_rate)
-    blocks = rec.block
-    if chain.path == "sdof":
-        path = SdofPath(aa.internal_rate, chain.path_frequency_hz, chain.path_damping_ratio)
+    path = (
+        SdofPath(aa.internal_rate, chain.path_frequency_hz, chain.path_damping_ratio)
+        if chain.path == "sdof"
+        else None
+    )
 
-        def blocks(j0: int, j1: int) -> np.ndarray:
-            return path(rec.block(j0, j1))
+    def blocks(j0: int, j1: int) -> np.ndarray:
+        u = rec.block(j0, j1)
+        return u if path is None else path(u)
 
     # out[k] = sum_j g[j] u[k M - j], centred on u[k M - D]; stream sample k sits at i0 + (k - m) M
     n0 = (i0 - m * M + D) // M

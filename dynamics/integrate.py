@@ -261,7 +261,7 @@ class Integrator:
         return ConvergenceError(
             f"more than max_nfev = {self.max_nfev} right-hand-side evaluations before t = {t:.6g} s "
             f"(end {t1:.6g} s): the model is too stiff for {self.method} at rtol={self.rtol:g} "
-            "(check bearing/shaft stiffness) or max_nfev is too small"
+            "(check bearing/shaft stiffness) or the budget dynamics.max_nfev is too small"
         )
 
     def _event_functions(self, seg: Segment) -> list[tuple[str, float, object, object]]:
@@ -519,7 +519,7 @@ class Integrator:
                     f"more than max_nfev = {self.max_nfev} right-hand-side evaluations "
                     f"before t = {t_end:.6g} s "
                     f"(segment from t = {t:.6g} s, end {t1:.6g} s): the model is too stiff for {self.method} "
-                    f"at rtol={self.rtol:g} (check bearing/shaft stiffness) or max_nfev is too small"
+                    f"at rtol={self.rtol:g} (check bearing/shaft stiffness) or the budget dynamics.max_nfev is too small"
                 ) from None
             self.nfev += sol.nfev
             self.n_calls += 1
@@ -597,7 +597,9 @@ class _SampleRecord:
             return None
         if n_recorded != self.n or self.i != self.n:  # pragma: no cover - defensive
             raise ConvergenceError(f"recorded {n_recorded} of {self.n} samples")
-        out = dict(self.out) if self.out is not None else {k: np.empty(0) for k in self.names}
+        out: dict[str, np.ndarray] = dict(self.out) if self.out is not None else {}
+        if self.out is None:
+            out.update({k: np.empty(0) for k in self.names})
         out["_states"] = self.states
         return out
 
@@ -749,7 +751,7 @@ def simulate(
     warmup_revs: float = _RUN.warmup_revs,
     shooting: bool = _RUN.shooting,
     y0: np.ndarray | None = None,
-    max_nfev: int = 50_000_000,
+    max_nfev: int = _RUN.max_nfev,
     engine: str = _RUN.engine,
     progress: Callable[[float], object] | None = None,
     ramp_end_rad_s: float | None = None,
@@ -782,7 +784,8 @@ def simulate(
     y0 : ndarray, optional
         Initial state at ``t = 0`` (default: static equilibrium at angle 0).
     max_nfev : int
-        Budget of RHS evaluations (:class:`ConvergenceError` beyond).
+        Budget of RHS evaluations (:class:`ConvergenceError` beyond); default the ``dynamics.max_nfev``
+        key's (5e7).
     engine : {"auto", "dop853", "solve_ivp"}
         ``"dop853"``: scipy's compiled DOP853 (``scipy.integrate.ode``), about 4x faster;
         ``"solve_ivp"``: ``scipy.integrate.solve_ivp`` with ``method``; ``"auto"`` (default):
@@ -830,6 +833,7 @@ def simulate(
         ("duration_s", duration_s, 0.0, 1e4),
         ("rate_hz", rate_hz, 1.0, 1e8),
         ("warmup_revs", warmup_revs, 0.0, 1e4),
+        ("max_nfev", max_nfev, 1.0, 1e12),
     ):
         if not (isinstance(v, int | float) and math.isfinite(v) and lo <= v <= hi) or (
             name == "duration_s" and v <= 0.0

@@ -40,6 +40,8 @@ class RunSettings:
         Newton shooting for the periodic steady state.
     ramp_end_rad_s : float
         Pinion speed at the end of a run-up, rad/s (0 = constant speed; ``dynamics.ramp_end_rpm``).
+    max_nfev : int
+        Budget of right-hand-side evaluations of one simulation (``dynamics.max_nfev``).
     """
 
     method: str = _default("method")
@@ -51,6 +53,7 @@ class RunSettings:
     warmup_revs: float = _default("warmup_revs")
     shooting: bool = _default("shooting")
     ramp_end_rad_s: float = _default("ramp_end_rpm")
+    max_nfev: int = _default("max_nfev")
 
     @classmethod
     def of(cls, settings: Mapping[str, Any]) -> RunSettings:

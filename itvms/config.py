@@ -473,6 +473,15 @@ class DynamicsConfig:
         table=_N,
         doc="revolutions of the cracked gear integrated before the record",
     )
+    max_nfev: int = key(
+        50_000_000,
+        unit="1",
+        lo=1000,
+        hi=10**12,
+        table=_N,
+        doc="budget of right-hand-side evaluations of one simulation: refused up front when the estimate "
+        "exceeds it, stopped when the integration does (raise it for long records)",
+    )
     mesh_damping_ratio: float = key(0.07, unit="1", lo=0.0, hi=1.0, table=_N, doc="mesh damping ratio zeta_m")
     bearing_stiffness_N_m: float = key(
         6.6e8,

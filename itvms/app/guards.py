@@ -9,8 +9,9 @@ that says how to get a smaller problem:
   highest natural frequency f_max of the model (``dynamics.models.model_spec(params)
   .natural_frequencies(k_max)``), so the evaluations are about
   ``NFEV_PER_PERIOD x (1e-6 / rtol)^(1/6) x f_max x (warm-up + duration)`` (constant measured on the
-  baseline with DOP853: 120-190 evaluations per period of f_max at rtol 1e-6), against
-  :data:`NFEV_BUDGET` (the ``max_nfev`` default of :func:`dynamics.integrate.simulate`).
+  baseline with DOP853: 120-190 evaluations per period of f_max at rtol 1e-6), against the
+  ``dynamics.max_nfev`` key (default :data:`NFEV_BUDGET`, also the budget the integration itself
+  stops at); the message names the value to set to run it anyway.
 
 Plausibility (each a warning that also goes into the JSON summaries, or an error):
 
@@ -47,7 +48,7 @@ __all__ = [
 
 #: memory allowed for the recorded samples (signals and states), bytes
 RECORD_MEMORY_LIMIT_BYTES = 2 * 1024**3
-#: right-hand-side evaluations allowed for one simulation (= dynamics.integrate.simulate's max_nfev)
+#: default right-hand-side evaluations allowed for one simulation (the ``dynamics.max_nfev`` key's default)
 NFEV_BUDGET = 50_000_000
 #: RHS evaluations per period of the highest natural frequency at rtol = 1e-6 (DOP853, measured)
 NFEV_PER_PERIOD = 200.0
@@ -132,15 +133,18 @@ def check_simulation(table, params, options: dict[str, Any]) -> list[str]:
         )
 
     nfev, f_max = estimate_nfev(params, table, rtol=rtol, duration_s=duration, warmup_revs=warmup)
-    if nfev > NFEV_BUDGET:
+    budget = options.get("max_nfev", NFEV_BUDGET)
+    if nfev > budget:
         t_total = warmup * params.revolution_period + duration
+        need = 10 ** math.ceil(math.log10(1.2 * nfev))
         raise WorkLimitError(
             f"the simulation needs about {nfev:.2g} right-hand-side evaluations (~{nfev * _SECONDS_PER_NFEV:.2g} s; "
-            f"budget {NFEV_BUDGET:.2g}): highest natural frequency {f_max:.4g} Hz over {t_total:.4g} s "
-            f"(dynamics.warmup_revs = {warmup:g} revolutions of {params.revolution_period:.4g} s + "
-            f"dynamics.duration_s = {duration:g} s). Get a smaller problem with a shorter "
-            "dynamics.duration_s or dynamics.warmup_revs, a larger dynamics.rtol, or a softer "
-            "dynamics.bearing_stiffness_N_m / stiffness table (f_max grows as sqrt(k))"
+            f"budget dynamics.max_nfev = {budget:.2g}): highest natural frequency {f_max:.4g} Hz over "
+            f"{t_total:.4g} s (dynamics.warmup_revs = {warmup:g} revolutions of {params.revolution_period:.4g} s "
+            f"+ dynamics.duration_s = {duration:g} s). Raise the budget (--set dynamics.max_nfev={need:d}: "
+            "the memory of a run no longer grows with the evaluations, only the time), or get a smaller "
+            "problem with a shorter dynamics.duration_s or dynamics.warmup_revs, a larger dynamics.rtol, or "
+            "a softer dynamics.bearing_stiffness_N_m / stiffness table (f_max grows as sqrt(k))"
         )
 
     d0 = params.nominal_force / params.k_mean
