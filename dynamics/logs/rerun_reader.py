@@ -26,6 +26,7 @@ import numpy as np
 from dynamics.logs._common import LogError, decoding, zero_series
 from dynamics.logs.rerun_blueprint import SIGNALS_COMPONENT, TIMELINE
 from dynamics.logs.rerun_writer import FORMAT_VERSION, STATUS_PROPERTY
+from dynamics.logs.rrd_decode import decode
 
 __all__ = ["read_rrd", "rrd_cases"]
 
@@ -86,9 +87,15 @@ def _check(p: Path, props: dict[str, Any], status: dict[str, Any]) -> int:
     return version
 
 
-@decoding(".rrd")
 def rrd_cases(path: str | os.PathLike) -> list[str]:
-    """Case names of a (complete) format-3 ``.rrd`` log, in order."""
+    """Case names of a (complete) format-3 ``.rrd`` log, in order (decoded in a child process,
+    :mod:`dynamics.logs.rrd_decode`)."""
+    return decode("rrd_cases_here", path)
+
+
+@decoding(".rrd")
+def rrd_cases_here(path: str | os.PathLike) -> list[str]:
+    """:func:`rrd_cases` in this process (a damaged chunk can abort it: rerun-sdk 0.41)."""
     p = Path(path)
     chunks = _chunks(p)
     props, status = _properties(chunks)
@@ -97,11 +104,13 @@ def rrd_cases(path: str | os.PathLike) -> list[str]:
     return list(json.loads(props["cases"]))
 
 
-@decoding(".rrd")
 def read_rrd(
     path: str | os.PathLike, *, case: str | None = None
 ) -> tuple[np.ndarray, dict[str, tuple[str, np.ndarray]], dict[str, Any]]:
     """Read a time history written by :func:`~dynamics.logs.write_rrd` back (see the module docstring).
+
+    The file is decoded in a child process (:mod:`dynamics.logs.rrd_decode`): a chunk that makes
+    rerun-sdk's decoder abort ends in a :class:`LogError` naming the file, not in a crash.
 
     Parameters
     ----------
@@ -118,7 +127,20 @@ def read_rrd(
         name -> (SI unit, (n,) float64 values) in the written order; zero signals restored.
     metadata : dict
         The run metadata of the case.
+
+    Raises
+    ------
+    LogError
+        Not a whole itvms ``.rrd`` log, or corrupt (including a decoder abort).
     """
+    return decode("read_rrd_here", path, case=case)
+
+
+@decoding(".rrd")
+def read_rrd_here(
+    path: str | os.PathLike, *, case: str | None = None
+) -> tuple[np.ndarray, dict[str, tuple[str, np.ndarray]], dict[str, Any]]:
+    """:func:`read_rrd` in this process (a damaged chunk can abort it: rerun-sdk 0.41)."""
     p = Path(path)
     chunks = _chunks(p)
     props, status = _properties(chunks)

@@ -12,7 +12,6 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -86,6 +85,7 @@ from dynamics.logs import LogError, read_rrd
 good = Path(sys.argv[1]).read_bytes()
 rng = np.random.default_rng(int(sys.argv[2]))
 out = Path(sys.argv[1]).with_name("x.rrd")
+aborted = 0
 for _ in range(int(sys.argv[3])):
     data = bytearray(good)
     data[int(rng.integers(len(good)))] = int(rng.integers(256))
@@ -95,15 +95,17 @@ for _ in range(int(sys.argv[3])):
         try:
             t, signals, meta = read_rrd(out)
             assert t.ndim == 1 and all(len(v[1]) == t.size for v in signals.values())
-        except LogError:
-            pass
-print("ok")
+        except LogError as exc:
+            assert str(out) in str(exc), exc
+            aborted += "the decoder aborted" in str(exc)
+print("ok", aborted)
 """
 
 
 def test_one_byte_changed_rrd(tmp_path):
-    """In a child process: rerun-sdk's chunk decoder can abort the interpreter (a Rust panic) on a
-    damaged chunk, which no Python handler can turn into an error."""
+    """rerun-sdk's chunk decoder can abort the interpreter (a Rust panic) on a damaged chunk: the
+    reader decodes in a worker process, so the abort is one LogError naming the file and the process
+    that reads goes on (run in a child of the test, so that a regression cannot kill the test run)."""
     good = tmp_path / "good.rrd"
     good.write_bytes(_good("rrd"))
     r = subprocess.run(
@@ -113,12 +115,9 @@ def test_one_byte_changed_rrd(tmp_path):
         timeout=600,
         cwd=ROOT,
     )
-    if r.returncode < 0 or "Fatal Python error" in r.stderr:
-        pytest.xfail(
-            "known limitation: rerun-sdk 0.41 aborts the process on some damaged .rrd chunks "
-            f"(exit {r.returncode}; docs/ERRORS.md, LogError)"
-        )
-    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-2000:]
+    assert r.returncode == 0 and r.stdout.startswith("ok"), (r.returncode, r.stderr[-2000:])
+    # the seed damages chunks the decoder aborts on: the abort path itself is exercised
+    assert int(r.stdout.split()[1]) >= 1, "no decoder abort among the damaged files (seed no longer hits one)"
 
 
 def _one_byte_changed(kind, pos, byte, tmp_path):
