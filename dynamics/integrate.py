@@ -22,14 +22,10 @@ uniform resampling of the record from the solver's dense output.
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
-import signal
-import threading
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -42,6 +38,7 @@ from dynamics.models import BACK, DRIVE, GAP, REGIMES, GearModel, Segment, Speed
 from dynamics.params import DynamicsParameters
 from dynamics.result import SimulationResult
 from dynamics.run import RunSettings
+from dynamics.signals import signals_held
 from itvms.errors import ConfigError, ConvergenceError
 from itvms.table import TWO_PI
 
@@ -75,36 +72,6 @@ def _check_settings(method: str, rtol: float, atol: float) -> None:
 
 class _BudgetExceeded(Exception):
     pass
-
-
-@contextlib.contextmanager
-def _sigint_held() -> Iterator[list]:
-    """Hold SIGINT (and a Python SIGTERM handler) while scipy's compiled DOP853 calls back into Python;
-    yields a list that is non-empty when one arrived.
-
-    A KeyboardInterrupt raised inside the Fortran callback crashes ``scipy.integrate.ode`` (a hang, a
-    segmentation fault or a wrong ``ValueError``); the caller raises it after the call returns (one
-    output-sample interval later). Only Python's default handler is replaced (main thread).
-    """
-    got: list = []
-    held = []
-    if threading.current_thread() is threading.main_thread():
-        handler = signal.getsignal(signal.SIGINT)
-        if handler is signal.default_int_handler or callable(handler):  # Python's or the CLI's
-            held.append(signal.SIGINT)
-        if callable(signal.getsignal(signal.SIGTERM)):  # a Python SIGTERM handler (the CLI's) too
-            held.append(signal.SIGTERM)
-    if not held:
-        yield got
-        return
-    previous = {s: signal.signal(s, lambda signum, frame: got.append(signum)) for s in held}
-    try:
-        yield got
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
-        if signal.SIGTERM in got:  # delivered again, now to its own handler (after the call returned)
-            os.kill(os.getpid(), signal.SIGTERM)
 
 
 class Integrator:
@@ -343,8 +310,9 @@ class Integrator:
                 self.n_calls += 1
                 seg_t: list[float] = []
                 seg_y: list[np.ndarray] = []
-                # SIGINT held for the segment (not per call: installing a handler costs ~1 us)
-                with _sigint_held() as interrupted:
+                # SIGINT / SIGTERM held for the segment (not per call: installing a handler costs ~1 us);
+                # one that arrives stops the segment after the call and is delivered on leaving
+                with signals_held() as interrupted:
                     while True:
                         target = ts_list[i_s] if i_s < len(ts_list) and ts_list[i_s] <= t1 else t1
                         if target - r.t <= _TINY * max(1.0, abs(target)):
@@ -354,7 +322,7 @@ class Integrator:
                         else:
                             yk = r.integrate(target)
                             if interrupted:
-                                raise KeyboardInterrupt
+                                break
                             self.nfev += int(r._integrator.iwork[16])  # Hairer's NFCN of this call
                             code = r.get_return_code()
                         if code == -2 or self.nfev > self.max_nfev:
@@ -371,6 +339,8 @@ class Integrator:
                         if target >= t1:
                             break
                 _release(r)
+                if interrupted:  # delivered to a handler that did not stop the run: stop it here
+                    raise KeyboardInterrupt
                 if seg_t:
                     record.add(m, seg, np.array(seg_t), np.array(seg_y).T)
                 if not hit:
@@ -380,7 +350,7 @@ class Integrator:
                         log.close()
                     break
                 ta, ya, tb, yb = stop
-                with _sigint_held() as interrupted:
+                with signals_held() as interrupted:
                     cand = [self._locate(rhs, evs[i][2], evs[i][3], ta, ya, tb, yb) for i in hit]
                 if interrupted:
                     raise KeyboardInterrupt

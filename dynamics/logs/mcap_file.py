@@ -15,8 +15,6 @@ import gc
 import io
 import json
 import os
-import signal
-import threading
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -24,9 +22,10 @@ from typing import Any
 from dynamics.logs._common import LogError
 from dynamics.logs.codec import Codec, MessageDef
 from dynamics.logs.partials import remove_stale_partials
+from dynamics.signals import signals_held
 from itvms.atomic import commit_temp, unique_temp_path
 
-__all__ = ["McapFile", "incomplete_path", "sigint_deferred", "gc_paused", "package_version", "STATUSES"]
+__all__ = ["McapFile", "incomplete_path", "gc_paused", "package_version", "STATUSES"]
 
 #: values of the ``itvms.status`` record written by :meth:`McapFile.close`
 STATUSES = ("complete", "error", "interrupted")
@@ -65,33 +64,6 @@ class _FlushingStream:
 
     def flush(self) -> None:
         self._f.flush()
-
-
-@contextlib.contextmanager
-def sigint_deferred() -> Iterator[None]:
-    """Hold back SIGINT (Ctrl-C) while the writer's state is updated, then deliver it (main thread)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    received: list[int] = []
-
-    def _handler(signum, frame):  # noqa: ARG001
-        received.append(signum)
-
-    try:
-        old = signal.signal(signal.SIGINT, _handler)
-    except (ValueError, OSError):  # pragma: no cover - embedded interpreters
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-        if received:
-            if callable(old):
-                old(signal.SIGINT, None)
-            elif old == signal.SIG_DFL:
-                signal.raise_signal(signal.SIGINT)
 
 
 @contextlib.contextmanager
@@ -164,18 +136,18 @@ class McapFile:
         """Encode and add one message (log time = publish time; sequence = message index)."""
         data = self.codec.encode(self._defs[cid], values)
         seq = self._seq[cid]
-        with sigint_deferred():
+        with signals_held():
             self.writer.add_message(cid, int(log_time_ns), data, int(log_time_ns), seq % _SEQ_MOD)
             self._seq[cid] = seq + 1
 
     def metadata(self, name: str, record: Mapping[str, str]) -> None:
-        with sigint_deferred():
+        with signals_held():
             self.writer.add_metadata(name, dict(record))
 
     def attachment(self, name: str, media_type: str, log_time_ns: int, data: bytes) -> None:
         import time
 
-        with sigint_deferred():
+        with signals_held():
             self.writer.add_attachment(time.time_ns(), int(log_time_ns), name, media_type, data)
 
     def close(
@@ -195,7 +167,7 @@ class McapFile:
         self.closed = True
         target = self.path if status == "complete" else incomplete_path(self.path)
         try:
-            with sigint_deferred():
+            with signals_held():
                 self.writer.flush()  # the last chunk first: the status record is the data's last record
                 self.writer.add_metadata(
                     "itvms.status",

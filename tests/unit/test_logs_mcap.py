@@ -29,7 +29,7 @@ from dynamics.logs import (
     recover_mcap,
     write_mcap,
 )
-from dynamics.logs.mcap_file import sigint_deferred as _sigint_deferred
+from dynamics.signals import signals_held
 from tests.logs_support import FakeTable
 
 
@@ -240,7 +240,7 @@ def test_sigint_is_deferred_to_the_end_of_a_batch():
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         done = []
-        with pytest.raises(KeyboardInterrupt), _sigint_deferred():
+        with pytest.raises(KeyboardInterrupt), signals_held():
             signal.raise_signal(signal.SIGINT)
             done.append("after signal")  # still runs: the interrupt waits for the end of the block
         assert done == ["after signal"]
