@@ -56,5 +56,5 @@ def signals_held() -> Iterator[list[int]]:
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
-        for s in dict.fromkeys(got):  # each once, in arrival order, now to its own handler
-            signal.raise_signal(s)
+        for signum in dict.fromkeys(got):  # each once, in arrival order, now to its own handler
+            signal.raise_signal(signum)

@@ -14,6 +14,7 @@ as they were pickled.
 from __future__ import annotations
 
 import atexit
+import importlib
 import os
 import pickle
 import signal
@@ -132,8 +133,10 @@ def decode(function: str, path: Any, *args: Any, **kwargs: Any) -> Any:
 def _serve() -> None:
     """The worker: answer requests on stdin until it is closed."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C (and stops the worker)
-    from dynamics.logs import rerun_reader
     from dynamics.logs._common import LogError
+
+    # by name: the reader imports this module for decode(); the worker only dispatches to it
+    rerun_reader = importlib.import_module("dynamics.logs.rerun_reader")
 
     fin, fout = sys.stdin.buffer, sys.stdout.buffer
     while True:

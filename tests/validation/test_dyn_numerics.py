@@ -88,7 +88,7 @@ def test_solver_failure_raises_with_scipy_message(table, monkeypatch):
     from itvms.errors import ConvergenceError
 
     p = dyn_params(table, model="1dof")
-    import dynamics.integrate as di
+    import dynamics.integrate.ivp as di
 
     def failing(*a, **k):
         class R:
