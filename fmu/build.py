@@ -53,6 +53,20 @@ def start_values(
     state of :func:`dynamics.models.make_model` (static equilibrium at t = 0). ``overrides`` replaces
     values by FMU variable name.
 
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Mesh stiffness, N/m.
+    params : dynamics.params.DynamicsParameters
+        Model parameters (SI).
+    overrides : mapping, optional
+        ``{FMU variable: value}`` (SI).
+
+    Returns
+    -------
+    start_values : dict
+        ``{FMU variable: value}`` (SI).
+
     Raises
     ------
     ConfigError
@@ -163,7 +177,7 @@ def build_fmu(
 
     Returns
     -------
-    list of Path
+    build_fmu : list of Path
 
     Raises
     ------

@@ -43,6 +43,16 @@ _GENERIC = (
 def model_source(model: str) -> Path:
     """The C file of the equations of ``model``: ``fmu/c/models/<model>.c``.
 
+    Parameters
+    ----------
+    model : str
+        A key of :data:`dynamics.models.MODELS`.
+
+    Returns
+    -------
+    model_source : pathlib.Path
+        The C file.
+
     Raises
     ------
     FMUBuildError
@@ -79,7 +89,18 @@ def _c_array(values: np.ndarray) -> str:
 
 def c_name(name: str) -> str:
     """C identifier of a variable name (``der(x)`` -> ``der_x``, ``dynamics.backlash_m`` ->
-    ``dynamics_backlash_m``)."""
+    ``dynamics_backlash_m``).
+
+    Parameters
+    ----------
+    name : str
+        FMU variable name.
+
+    Returns
+    -------
+    c_name : str
+        The C identifier.
+    """
     return name.replace("(", "_").replace(")", "").replace(".", "_")
 
 
@@ -146,7 +167,7 @@ def generate_sources(
 
     Returns
     -------
-    list of str
+    generate_sources : list of str
         The names in ``dest`` (``models`` for the model's folder).
     """
     dest = Path(dest)
@@ -156,6 +177,8 @@ def generate_sources(
     equations = f"models/{model}.c"
     (dest / "models").mkdir(exist_ok=True)
     shutil.copyfile(model_source(model), dest / equations)
+    for header in sorted((C_DIR / "models").glob("*.h")):  # code shared by model files (bearings.h)
+        shutil.copyfile(header, dest / "models" / header.name)
     (dest / "vars.h").write_text(
         _vars_header(vars_, model, equations, guid, angle_gear, z_angle_gear), "utf-8"
     )

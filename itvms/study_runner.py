@@ -7,13 +7,11 @@ one healthy curve; a work item is a list of such cases and returns plain arrays,
 
 from __future__ import annotations
 
-import os
-import sys
 import threading
 import time
 import warnings
 from collections.abc import Mapping, Sequence
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -21,8 +19,10 @@ import numpy as np
 
 from itvms.assembly import assemble
 from itvms.config import Config, CrackConfig
+from itvms.docstrings import fill
 from itvms.errors import CrackError
 from itvms.mesh import build_mesh_model, mesh_stiffness
+from itvms.pool import run_pool
 from itvms.stiffness import contact_model_for
 
 __all__ = [
@@ -34,10 +34,30 @@ __all__ = [
     "run_jobs",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "cfgs_labels": """\
+cfgs : sequence of Config
+    The cases' configurations.
+labels : sequence of str
+    Their labels.""",
+}
+
 
 def contact_key(cfg: Config) -> Config:
     """``cfg`` without its crack (type ``none``, same cracked gear): what the healthy curve and the
-    contact model depend on. Cases with equal keys share one contact model and one healthy curve."""
+    contact model depend on. Cases with equal keys share one contact model and one healthy curve.
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        A case's configuration.
+
+    Returns
+    -------
+    contact_key : itvms.config.Config
+        The key.
+    """
     return replace(cfg, crack=CrackConfig(type="none", gear=cfg.crack.gear))
 
 
@@ -56,7 +76,7 @@ def compute_cases(jobs: Sequence[tuple[Config, str]]) -> list[dict[str, Any]]:
 
     Returns
     -------
-    list of dict
+    compute_cases : list of dict
         Per job: ``label``, ``angle`` (rad), ``k_healthy``, ``k_cracked`` (N/m), ``single``/``double``
         (bool masks over the cracked tooth's meshing interval), ``mesh_period`` (rad), ``model``,
         ``wall_s`` (wall time of the cracked curve: cracked-tooth compliance + load-shared mesh
@@ -134,7 +154,20 @@ def _compute_group(key: Config, jobs, shared_rec) -> list[dict[str, Any]]:
 
 
 def compute_case(cfg: Config, label: str = "") -> dict[str, Any]:
-    """Curves of one case as plain arrays (:func:`compute_cases` of a one-job group)."""
+    """Curves of one case as plain arrays (:func:`compute_cases` of a one-job group).
+
+    Parameters
+    ----------
+    cfg : itvms.config.Config
+        The case's configuration.
+    label : str
+        Case label.
+
+    Returns
+    -------
+    compute_case : dict
+        Angle (rad), healthy and cracked k (N/m), region masks, wall times (s).
+    """
     return compute_cases([(cfg, label)])[0]
 
 
@@ -192,6 +225,7 @@ class CaseCurves:
         return out
 
 
+@fill(_DOC)
 def plan_groups(
     cfgs: Sequence[Config], labels: Sequence[str], chunk: int | None = None
 ) -> list[list[tuple[Config, str]]]:
@@ -201,6 +235,17 @@ def plan_groups(
     with the integrated model (a contact map costs ~1-2 s, a cracked curve on it ~0.04 s). Smaller
     chunks spread a large group (the baseline's) over more workers at the price of rebuilding its
     contact model and healthy curve once per chunk. Items are returned biggest first.
+
+    Parameters
+    ----------
+    %(cfgs_labels)s
+    chunk : int, optional
+        Most cases per item.
+
+    Returns
+    -------
+    plan_groups : list of list of tuple
+        The work items ``[(cfg, label), ...]``.
     """
     unique: dict[Config, str] = {}
     for c, lab in zip(cfgs, labels, strict=True):
@@ -216,6 +261,7 @@ def plan_groups(
     return sorted(items, key=len, reverse=True)
 
 
+@fill(_DOC)
 def run_jobs(
     cfgs: Sequence[Config],
     labels: Sequence[str],
@@ -224,21 +270,29 @@ def run_jobs(
     desc: str,
     chunk: int | None = None,
 ) -> list[dict[str, Any]]:
-    """Run :func:`compute_cases` over ``cfgs`` (deduplicated, grouped) on ``executor``; input order."""
-    items = plan_groups(cfgs, labels, chunk)
-    own = executor is None
-    ex: Executor = ProcessPoolExecutor(max_workers=workers or os.cpu_count()) if own else executor  # type: ignore[assignment]
-    done: dict[Config, dict[str, Any]] = {}
-    try:
-        from tqdm import tqdm
+    """Run :func:`compute_cases` over ``cfgs`` (deduplicated, grouped) on ``executor``; input order.
 
-        futs: dict[Future, list[tuple[Config, str]]] = {ex.submit(compute_cases, it): it for it in items}
-        with tqdm(total=sum(map(len, items)), desc=desc, file=sys.stderr, disable=None, leave=False) as bar:
-            for f in as_completed(futs):
-                for (c, _), r in zip(futs[f], f.result(), strict=True):
-                    done[c] = r
-                bar.update(len(futs[f]))
-    finally:
-        if own:
-            ex.shutdown(wait=True, cancel_futures=True)
+    Parameters
+    ----------
+    %(cfgs_labels)s
+    executor : concurrent.futures.Executor or None
+        Where to run (None: a process pool of :func:`itvms.pool.run_pool`).
+    workers : int or None
+        Worker count of that pool.
+    desc : str
+        Label of the progress bar.
+    chunk : int, optional
+        Most cases per work item.
+
+    Returns
+    -------
+    run_jobs : list of dict
+        The curves of every case (:func:`compute_case`), in input order.
+    """
+    items = plan_groups(cfgs, labels, chunk)
+    outs = run_pool(compute_cases, items, workers=workers, executor=executor, desc=desc, weights=len)
+    done: dict[Config, dict[str, Any]] = {}
+    for it, out in zip(items, outs, strict=True):
+        for (c, _), r in zip(it, out, strict=True):
+            done[c] = r
     return [done[c] for c in cfgs]

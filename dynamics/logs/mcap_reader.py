@@ -15,6 +15,7 @@ import numpy as np
 from dynamics.logs._common import IncompleteLogWarning, LogError, decoding, zero_series
 from dynamics.logs.codec import CODECS, Field, MessageDef
 from dynamics.logs.mcap_writer import FORMAT, FORMAT_VERSION, TABLE_ATTACHMENT
+from itvms.docstrings import fill
 
 __all__ = [
     "read_mcap",
@@ -25,16 +26,48 @@ __all__ = [
     "table_topic",
 ]
 
+#: shared numpydoc parameter descriptions (:func:`itvms.docstrings.fill`)
+_DOC = {
+    "path": """\
+path : path
+    The MCAP file.""",
+    "case": """\
+case : str
+    Case name.""",
+}
+
 _MAGIC = b"\x89MCAP0\r\n"
 
 
+@fill(_DOC)
 def state_topic(case: str) -> str:
-    """Topic of the per-sample state messages of formats 1-2 (``/<case>/state``)."""
+    """Topic of the per-sample state messages of formats 1-2 (``/<case>/state``).
+
+    Parameters
+    ----------
+    %(case)s
+
+    Returns
+    -------
+    state_topic : str
+        The topic.
+    """
     return f"/{case}/state"
 
 
+@fill(_DOC)
 def table_topic(case: str) -> str:
-    """Topic of the stiffness-table message of format 2 (``/<case>/stiffness_table``)."""
+    """Topic of the stiffness-table message of format 2 (``/<case>/stiffness_table``).
+
+    Parameters
+    ----------
+    %(case)s
+
+    Returns
+    -------
+    table_topic : str
+        The topic.
+    """
     return f"/{case}/stiffness_table"
 
 
@@ -55,9 +88,20 @@ def _check_complete(path: Path) -> None:
         )
 
 
+@fill(_DOC)
 @decoding("MCAP")
 def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
-    """Metadata records of a finished MCAP file (name -> key/value strings; a repeated name keeps its last)."""
+    """Metadata records of a finished MCAP file (name -> key/value strings; a repeated name keeps its last).
+
+    Parameters
+    ----------
+    %(path)s
+
+    Returns
+    -------
+    read_mcap_records : dict
+        ``{record name: {key: value}}`` (strings).
+    """
     from mcap.reader import make_reader
 
     p = Path(path)
@@ -66,11 +110,23 @@ def read_mcap_records(path: str | os.PathLike) -> dict[str, dict[str, str]]:
         return {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
 
 
+@fill(_DOC)
 @decoding("MCAP")
 def read_mcap_table_npz(path: str | os.PathLike, case: str | None = None) -> bytes | None:
     """Bytes of the stiffness-table attachment (of ``case`` when the file holds several), or ``None``.
 
     Load it with ``numpy.load(io.BytesIO(data), allow_pickle=False)`` or ``StiffnessTable.load``.
+
+    Parameters
+    ----------
+    %(path)s
+    case : str, optional
+        Case name (None: the only or first one).
+
+    Returns
+    -------
+    read_mcap_table_npz : bytes or None
+        The ``.npz`` bytes of the table.
     """
     from mcap.reader import make_reader
 
@@ -92,9 +148,20 @@ def _signal_channels(summary) -> list:
     ]
 
 
+@fill(_DOC)
 @decoding("MCAP")
 def list_cases(path: str | os.PathLike) -> list[str]:
-    """Case names of the time histories in an MCAP log, in file order."""
+    """Case names of the time histories in an MCAP log, in file order.
+
+    Parameters
+    ----------
+    %(path)s
+
+    Returns
+    -------
+    list_cases : list of str
+        The case names.
+    """
     from mcap.reader import make_reader
 
     p = Path(path)

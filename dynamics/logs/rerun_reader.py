@@ -89,13 +89,35 @@ def _check(p: Path, props: dict[str, Any], status: dict[str, Any]) -> int:
 
 def rrd_cases(path: str | os.PathLike) -> list[str]:
     """Case names of a (complete) format-3 ``.rrd`` log, in order (decoded in a child process,
-    :mod:`dynamics.logs.rrd_decode`)."""
-    return decode("rrd_cases_here", path)
+    :mod:`dynamics.logs.rrd_decode`).
+
+    Parameters
+    ----------
+    path : path
+        The ``.rrd`` file.
+
+    Returns
+    -------
+    list of str
+        The case names.
+    """
+    return decode("_rrd_cases_here", path)
 
 
 @decoding(".rrd")
-def rrd_cases_here(path: str | os.PathLike) -> list[str]:
-    """:func:`rrd_cases` in this process (a damaged chunk can abort it: rerun-sdk 0.41)."""
+def _rrd_cases_here(path: str | os.PathLike) -> list[str]:
+    """:func:`rrd_cases` in this process (a damaged chunk can abort it: rerun-sdk 0.41).
+
+    Parameters
+    ----------
+    path : path
+        The ``.rrd`` file.
+
+    Returns
+    -------
+    list of str
+        The case names.
+    """
     p = Path(path)
     chunks = _chunks(p)
     props, status = _properties(chunks)
@@ -133,11 +155,11 @@ def read_rrd(
     LogError
         Not a whole itvms ``.rrd`` log, or corrupt (including a decoder abort).
     """
-    return decode("read_rrd_here", path, case=case)
+    return decode("_read_rrd_here", path, case=case)
 
 
 @decoding(".rrd")
-def read_rrd_here(
+def _read_rrd_here(
     path: str | os.PathLike, *, case: str | None = None
 ) -> tuple[np.ndarray, dict[str, tuple[str, np.ndarray]], dict[str, Any]]:
     """:func:`read_rrd` in this process (a damaged chunk can abort it: rerun-sdk 0.41)."""

@@ -79,7 +79,7 @@ def test_filtered_stream_in_blocks_is_the_one_shot_stream(monkeypatch, path, lo)
 
 def test_long_record_budget_is_refused_with_the_override_and_accepted_with_it():
     from dynamics.synthetic import baseline_like_table
-    from itvms.app.guards import check_simulation
+    from itvms.pipeline.guards import check_simulation
     from tests.support import dyn_params
 
     table = baseline_like_table()
