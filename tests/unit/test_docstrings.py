@@ -36,6 +36,7 @@ CHECKED = (
     "itvms.table.evaluation",
     "itvms.table.tabulate",
     "itvms.table.table_metadata",
+    "itvms.table.canonical",
     "itvms.ensemble",
     "itvms.errors",
     "itvms.geometry",
