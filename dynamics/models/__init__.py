@@ -20,11 +20,12 @@ from dynamics.models.base import GearModel
 from dynamics.models.eight_dof import EightDofModel
 from dynamics.models.one_dof import OneDofModel
 from dynamics.models.six_dof import SixDofModel
-from dynamics.models.spec import (
+from dynamics.models.spec import (  # noqa: F401 (re-exported: MODEL_TYPES)
     BACK,
     DRIVE,
     GAP,
     LINEAR,
+    MODEL_TYPES,
     REGIMES,
     ModelSpec,
     Segment,
@@ -36,15 +37,7 @@ from itvms.errors import ConfigError
 
 __all__ = [
     "MODELS",
-    "LINEAR",
-    "DRIVE",
-    "GAP",
-    "BACK",
-    "REGIMES",
-    "Segment",
-    "SpeedRamp",
-    "Signal",
-    "ModelSpec",
+    *MODEL_TYPES,
     "model_class",
     "model_spec",
     "GearModel",

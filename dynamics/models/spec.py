@@ -23,16 +23,12 @@ from dynamics.params import DynamicsParameters
 from itvms.docstrings import fill
 from itvms.errors import ConfigError
 
+#: the regimes and description types that :mod:`dynamics.models` re-exports
+MODEL_TYPES = ("LINEAR", "DRIVE", "GAP", "BACK", "REGIMES", "Segment", "SpeedRamp", "Signal", "ModelSpec")
+
 __all__ = [
-    "LINEAR",
-    "DRIVE",
-    "GAP",
-    "BACK",
-    "REGIMES",
-    "Segment",
-    "SpeedRamp",
-    "Signal",
-    "ModelSpec",
+    *MODEL_TYPES,
+    "MODEL_TYPES",
     "Dof",
     "Support",
     "assemble",

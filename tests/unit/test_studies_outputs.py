@@ -72,16 +72,7 @@ def test_table_csvs_have_the_paper_columns(depth_run):
         res.tables["reduction"].column("max_reduction_single_pct"), rel=1e-12
     )
     rows = _csv_rows(out / "depth_sensitivity.csv")
-    assert rows[0] == [
-        "parameter",
-        "crack_type",
-        "low",
-        "high",
-        "single_mean_pct",
-        "single_peak_pct",
-        "double_mean_pct",
-        "double_peak_pct",
-    ]
+    assert tuple(rows[0]) == studies.SENSITIVITY_COLUMNS  # the paper's Tables 5-6 (parameter, low, high, ...)
     assert [r[1] for r in rows[1:]] == ["root", "surface"]
     assert all(float(r[2]) == 30.0 and float(r[3]) == 50.0 for r in rows[1:])
 

@@ -18,7 +18,7 @@ from dynamics.integrate import ENGINES, resolve_engine, simulate
 from dynamics.synthetic import baseline_like_table, constant_table
 from itvms.errors import ConfigError
 from itvms.pipeline.simulation import summary
-from tests.support import dyn_params
+from tests.support import backlash_resonance_case, dyn_params
 
 K_CONST = 3.6e8
 
@@ -50,15 +50,7 @@ def test_engines_agree_at_tight_tolerance(table, model):
 
 def test_engines_agree_through_contact_loss():
     """STE excitation near the mesh resonance with 50 um backlash: ~175 contact changes."""
-    table = constant_table(K_CONST)
-    d0 = 2956.0 / K_CONST
-    p = dyn_params(
-        table,
-        model="1dof",
-        speed_rad_s=21_000.0 * 2.0 * math.pi / 60.0,
-        backlash_m=50e-6,
-        ste_amplitude_m=0.5 * d0,
-    )
+    table, p = backlash_resonance_case(K_CONST)
     kw = dict(duration_s=0.01, rate_hz=500_000, warmup_revs=2, rtol=1e-10, atol=1e-18)
     a = simulate(table, p, engine="dop853", **kw)
     b = simulate(table, p, engine="solve_ivp", **kw)

@@ -17,7 +17,7 @@ from scipy.linalg import eigh, expm
 from dynamics.integrate import simulate
 from dynamics.synthetic import constant_table, square_wave_table
 from itvms.app.validation.references import damped_step_response
-from tests.support import dyn_params
+from tests.support import backlash_resonance_case, dyn_params
 
 K_CONST = 3.6e8
 
@@ -80,19 +80,27 @@ def _matrices_6dof(p, km):
     return M, K, C, T
 
 
-def test_6dof_transient_matches_matrix_exponential(ctable, engine):
-    """Constant stiffness: the 6-DOF model is LTI; compare with expm of the state matrix."""
-    p = dyn_params(ctable, model="6dof")
-    M, K, C, T = _matrices_6dof(p, K_CONST)
-    f = np.array([0, 0, p.torque_Nm, 0, 0, -p.load_torque])
-    n = 6
+def _lti_states(M, K, C, f, T, u0, ud0, t):
+    """Integration states ``[T u, T u']`` at the times ``t`` of ``M u'' + C u' + K u = f`` from
+    ``u0``, ``ud0``: the matrix exponential of the state matrix augmented by the constant load."""
+    n = len(u0)
     A = np.zeros((2 * n + 1, 2 * n + 1))
     A[:n, n : 2 * n] = np.eye(n)
     A[n : 2 * n, :n] = -np.linalg.solve(M, K)
     A[n : 2 * n, n : 2 * n] = -np.linalg.solve(M, C)
     A[n : 2 * n, -1] = np.linalg.solve(M, f)
+    x0 = np.concatenate([u0, ud0, [1.0]])
+    ref = np.array([expm(A * tk) @ x0 for tk in t])
+    return np.concatenate([ref[:, :n] @ T.T, ref[:, n : 2 * n] @ T.T], axis=1)
+
+
+def test_6dof_transient_matches_matrix_exponential(ctable, engine):
+    """Constant stiffness: the 6-DOF model is LTI; compare with expm of the state matrix."""
+    p = dyn_params(ctable, model="6dof")
+    M, K, C, T = _matrices_6dof(p, K_CONST)
+    f = np.array([0, 0, p.torque_Nm, 0, 0, -p.load_torque])
     u0 = np.array([2e-6, 0.0, 0.0, -1e-6, 0.0, 0.0])  # unloaded teeth, displaced centres
-    ud0 = np.zeros(n)
+    ud0 = np.zeros(6)
     r = _simulate(
         engine,
         ctable,
@@ -104,10 +112,8 @@ def test_6dof_transient_matches_matrix_exponential(ctable, engine):
         atol=1e-18,
         y0=np.concatenate([T @ u0, T @ ud0]),
     )
-    x0 = np.concatenate([u0, ud0, [1.0]])
-    ref = np.array([expm(A * tk) @ x0 for tk in r.t[::10]])
+    ref_z = _lti_states(M, K, C, f, T, u0, ud0, r.t[::10])
     Z = r.states[:, ::10].T
-    ref_z = np.concatenate([ref[:, :n] @ T.T, ref[:, n : 2 * n] @ T.T], axis=1)
     for i, name in enumerate(r.state_names):
         scale = np.max(np.abs(ref_z[:, i])) + 1e-30
         err = np.max(np.abs(Z[:, i] - ref_z[:, i])) / scale
@@ -166,15 +172,7 @@ def test_low_speed_dte_is_static_transmission_error(engine):
 def test_backlash_free_flight_and_contact_loss(engine):
     """STE excitation near the mesh resonance (mesh frequency ~ f_n): the teeth separate, and in
     the gap m_e q'' = F0 exactly (free flight)."""
-    table = constant_table(K_CONST)
-    d0 = 2956.0 / K_CONST
-    p = dyn_params(
-        table,
-        model="1dof",
-        speed_rad_s=21_000.0 * 2.0 * math.pi / 60.0,
-        backlash_m=50e-6,
-        ste_amplitude_m=0.5 * d0,
-    )
+    table, p = backlash_resonance_case(K_CONST)
     r = _simulate(engine, table, p, duration_s=0.01, rate_hz=500_000, warmup_revs=2)
     gap = r["contact"] == 0
     assert r.info["contact_events"] > 0 and gap.sum() > 10, "expected contact loss"
@@ -233,11 +231,6 @@ def test_8dof_transient_matches_matrix_exponential(ctable, engine):
     p = dyn_params(ctable, model="8dof")
     M, K, C, T, f = _matrices_8dof(p, K_CONST)
     n = 8
-    A = np.zeros((2 * n + 1, 2 * n + 1))
-    A[:n, n : 2 * n] = np.eye(n)
-    A[n : 2 * n, :n] = -np.linalg.solve(M, K)
-    A[n : 2 * n, n : 2 * n] = -np.linalg.solve(M, C)
-    A[n : 2 * n, -1] = np.linalg.solve(M, f)
     u0 = np.zeros(n)
     u0[2] = 5e-3  # motor twisted ahead by 5 mrad (shaft loaded ~ T1/k_s1 = 19 mrad at rest)
     r = _simulate(
@@ -251,9 +244,7 @@ def test_8dof_transient_matches_matrix_exponential(ctable, engine):
         atol=1e-18,
         y0=np.concatenate([T @ u0, np.zeros(n)]),
     )
-    x0 = np.concatenate([u0, np.zeros(n), [1.0]])
-    ref = np.array([expm(A * tk) @ x0 for tk in r.t[::8]])
-    ref_z = np.concatenate([ref[:, :n] @ T.T, ref[:, n : 2 * n] @ T.T], axis=1)
+    ref_z = _lti_states(M, K, C, f, T, u0, np.zeros(n), r.t[::8])
     Z = r.states[:, ::8].T
     for i, name in enumerate(r.state_names):
         scale = np.max(np.abs(ref_z[:, i]))
