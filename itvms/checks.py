@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 from itvms.docstrings import fill
@@ -35,14 +36,7 @@ def positive(name: str, value: Any, unit: str = "") -> float:
     positive : float
         The value.
     """
-    u = f" {unit}" if unit else ""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be a real number in (0, inf){u}; got {value!r}") from None
-    if not (math.isfinite(v) and v > 0.0):
-        raise ConfigError(f"{name} must be in (0, inf){u}; got {value!r}")
-    return v
+    return _checked(name, value, unit, "(0, inf)", "a real number", lambda v: v > 0.0)
 
 
 @fill(_DOC)
@@ -62,11 +56,16 @@ def in_range(name: str, value: Any, lo: float, hi: float, unit: str = "") -> flo
     in_range : float
         The value.
     """
+    return _checked(name, value, unit, f"[{lo!r}, {hi!r}]", "a number", lambda v: lo <= v <= hi)
+
+
+def _checked(name: str, value: Any, unit: str, rng: str, what: str, inside: Callable[[float], bool]) -> float:
+    """``float(value)`` if it is finite and ``inside``, else :class:`ConfigError` naming ``rng``."""
     u = f" {unit}" if unit else ""
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be a number in [{lo!r}, {hi!r}]{u}; got {value!r}") from None
-    if not (math.isfinite(v) and lo <= v <= hi):
-        raise ConfigError(f"{name} must be in [{lo!r}, {hi!r}]{u}; got {value!r}")
+        raise ConfigError(f"{name} must be {what} in {rng}{u}; got {value!r}") from None
+    if not (math.isfinite(v) and inside(v)):
+        raise ConfigError(f"{name} must be in {rng}{u}; got {value!r}")
     return v
