@@ -240,10 +240,7 @@ def key(
     unit: str,
     doc: str,
     table: str,
-    lo: float | None = None,
-    hi: float | None = None,
-    lo_open: bool = False,
-    hi_open: bool = False,
+    within: str | None = None,
     choices: tuple[str, ...] | None = None,
     stem_unit: bool = True,
 ) -> Any:
@@ -262,10 +259,10 @@ def key(
         Meaning.
     table : str
         Whether the key changes the stiffness table.
-    lo, hi : float, optional
-        Range bounds (config units).
-    lo_open, hi_open : bool
-        Open bounds.
+    within : str, optional
+        Valid range (config units) in interval notation, as :meth:`Key.range_text` prints it:
+        ``"[0.0, 1e4]"`` closed, ``"(0.0, 1e4]"`` open at 0, ``"[0, inf)"`` unbounded above; a bound
+        written as an integer is an ``int``. None = unbounded.
     choices : tuple of str, optional
         The allowed values of a string key.
     stem_unit : bool
@@ -285,16 +282,36 @@ def key(
         unit=unit,
         doc=doc,
         table=table,
-        lo=lo,
-        hi=hi,
-        lo_open=lo_open,
-        hi_open=hi_open,
+        **_interval(within),
         choices=choices,
         stem_unit=stem_unit,
     )
     if isinstance(default, list | tuple):
         return dataclasses.field(default_factory=lambda: tuple(default), metadata={"key": spec})
     return dataclasses.field(default=default, metadata={"key": spec})
+
+
+def _interval(text: str | None) -> dict[str, Any]:
+    """``lo``, ``hi``, ``lo_open``, ``hi_open`` of an interval ``"[lo, hi]"`` / ``"(lo, hi]"`` ... (:func:`key`)."""
+    if text is None:
+        return {}
+    inner = text[1:-1].split(",")
+    if len(inner) != 2 or text[0] not in "[(" or text[-1] not in "])":
+        raise ValueError(f"a range is written [lo, hi], (lo, hi], [lo, hi) or (lo, hi); got {text!r}")
+
+    def bound(word: str, infinite: str) -> float | None:
+        word = word.strip()
+        if word == infinite:
+            return None
+        try:
+            return int(word)
+        except ValueError:
+            return float(word)
+
+    lo, hi = bound(inner[0], "-inf"), bound(inner[1], "inf")
+    return dict(
+        lo=lo, hi=hi, lo_open=text[0] == "(" and lo is not None, hi_open=text[-1] == ")" and hi is not None
+    )
 
 
 def _type_of(f: dataclasses.Field) -> str:

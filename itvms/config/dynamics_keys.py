@@ -40,46 +40,35 @@ class DynamicsConfig:
         doc='integration engine: "auto" = compiled DOP853 for method DOP853, else solve_ivp',
     )
     rtol: float = key(
-        1e-6, unit="1", lo=1e-13, hi=1e-1, table=_N, doc="relative tolerance of the integration"
+        1e-6, unit="1", within="[1e-13, 1e-1]", table=_N, doc="relative tolerance of the integration"
     )
     atol: float = key(
-        1e-12,
-        unit="1",
-        lo=0.0,
-        hi=1.0,
-        lo_open=True,
-        table=_N,
-        doc="absolute tolerance (SI units of each state)",
+        1e-12, unit="1", within="(0.0, 1.0]", table=_N, doc="absolute tolerance (SI units of each state)"
     )
     duration_s: float = key(
-        0.25, unit="s", lo=0.0, hi=1e4, lo_open=True, table=_N, doc="recorded duration after the warm-up"
+        0.25, unit="s", within="(0.0, 1e4]", table=_N, doc="recorded duration after the warm-up"
     )
-    rate_hz: float = key(51200.0, unit="hz", lo=1.0, hi=1e8, table=_N, doc="output sampling rate")
+    rate_hz: float = key(51200.0, unit="hz", within="[1.0, 1e8]", table=_N, doc="output sampling rate")
     warmup_revs: float = key(
         3.0,
         unit="1",
-        lo=0.0,
-        hi=1e4,
+        within="[0.0, 1e4]",
         table=_N,
         doc="revolutions of the cracked gear integrated before the record",
     )
-    mesh_damping_ratio: float = key(0.07, unit="1", lo=0.0, hi=1.0, table=_N, doc="mesh damping ratio zeta_m")
+    mesh_damping_ratio: float = key(
+        0.07, unit="1", within="[0.0, 1.0]", table=_N, doc="mesh damping ratio zeta_m"
+    )
     bearing_stiffness_N_m: float = key(
-        6.6e8,
-        unit="N_m",
-        lo=0.0,
-        lo_open=True,
-        table=_N,
-        doc="radial stiffness k_b of each bearing (x and y)",
+        6.6e8, unit="N_m", within="(0.0, inf)", table=_N, doc="radial stiffness k_b of each bearing (x and y)"
     )
     bearing_damping_N_s_m: float = key(
-        1.8e3, unit="N_s_m", lo=0.0, table=_N, doc="radial damping c_b of each bearing (x and y)"
+        1.8e3, unit="N_s_m", within="[0.0, inf)", table=_N, doc="radial damping c_b of each bearing (x and y)"
     )
     backlash_um: float = key(
         0.0,
         unit="um",
-        lo=0.0,
-        hi=1e4,
+        within="[0.0, 1e4]",
         table=_N,
         doc="total backlash B along the line of action (0 = linear mesh)",
     )
@@ -89,50 +78,44 @@ class DynamicsConfig:
     ste_amplitude_um: float = key(
         0.0,
         unit="um",
-        lo=0.0,
-        hi=1e3,
+        within="[0.0, 1e3]",
         table=_N,
         doc="amplitude e_a of the static-transmission-error excitation e_a sin(z_a theta_a)",
     )
     motor_inertia_kgm2: float = key(
         0.05,
         unit="kgm2",
-        lo=0.0,
-        hi=1e4,
-        lo_open=True,
+        within="(0.0, 1e4]",
         table=_N,
         doc="driving-motor rotor inertia I_m (8dof; ~15 kW induction motor)",
     )
     load_inertia_kgm2: float = key(
-        0.10, unit="kgm2", lo=0.0, hi=1e4, lo_open=True, table=_N, doc="load / brake inertia I_L (8dof)"
+        0.10, unit="kgm2", within="(0.0, 1e4]", table=_N, doc="load / brake inertia I_L (8dof)"
     )
     shaft_stiffness1_Nm_rad: float = key(
         0.0,
         unit="Nm_rad",
-        lo=0.0,
-        hi=1e12,
+        within="[0.0, 1e12]",
         table=_N,
         doc="torsional stiffness k_s1 of the motor-pinion shaft (8dof); 0 = G pi d^4/(32 L), d = 2 bore radius",
     )
     shaft_stiffness2_Nm_rad: float = key(
         0.0,
         unit="Nm_rad",
-        lo=0.0,
-        hi=1e12,
+        within="[0.0, 1e12]",
         table=_N,
         doc="torsional stiffness k_s2 of the wheel-load shaft (8dof); 0 = derived as for k_s1",
     )
     shaft_length_mm: float = key(
-        100.0, unit="mm", lo=1.0, hi=1e5, table=_N, doc="shaft length L of the derived shaft stiffnesses"
+        100.0, unit="mm", within="[1.0, 1e5]", table=_N, doc="shaft length L of the derived shaft stiffnesses"
     )
     shaft_damping_ratio: float = key(
-        0.02, unit="1", lo=0.0, hi=1.0, table=_N, doc="shaft damping ratio zeta_s (8dof)"
+        0.02, unit="1", within="[0.0, 1.0]", table=_N, doc="shaft damping ratio zeta_s (8dof)"
     )
     ramp_end_rpm: float = key(
         0.0,
         unit="rpm",
-        lo=0.0,
-        hi=1e6,
+        within="[0.0, 1e6]",
         table=_N,
         doc="run-up: pinion speed at the end of the record, rising linearly from operating.speed_rpm "
         "(0 = constant speed)",
@@ -192,63 +175,50 @@ class SensorConfig:
         doc="measured acceleration (auto: ay1 for 6dof/8dof, dte_acceleration for 1dof)",
     )
     oversample: int = key(
-        8, unit="1", lo=2, hi=64, table=_N, doc="internal (simulated) rate / DAQ rate dynamics.rate_hz"
+        8, unit="1", within="[2, 64]", table=_N, doc="internal (simulated) rate / DAQ rate dynamics.rate_hz"
     )
     antialias_passband_ratio: float = key(
-        0.4,
-        unit="1",
-        lo=0.0,
-        hi=0.5,
-        lo_open=True,
-        hi_open=True,
-        table=_N,
-        doc="anti-alias pass-band edge / DAQ rate",
+        0.4, unit="1", within="(0.0, 0.5)", table=_N, doc="anti-alias pass-band edge / DAQ rate"
     )
     antialias_stopband_ratio: float = key(
         0.5,
         unit="1",
-        lo=0.0,
-        hi=0.5,
-        lo_open=True,
+        within="(0.0, 0.5]",
         table=_N,
         doc="anti-alias stop-band edge / DAQ rate (> passband; 0.5 = the first folding frequency)",
     )
     antialias_attenuation_dB: float = key(
-        100.0, unit="dB", lo=80.0, hi=200.0, table=_N, doc="anti-alias stop-band attenuation"
+        100.0, unit="dB", within="[80.0, 200.0]", table=_N, doc="anti-alias stop-band attenuation"
     )
     noise_floor_m_s2_rtHz: float = key(
         4.9e-5,
         unit="m_s2_rtHz",
-        lo=0.0,
-        hi=1e3,
+        within="[0.0, 1e3]",
         table=_N,
         doc="accelerometer noise density, one-sided, flat (10 mV/g ICP accelerometer: 4.9e-5)",
     )
     machine_velocity_mm_s: float = key(
         0.71,
         unit="mm_s",
-        lo=0.0,
-        hi=1e4,
+        within="[0.0, 1e4]",
         table=_N,
         doc="rest of the machine: broadband velocity RMS over 10-1000 Hz (ISO 10816-1 class I A/B: 0.71)",
     )
     snr_dB: float | None = key(
         None,
         unit="dB",
-        lo=-40.0,
-        hi=200.0,
+        within="[-40.0, 200.0]",
         table=_N,
         doc="background as white noise at this SNR instead of the two densities (unset = densities)",
     )
     range_m_s2: float = key(
         0.0,
         unit="m_s2",
-        lo=0.0,
-        hi=1e9,
+        within="[0.0, 1e9]",
         table=_N,
         doc="ADC (and sensor) range +-; 0 = auto (1-2-5 series in g above 1.25 x peak)",
     )
-    adc_bits: int = key(24, unit="1", lo=8, hi=32, table=_N, doc="ADC resolution, bits")
+    adc_bits: int = key(24, unit="1", within="[8, 32]", table=_N, doc="ADC resolution, bits")
     path: str = key(
         "none",
         unit="",
@@ -257,18 +227,14 @@ class SensorConfig:
         doc="transmission path bearing -> housing sensor (sdof: single-DOF transmissibility)",
     )
     path_frequency_hz: float = key(
-        3000.0,
-        unit="hz",
-        lo=0.0,
-        hi=1e6,
-        lo_open=True,
-        table=_N,
-        doc="natural frequency of the sdof path",
+        3000.0, unit="hz", within="(0.0, 1e6]", table=_N, doc="natural frequency of the sdof path"
     )
     path_damping_ratio: float = key(
-        0.05, unit="1", lo=0.0, hi=1.0, lo_open=True, table=_N, doc="damping ratio of the sdof path"
+        0.05, unit="1", within="(0.0, 1.0]", table=_N, doc="damping ratio of the sdof path"
     )
-    seed: int = key(0, unit="1", lo=0, hi=2**63 - 1, table=_N, doc="base seed of the background realisation")
+    seed: int = key(
+        0, unit="1", within=f"[0, {2**63 - 1}]", table=_N, doc="base seed of the background realisation"
+    )
 
     def cross_check(self) -> None:
         """The combinations a single key's range cannot express."""

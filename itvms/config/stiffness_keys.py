@@ -18,25 +18,28 @@ _A, _N, _L = TABLE_ALWAYS, TABLE_NEVER, TABLE_LUBRICATED
 class GearConfig:
     """Gear pair (Table 1). Index 1 = pinion (driving gear), 2 = wheel (driven gear)."""
 
-    z1: int = key(16, unit="1", lo=8, hi=400, table=_A, doc="teeth of the pinion (driving gear)")
-    z2: int = key(24, unit="1", lo=8, hi=400, table=_A, doc="teeth of the wheel (driven gear)")
-    module_mm: float = key(4.5, unit="mm", lo=0.1, hi=100.0, table=_A, doc="module")
-    face_width_mm: float = key(20.0, unit="mm", lo=0.1, hi=2000.0, table=_A, doc="face width")
+    z1: int = key(16, unit="1", within="[8, 400]", table=_A, doc="teeth of the pinion (driving gear)")
+    z2: int = key(24, unit="1", within="[8, 400]", table=_A, doc="teeth of the wheel (driven gear)")
+    module_mm: float = key(4.5, unit="mm", within="[0.1, 100.0]", table=_A, doc="module")
+    face_width_mm: float = key(20.0, unit="mm", within="[0.1, 2000.0]", table=_A, doc="face width")
     pressure_angle_deg: float = key(
-        20.0, unit="deg", lo=10.0, hi=35.0, table=_A, doc="pressure angle of the basic rack"
+        20.0, unit="deg", within="[10.0, 35.0]", table=_A, doc="pressure angle of the basic rack"
     )
-    x1: float = key(0.0, unit="1", lo=-1.0, hi=1.5, table=_A, doc="profile shift coefficient of the pinion")
-    x2: float = key(0.0, unit="1", lo=-1.0, hi=1.5, table=_A, doc="profile shift coefficient of the wheel")
+    x1: float = key(
+        0.0, unit="1", within="[-1.0, 1.5]", table=_A, doc="profile shift coefficient of the pinion"
+    )
+    x2: float = key(
+        0.0, unit="1", within="[-1.0, 1.5]", table=_A, doc="profile shift coefficient of the wheel"
+    )
     bore_radius_mm: float = key(
         10.0,
         unit="mm",
-        lo=0.0,
-        lo_open=True,
+        within="(0.0, inf)",
         table=_A,
         doc="hub bore radius of the pinion (fillet-foundation term, blank inertia; not in the paper)",
     )
     bore_radius2_mm: float = key(
-        12.0, unit="mm", lo=0.0, lo_open=True, table=_A, doc="hub bore radius of the wheel (not in the paper)"
+        12.0, unit="mm", within="(0.0, inf)", table=_A, doc="hub bore radius of the wheel (not in the paper)"
     )
 
 
@@ -44,12 +47,14 @@ class GearConfig:
 class RackConfig:
     """Basic rack of the generating cutter, in units of the module (ISO 53 profile A by default)."""
 
-    addendum_coef: float = key(1.0, unit="1", lo=0.5, hi=1.5, table=_A, doc="gear addendum h_a* (modules)")
+    addendum_coef: float = key(
+        1.0, unit="1", within="[0.5, 1.5]", table=_A, doc="gear addendum h_a* (modules)"
+    )
     dedendum_coef: float = key(
-        1.25, unit="1", lo=0.8, hi=2.0, table=_A, doc="gear dedendum h_f* = cutter addendum (modules)"
+        1.25, unit="1", within="[0.8, 2.0]", table=_A, doc="gear dedendum h_f* = cutter addendum (modules)"
     )
     tip_radius_coef: float = key(
-        0.38, unit="1", lo=0.0, hi=0.6, table=_A, doc="cutter tip radius rho_f* (modules)"
+        0.38, unit="1", within="[0.0, 0.6]", table=_A, doc="cutter tip radius rho_f* (modules)"
     )
 
 
@@ -57,15 +62,14 @@ class RackConfig:
 class MaterialConfig:
     """Elastic constants, the same for both gears (Table 1)."""
 
-    youngs_modulus_GPa: float = key(212.0, unit="GPa", lo=1.0, hi=2000.0, table=_A, doc="Young's modulus E")
-    poisson_ratio: float = key(
-        0.289, unit="1", lo=0.0, hi=0.5, hi_open=True, table=_A, doc="Poisson ratio nu"
+    youngs_modulus_GPa: float = key(
+        212.0, unit="GPa", within="[1.0, 2000.0]", table=_A, doc="Young's modulus E"
     )
+    poisson_ratio: float = key(0.289, unit="1", within="[0.0, 0.5)", table=_A, doc="Poisson ratio nu")
     density_kg_m3: float = key(
         7850.0,
         unit="kg_m3",
-        lo=100.0,
-        hi=30000.0,
+        within="[100.0, 30000.0]",
         table=_A,
         doc="density (blank masses and inertias; recorded in the table's geometry)",
     )
@@ -75,9 +79,7 @@ class MaterialConfig:
     hardness_GPa: float = key(
         6.84,
         unit="GPa",
-        lo=0.0,
-        hi=100.0,
-        lo_open=True,
+        within="(0.0, 100.0]",
         table=_L,
         doc="flank hardness H of the elastic-plastic summits (model.asperity); 60 HRC = 6.84 GPa",
     )
@@ -87,15 +89,11 @@ class MaterialConfig:
 class OperatingConfig:
     """Operating point (Table 1)."""
 
-    torque_Nm: float = key(
-        100.0, unit="Nm", lo=0.0, hi=1e6, lo_open=True, table=_A, doc="input torque on the pinion"
-    )
+    torque_Nm: float = key(100.0, unit="Nm", within="(0.0, 1e6]", table=_A, doc="input torque on the pinion")
     speed_rpm: float = key(
         1200.0,
         unit="rpm",
-        lo=0.0,
-        hi=1e6,
-        lo_open=True,
+        within="(0.0, 1e6]",
         table=_L,
         doc="pinion speed (the stiffness sees it through the EHL entrainment speed only)",
     )
@@ -112,28 +110,22 @@ class LubricantConfig:
     """Lubricant (Table 1 for eta0, p0, Z; the rest are documented defaults)."""
 
     eta0_Pas: float = key(
-        0.05, unit="Pas", lo=0.0, hi=100.0, lo_open=True, table=_L, doc="ambient dynamic viscosity eta_0"
+        0.05, unit="Pas", within="(0.0, 100.0]", table=_L, doc="ambient dynamic viscosity eta_0"
     )
     p0_Pa: float = key(
-        1.96e8, unit="Pa", lo=0.0, lo_open=True, table=_L, doc="Roelands reference pressure p_0"
+        1.96e8, unit="Pa", within="(0.0, inf)", table=_L, doc="Roelands reference pressure p_0"
     )
-    Z: float = key(0.68, unit="1", lo=0.1, hi=1.5, table=_L, doc="Roelands pressure-viscosity index Z")
-    rho0_kg_m3: float = key(870.0, unit="kg_m3", lo=100.0, hi=3000.0, table=_L, doc="ambient density rho_0")
+    Z: float = key(0.68, unit="1", within="[0.1, 1.5]", table=_L, doc="Roelands pressure-viscosity index Z")
+    rho0_kg_m3: float = key(
+        870.0, unit="kg_m3", within="[100.0, 3000.0]", table=_L, doc="ambient density rho_0"
+    )
     B0_GPa: float = key(
-        1.5,
-        unit="GPa",
-        lo=0.0,
-        hi=100.0,
-        lo_open=True,
-        table=_L,
-        doc="bulk modulus at ambient pressure B_0 (Tait)",
+        1.5, unit="GPa", within="(0.0, 100.0]", table=_L, doc="bulk modulus at ambient pressure B_0 (Tait)"
     )
     B0_prime: float = key(
         11.0,
         unit="1",
-        lo=0.0,
-        hi=50.0,
-        lo_open=True,
+        within="(0.0, 50.0]",
         table=_L,
         doc="pressure derivative B_0' of the bulk modulus (Tait); the paper prints 1.1, "
         "only ~11 agrees with its own Dowson-Higginson density law (docs/model/deviations.md)",
@@ -144,45 +136,36 @@ class LubricantConfig:
 class SurfaceConfig:
     """Weierstrass-Mandelbrot roughness (Table 1; the unit of G and the rest in docs/model/contact.md)."""
 
-    D: float = key(
-        2.8,
-        unit="1",
-        lo=2.0,
-        hi=3.0,
-        lo_open=True,
-        hi_open=True,
-        table=_L,
-        doc="fractal dimension of the surface",
-    )
+    D: float = key(2.8, unit="1", within="(2.0, 3.0)", table=_L, doc="fractal dimension of the surface")
     G: float = key(
         1e-4,
         unit="mm",
-        lo=0.0,
-        hi=1.0,
-        lo_open=True,
+        within="(0.0, 1.0]",
         table=_L,
         stem_unit=False,
         doc="characteristic length scale G of the W-M function, read in mm (the unit of surface.L_mm)",
     )
-    L_mm: float = key(1.0, unit="mm", lo=0.0, hi=100.0, lo_open=True, table=_L, doc="sample length L")
-    seed: int = key(0, unit="1", lo=0, hi=2**63 - 1, table=_L, doc="seed of the random W-M phases")
-    gamma: float = key(1.5, unit="1", lo=1.0, hi=5.0, lo_open=True, table=_L, doc="frequency density gamma")
-    ridges: int = key(10, unit="1", lo=1, hi=200, table=_L, doc="number M of superposed ridges")
+    L_mm: float = key(1.0, unit="mm", within="(0.0, 100.0]", table=_L, doc="sample length L")
+    seed: int = key(0, unit="1", within=f"[0, {2**63 - 1}]", table=_L, doc="seed of the random W-M phases")
+    gamma: float = key(1.5, unit="1", within="(1.0, 5.0]", table=_L, doc="frequency density gamma")
+    ridges: int = key(10, unit="1", within="[1, 200]", table=_L, doc="number M of superposed ridges")
 
 
 @dataclass(frozen=True)
 class EHLConfig:
     """Line-contact EHL settings (Table 1): domain in Hertz half-widths, nodes, tolerance."""
 
-    nodes: int = key(256, unit="1", lo=33, hi=16385, table=_L, doc="grid nodes of the Reynolds solution")
+    nodes: int = key(256, unit="1", within="[33, 16385]", table=_L, doc="grid nodes of the Reynolds solution")
     x_in: float = key(
-        -4.0, unit="1", lo=-50.0, hi=-1.0, table=_L, doc="inlet of the domain, Hertz half-widths"
+        -4.0, unit="1", within="[-50.0, -1.0]", table=_L, doc="inlet of the domain, Hertz half-widths"
     )
     x_out: float = key(
-        1.5, unit="1", lo=1.0, hi=20.0, table=_L, doc="outlet of the domain, Hertz half-widths"
+        1.5, unit="1", within="[1.0, 20.0]", table=_L, doc="outlet of the domain, Hertz half-widths"
     )
-    tolerance: float = key(1e-5, unit="1", lo=1e-14, hi=1e-1, table=_L, doc="relative tolerance of the solve")
-    max_iter: int = key(200, unit="1", lo=1, hi=100_000, table=_L, doc="Newton iteration limit")
+    tolerance: float = key(
+        1e-5, unit="1", within="[1e-14, 1e-1]", table=_L, doc="relative tolerance of the solve"
+    )
+    max_iter: int = key(200, unit="1", within="[1, 100_000]", table=_L, doc="Newton iteration limit")
 
 
 @dataclass(frozen=True)
@@ -210,7 +193,7 @@ class ModelConfig:
         'or "gw" (elastic, Greenwood & Williamson 1966)',
     )
     points_per_mesh: int = key(
-        64, unit="1", lo=4, hi=100_000, table=_A, doc="points per mesh period along the angle axis"
+        64, unit="1", within="[4, 100_000]", table=_A, doc="points per mesh period along the angle axis"
     )
 
     def cross_check(self) -> None:
@@ -230,8 +213,7 @@ class TableConfig:
     regularise_deg: float = key(
         0.5,
         unit="deg",
-        lo=0.0,
-        hi=10.0,
+        within="[0.0, 10.0]",
         table=_A,
         doc="C1 blend width at stiffness jumps, degrees of rotation of the cracked gear (0 = off)",
     )
@@ -241,8 +223,7 @@ class TableConfig:
     loads_N: tuple[float, ...] = key(
         (),
         unit="N",
-        lo=0.0,
-        lo_open=True,
+        within="(0.0, inf)",
         table=_A,
         doc="load axis (total normal mesh force values); empty = one curve at the operating torque",
     )
@@ -280,20 +261,22 @@ class CrackConfig:
     depth_pct: float = key(
         40.0,
         unit="pct",
-        lo=0.0,
-        hi=200.0,
+        within="[0.0, 200.0]",
         table=_A,
         doc="penetration normal to the tooth centre line, % of the crack.depth_reference thickness at the "
         "crack start (half-thickness: 100 = centre line, up to 200; full thickness: up to 100)",
     )
     angle_deg: float = key(
-        45.0, unit="deg", lo=5.0, hi=90.0, table=_A, doc="angle between the crack and the tooth centre line"
+        45.0,
+        unit="deg",
+        within="[5.0, 90.0]",
+        table=_A,
+        doc="angle between the crack and the tooth centre line",
     )
     location_pct: float | None = key(
         None,
         unit="pct",
-        lo=0.0,
-        hi=100.0,
+        within="[0.0, 100.0]",
         table=_A,
         doc="start point, % of the fillet (root) or involute (surface) arc length; left out = root 25, surface 20",
     )
@@ -302,7 +285,7 @@ class CrackConfig:
         "pinion", unit="", choices=("pinion", "wheel"), table=_A, doc="gear that carries the crack"
     )
     tooth: int = key(
-        0, unit="1", lo=0, hi=10_000, table=_A, doc="index of the cracked tooth (below the tooth count)"
+        0, unit="1", within="[0, 10_000]", table=_A, doc="index of the cracked tooth (below the tooth count)"
     )
     # ---- crack parametrisations of the literature ---------------------------------------------
     size: str = key(
@@ -323,16 +306,14 @@ class CrackConfig:
     depth_mm: float = key(
         0.0,
         unit="mm",
-        lo=0.0,
-        hi=100.0,
+        within="[0.0, 100.0]",
         table=_A,
         doc="crack depth as a length: penetration q sin(angle) normal to the centre line (crack.size = depth_mm)",
     )
     length_mm: float = key(
         0.0,
         unit="mm",
-        lo=0.0,
-        hi=200.0,
+        within="[0.0, 200.0]",
         table=_A,
         doc="crack length q along its path from the start point (crack.size = length_mm; Chaari et al. "
         "2009, Mohammed et al. 2013)",
@@ -413,8 +394,7 @@ class ModificationConfig:
     amount_um: float = key(
         0.0,
         unit="um",
-        lo=0.0,
-        hi=1000.0,
+        within="[0.0, 1000.0]",
         table=_A,
         doc="tip relief C_alpha_a at the tip circle, normal to the flank",
     )
@@ -428,18 +408,14 @@ class ModificationConfig:
     length_pct: float = key(
         20.0,
         unit="pct",
-        lo=0.0,
-        hi=100.0,
-        lo_open=True,
+        within="(0.0, 100.0]",
         table=_A,
         doc="relief length L_C_alpha_a along the line of action, % of the path of contact g_alpha",
     )
     length_mm: float = key(
         1.0,
         unit="mm",
-        lo=0.0,
-        hi=1000.0,
-        lo_open=True,
+        within="(0.0, 1000.0]",
         table=_A,
         doc="relief length L_C_alpha_a along the line of action (= r_b x roll angle), mm",
     )

@@ -180,3 +180,14 @@ def test_closed_bounds_are_accepted(k, bound):
         assert k.range_text() not in str(exc), f"{k.name} = {v!r} is on its declared bound: {exc}"
         return
     assert getattr(getattr(cfg, k.section), k.field) == v
+
+
+def test_key_range_is_written_in_interval_notation():
+    """``key(within=...)`` reads the notation :meth:`Key.range_text` prints (integers stay ``int``)."""
+    from itvms.keys import _interval
+
+    assert _interval("(0.0, 1e4]") == dict(lo=0.0, hi=1e4, lo_open=True, hi_open=False)
+    assert _interval("[0, inf)") == dict(lo=0, hi=None, lo_open=False, hi_open=False)
+    assert type(_interval("[8, 400]")["lo"]) is int
+    with pytest.raises(ValueError, match=r"\[lo, hi\]"):
+        _interval("0, 1")
