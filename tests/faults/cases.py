@@ -24,9 +24,19 @@ def _s(*kv: str) -> list[str]:
     return out
 
 
+#: stiffness (dry, coarse) with options
+def _stiff(*extra: str) -> list[str]:
+    return ["stiffness", *DRY, *extra]
+
+
+#: stiffness writing the table t.npz (dry, coarse)
+def _table(*extra: str) -> list[str]:
+    return _stiff("--out", "{d}/t.npz", *extra)
+
+
 #: stiffness with overrides (dry, coarse)
 def _st(*kv: str) -> list[str]:
-    return ["stiffness", *DRY, *_s(*kv)]
+    return _stiff(*_s(*kv))
 
 
 #: simulate on the good table
@@ -89,66 +99,66 @@ CASES: list[tuple[str, list[str], str]] = [
         "ISO 6336-1",
     ),
     # --- stiffness options
-    ("loads-text", ["stiffness", *DRY, "--out", "{d}/t.npz", "--loads", "abc"], "--loads expects"),
+    ("loads-text", _table("--loads", "abc"), "--loads expects"),
     (
         "loads-zero",
-        ["stiffness", *DRY, "--out", "{d}/t.npz", "--loads", "0"],
+        _table("--loads", "0"),
         "--loads (sets table.loads_N) must be in (0.0, inf) N; got 0.0",
     ),
     (
         "loads-nan",
-        ["stiffness", *DRY, "--out", "{d}/t.npz", "--loads", "100,nan"],
+        _table("--loads", "100,nan"),
         "--loads (sets table.loads_N) must be in",
     ),
     (
         "loads-list-text",
-        ["stiffness", *DRY, "--out", "{d}/t.npz", "--loads", "100,abc"],
+        _table("--loads", "100,abc"),
         "--loads expects comma-separated",
     ),
     (
         "loads-repeated",
-        ["stiffness", *DRY, "--out", "{d}/t.npz", "--loads", "100,100"],
+        _table("--loads", "100,100"),
         "--loads values must be distinct",
     ),
     (
         "loads-no-out",
-        ["stiffness", *DRY, "--loads", "100,200"],
+        _stiff("--loads", "100,200"),
         "--loads applies to the table written by --out",
     ),
     (
         "regularise-neg",
-        ["stiffness", *DRY, "--out", "{d}/t.npz", "--regularise", "-1"],
+        _table("--regularise", "-1"),
         "--regularise (sets table.regularise_deg) must be in [0.0, 10.0] deg; got -1.0",
     ),
     (
         "regularise-no-out",
-        ["stiffness", *DRY, "--regularise", "1"],
+        _stiff("--regularise", "1"),
         "--regularise applies to the table written by --out",
     ),
     (
         "stiffness-plot-format",
-        ["stiffness", *DRY, "--plot", "{d}/p.xyz"],
+        _stiff("--plot", "{d}/p.xyz"),
         "--plot expects a file ending in .avif",
     ),
     (
         "stiffness-out-format",
-        ["stiffness", *DRY, "--out", "{d}/t.txt"],
+        _stiff("--out", "{d}/t.txt"),
         "--out expects a file ending in .npz; got",
     ),
     (
         "stiffness-csv-format",
-        ["stiffness", *DRY, "--csv", "{d}/c.npz"],
+        _stiff("--csv", "{d}/c.npz"),
         "--csv expects a file ending in .csv",
     ),
-    ("stiffness-workers", ["stiffness", *DRY, "--workers", "0"], "--workers must be in [1, 1024]; got 0"),
+    ("stiffness-workers", _stiff("--workers", "0"), "--workers must be in [1, 1024]; got 0"),
     ("ehl-nodes-memory-ehl", ["ehl", "--set", "ehl.nodes=16385"], "ehl.nodes = 16385 needs dense"),
     ("ehl-w-negative", ["ehl", "--w", "-3"], "--w must be in (0, 1e+09]; got -3.0"),
     ("ehl-R-inf", ["ehl", "--R", "inf"], "--R must be in (0, 10]; got inf"),
-    ("stiffness-out-dir", ["stiffness", *DRY, "--out", "{d}/adir.npz"], "--out expects a file path"),
-    ("stiffness-csv-dir", ["stiffness", *DRY, "--csv", "{d}/adir"], "--csv expects a file path"),
-    ("stiffness-out-missing", ["stiffness", *DRY, "--out", "{d}/missing/t.npz"], "does not exist"),
-    ("stiffness-plot-missing", ["stiffness", *DRY, "--plot", "{d}/missing/p.png"], "--plot expects a file"),
-    ("stiffness-out-under-file", ["stiffness", *DRY, "--out", "{d}/afile/t.npz"], "is not a directory"),
+    ("stiffness-out-dir", _stiff("--out", "{d}/adir.npz"), "--out expects a file path"),
+    ("stiffness-csv-dir", _stiff("--csv", "{d}/adir"), "--csv expects a file path"),
+    ("stiffness-out-missing", _stiff("--out", "{d}/missing/t.npz"), "does not exist"),
+    ("stiffness-plot-missing", _stiff("--plot", "{d}/missing/p.png"), "--plot expects a file"),
+    ("stiffness-out-under-file", _stiff("--out", "{d}/afile/t.npz"), "is not a directory"),
     # --- dynamics settings
     ("dyn-model", _sim(*_s("dynamics.model=2dof")), "dynamics.model must be one of"),
     ("dyn-rtol", _sim(*_s("dynamics.rtol=0")), "dynamics.rtol must be in"),
