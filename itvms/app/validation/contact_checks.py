@@ -80,25 +80,16 @@ def hertz_group(cfg: Config, *, quick: bool = False) -> Group:
     tol = strip / a_num
     checks = [
         relative_check(
-            f"contact.hertz_half_width ({case}) vs the numerical half-space contact",
+            f"contact.{hertz.__name__} ({case}) vs the numerical half-space contact",
             HALF_SPACE,
-            hertz_half_width(pp.w, pp.R, pp.E_reduced),
-            a_num,
+            hertz(pp.w, pp.R, pp.E_reduced),
+            numerical,
             tol,
             why,
-            unit="m",
+            unit=unit,
             group="hertz",
-        ),
-        relative_check(
-            f"contact.hertz_max_pressure ({case}) vs the numerical half-space contact",
-            HALF_SPACE,
-            hertz_max_pressure(pp.w, pp.R, pp.E_reduced),
-            p_num,
-            tol,
-            why,
-            unit="Pa",
-            group="hertz",
-        ),
+        )
+        for hertz, numerical, unit in ((hertz_half_width, a_num, "m"), (hertz_max_pressure, p_num, "Pa"))
     ]
     dry, data = _ehl_dry_limit(cfg, pp, e_star)
     return Group(
