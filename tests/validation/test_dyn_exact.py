@@ -80,18 +80,33 @@ def _matrices_6dof(p, km):
     return M, K, C, T
 
 
-def _lti_states(M, K, C, f, T, u0, ud0, t):
-    """Integration states ``[T u, T u']`` at the times ``t`` of ``M u'' + C u' + K u = f`` from
-    ``u0``, ``ud0``: the matrix exponential of the state matrix augmented by the constant load."""
+def _transient_and_expm(engine, table, p, matrices, u0, duration_s, rate_hz, every):
+    """The simulated integration states from the positions ``u0`` at rest and the exact ones of
+    ``M u'' + C u' + K u = f`` (``matrices = (M, K, C, f, T)``, states ``z = [T u, T u']``): the
+    matrix exponential of the state matrix augmented by the constant load, at every ``every``-th
+    sample. Returns the state names and the two arrays (samples x states)."""
+    M, K, C, f, T = matrices
     n = len(u0)
+    r = _simulate(
+        engine,
+        table,
+        p,
+        duration_s=duration_s,
+        rate_hz=rate_hz,
+        warmup_revs=0,
+        rtol=1e-10,
+        atol=1e-18,
+        y0=np.concatenate([T @ u0, np.zeros(n)]),
+    )
     A = np.zeros((2 * n + 1, 2 * n + 1))
     A[:n, n : 2 * n] = np.eye(n)
     A[n : 2 * n, :n] = -np.linalg.solve(M, K)
     A[n : 2 * n, n : 2 * n] = -np.linalg.solve(M, C)
     A[n : 2 * n, -1] = np.linalg.solve(M, f)
-    x0 = np.concatenate([u0, ud0, [1.0]])
-    ref = np.array([expm(A * tk) @ x0 for tk in t])
-    return np.concatenate([ref[:, :n] @ T.T, ref[:, n : 2 * n] @ T.T], axis=1)
+    x0 = np.concatenate([u0, np.zeros(n), [1.0]])
+    ref = np.array([expm(A * tk) @ x0 for tk in r.t[::every]])
+    ref_z = np.concatenate([ref[:, :n] @ T.T, ref[:, n : 2 * n] @ T.T], axis=1)
+    return r.state_names, r.states[:, ::every].T, ref_z
 
 
 def test_6dof_transient_matches_matrix_exponential(ctable, engine):
@@ -100,21 +115,8 @@ def test_6dof_transient_matches_matrix_exponential(ctable, engine):
     M, K, C, T = _matrices_6dof(p, K_CONST)
     f = np.array([0, 0, p.torque_Nm, 0, 0, -p.load_torque])
     u0 = np.array([2e-6, 0.0, 0.0, -1e-6, 0.0, 0.0])  # unloaded teeth, displaced centres
-    ud0 = np.zeros(6)
-    r = _simulate(
-        engine,
-        ctable,
-        p,
-        duration_s=2e-3,
-        rate_hz=200_000,
-        warmup_revs=0,
-        rtol=1e-10,
-        atol=1e-18,
-        y0=np.concatenate([T @ u0, T @ ud0]),
-    )
-    ref_z = _lti_states(M, K, C, f, T, u0, ud0, r.t[::10])
-    Z = r.states[:, ::10].T
-    for i, name in enumerate(r.state_names):
+    names, Z, ref_z = _transient_and_expm(engine, ctable, p, (M, K, C, f, T), u0, 2e-3, 200_000, 10)
+    for i, name in enumerate(names):
         scale = np.max(np.abs(ref_z[:, i])) + 1e-30
         err = np.max(np.abs(Z[:, i] - ref_z[:, i])) / scale
         # rtol 1e-10 on ~17 periods of the fastest mode; expm itself is exact to ~1e-13
@@ -230,23 +232,10 @@ def test_8dof_transient_matches_matrix_exponential(ctable, engine):
     """Motor and load on torsional shafts: LTI for constant k; compare with expm (shaft terms incl.)."""
     p = dyn_params(ctable, model="8dof")
     M, K, C, T, f = _matrices_8dof(p, K_CONST)
-    n = 8
-    u0 = np.zeros(n)
+    u0 = np.zeros(8)
     u0[2] = 5e-3  # motor twisted ahead by 5 mrad (shaft loaded ~ T1/k_s1 = 19 mrad at rest)
-    r = _simulate(
-        engine,
-        ctable,
-        p,
-        duration_s=4e-3,
-        rate_hz=100_000,
-        warmup_revs=0,
-        rtol=1e-10,
-        atol=1e-18,
-        y0=np.concatenate([T @ u0, np.zeros(n)]),
-    )
-    ref_z = _lti_states(M, K, C, f, T, u0, np.zeros(n), r.t[::8])
-    Z = r.states[:, ::8].T
-    for i, name in enumerate(r.state_names):
+    names, Z, ref_z = _transient_and_expm(engine, ctable, p, (M, K, C, f, T), u0, 4e-3, 100_000, 8)
+    for i, name in enumerate(names):
         scale = np.max(np.abs(ref_z[:, i]))
         if scale == 0.0:
             assert np.max(np.abs(Z[:, i])) == 0.0
