@@ -14,6 +14,7 @@ from scipy.integrate import cumulative_simpson
 
 from dynamics.integrate import simulate
 from dynamics.synthetic import sine_table, square_wave_table
+from itvms.app.validation.dynamics_checks import energy_residuals_6dof
 from itvms.app.validation.references import energy_terms_6dof
 from tests.support import dyn_params
 
@@ -23,27 +24,14 @@ K0, REL, Z = 3.6e8, 0.15, 16
 def test_energy_balance_with_parametric_term():
     table = sine_table(K0, REL, Z)
     p = dyn_params(table, model="6dof")
-    # start with unloaded teeth (large transient) to exercise every term
-    y0 = np.zeros(12)
-    r = simulate(table, p, duration_s=4e-3, rate_hz=4e6, warmup_revs=0, rtol=1e-11, atol=1e-18, y0=y0)
-    # k(theta) is linear between the table's grid points: its derivative is the cell slope
-    kg, h = np.asarray(table.k), 2 * np.pi / table.n_angles
-    slope = (np.roll(kg, -1) - kg) / h
-
-    def dk(th):
-        return slope[np.floor(np.mod(th, 2 * np.pi) / h).astype(int) % kg.size]
-
-    E, p_ext, p_diss, p_par = energy_terms_6dof(r, p, dk)
-    work = cumulative_simpson(p_ext - p_diss + p_par, x=r.t, initial=0.0)
-    scale = np.max(np.abs(E - E[0]))
-    err = np.max(np.abs((E - E[0]) - work)) / scale
+    # from rest with unloaded teeth (large transient) to exercise every term; k(theta) is linear
+    # between the table's grid points: its derivative is the cell slope
+    err, err_np = energy_residuals_6dof(table, p)
     # Simpson at 4 MHz on modes <= 8.4 kHz: (w h)^4/180 ~ 1e-9; solver rtol 1e-11; but the power
     # jumps at the ~160 grid nodes crossed (slope changes of the piecewise-linear table), where
     # Simpson loses O(h dP) each: ~2e-6 relative measured, bound 1e-5
     assert err < 1e-5, f"energy balance with 1/2 k' delta^2 (Oh, Grosh & Barber 2005): rel residual {err:.2e}"
     # without the parametric term the balance visibly fails (the test can fail)
-    work_np = cumulative_simpson(p_ext - p_diss, x=r.t, initial=0.0)
-    err_np = np.max(np.abs((E - E[0]) - work_np)) / scale
     assert err_np > 100 * err
 
 

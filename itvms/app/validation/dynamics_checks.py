@@ -6,6 +6,7 @@ import math
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import fmpy
 import numpy as np
@@ -20,7 +21,7 @@ from itvms.app.validation.references import damped_step_response, energy_terms_6
 from itvms.assembly import assemble
 from itvms.config import Config
 
-__all__ = ["dynamics_group", "fmu_group", "fmu_dte_error", "c_compiler"]
+__all__ = ["dynamics_group", "fmu_group", "fmu_dte_error", "c_compiler", "energy_residuals_6dof"]
 
 K_CONST = 3.6e8
 
@@ -85,11 +86,26 @@ def _static_te_check(cfg: Config) -> Check:
     )
 
 
-def _energy_check(cfg: Config) -> Check:
-    """Energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2."""
-    # energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2
-    table = sine_table(K_CONST, 0.15, 16)
-    p = parameters_from_table(table, assemble(cfg).dynamics, model="6dof")
+def energy_residuals_6dof(table: Any, p: Any) -> tuple[float, float]:
+    """Energy balance of a 6-DOF run from rest (4 ms at 4 MHz, rtol 1e-11) on ``table``, with and
+    without the parametric work term ½ k′ δ² (Oh, Grosh & Barber 2005).
+
+    Parameters
+    ----------
+    table : itvms.table.StiffnessTable
+        Stiffness table, piecewise linear in the angle (its derivative is the cell slope).
+    p : dynamics.params.DynamicsParameters
+        6-DOF parameters of ``table`` (SI).
+
+    Returns
+    -------
+    (residual, residual_without_parametric) : tuple of float
+        max |ΔE − work| / max |ΔE| (–), the work integrated by Simpson's rule.
+
+    References
+    ----------
+    S. Oh, K. Grosh, J. R. Barber, J. Vib. Acoust. 127 (2005) 504–512.
+    """
     r = simulate(
         table, p, duration_s=4e-3, rate_hz=4e6, warmup_revs=0, rtol=1e-11, atol=1e-18, y0=np.zeros(12)
     )
@@ -100,11 +116,19 @@ def _energy_check(cfg: Config) -> Check:
         return slope[np.floor(np.mod(theta, 2 * np.pi) / h).astype(int) % kg.size]
 
     E, p_ext, p_diss, p_par = energy_terms_6dof(r, p, dk)
-    work = cumulative_simpson(p_ext - p_diss + p_par, x=r.t, initial=0.0)
     scale = float(np.max(np.abs(E - E[0])))
-    err = float(np.max(np.abs((E - E[0]) - work)) / scale)
-    work_np = cumulative_simpson(p_ext - p_diss, x=r.t, initial=0.0)
-    err_np = float(np.max(np.abs((E - E[0]) - work_np)) / scale)
+    residual = [
+        float(np.max(np.abs((E - E[0]) - cumulative_simpson(power, x=r.t, initial=0.0))) / scale)
+        for power in (p_ext - p_diss + p_par, p_ext - p_diss)
+    ]
+    return residual[0], residual[1]
+
+
+def _energy_check(cfg: Config) -> Check:
+    """Energy balance of the 6-DOF model with the parametric term 1/2 k' delta^2."""
+    table = sine_table(K_CONST, 0.15, 16)
+    p = parameters_from_table(table, assemble(cfg).dynamics, model="6dof")
+    err, err_np = energy_residuals_6dof(table, p)
     return bound_check(
         f"6-DOF, k(θ) = k0 (1 + 0.15 sin 16θ), 4 ms from rest: energy residual / max ΔE "
         f"(without the parametric term: {err_np:.1e})",
