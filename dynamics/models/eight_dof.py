@@ -23,6 +23,7 @@ from dynamics.models.spec import (
     pair_signals,
     position_state,
     shaft_signals,
+    shaft_supports,
     transmission_error,
 )
 from dynamics.params import DynamicsParameters
@@ -49,10 +50,7 @@ class EightDofModel(GearModel):
     def describe(p: DynamicsParameters) -> ModelSpec:
         """The 6dof pair; the input torque on the motor ``phim``, the load torque on the load ``phiL``."""
         q = transmission_error(p)
-        shafts = (
-            ("phim", "phi1", p.shaft_stiffness1_Nm_rad, p.shaft_damping1),
-            ("phi2", "phiL", p.shaft_stiffness2_Nm_rad, p.shaft_damping2),
-        )
+        shafts = shaft_supports(p)
         return assemble(
             "8dof",
             dofs=(

@@ -41,6 +41,7 @@ __all__ = [
     "SHAFT_SIGNAL_NAMES",
     "bearing_dofs",
     "bearing_supports",
+    "shaft_supports",
     "bearing_signals",
     "shaft_signals",
 ]
@@ -407,6 +408,26 @@ def bearing_supports(p: DynamicsParameters, i: int) -> tuple[Support, Support]:
     """
     k, c = p.bearing_stiffness_N_m, p.bearing_damping_N_s_m
     return (f"x{i}", None, k, c), (f"y{i}", None, k, c)
+
+
+@fill(_DOC)
+def shaft_supports(p: DynamicsParameters) -> tuple[Support, Support]:
+    """The torsional shafts: motor-pinion ``k_s1``, ``c_s1`` (``phim``-``phi1``) and wheel-load
+    ``k_s2``, ``c_s2`` (``phi2``-``phiL``), N m/rad and N m s/rad (``docs/model/dynamics.md`` 4.3).
+
+    Parameters
+    ----------
+    %(p)s
+
+    Returns
+    -------
+    shaft_supports : tuple of Support
+        The two spring-dampers.
+    """
+    return (
+        ("phim", "phi1", p.shaft_stiffness1_Nm_rad, p.shaft_damping1),
+        ("phi2", "phiL", p.shaft_stiffness2_Nm_rad, p.shaft_damping2),
+    )
 
 
 def bearing_signals() -> tuple[Signal, ...]:

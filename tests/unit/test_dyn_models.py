@@ -283,10 +283,7 @@ def test_a_fourth_model_is_one_class_and_one_entry(ctable, monkeypatch):
                     ("phi2", "rad", p.I2),
                     ("phiL", "rad", p.load_inertia_kgm2),
                 ),
-                supports=(
-                    ("phim", "phi1", p.shaft_stiffness1_Nm_rad, p.shaft_damping1),
-                    ("phi2", "phiL", p.shaft_stiffness2_Nm_rad, p.shaft_damping2),
-                ),
+                supports=S.shaft_supports(p),
                 mesh=q,
                 loads={"phim": p.torque_Nm, "phiL": -p.load_torque},
                 rigid={"phim": 1 / p.rb1, "phi1": 1 / p.rb1, "phi2": 1 / p.rb2, "phiL": 1 / p.rb2},
