@@ -97,12 +97,6 @@ def gw_integral(k: float, t: float) -> float:
     return math.gamma(k + 1.0) / _SQRT_2PI * math.exp(-0.25 * t * t) * float(pbdv(-k - 1.0, t)[0])
 
 
-def _check(name: str, v: float, unit: str) -> float:
-    if not (math.isfinite(v) and v > 0.0):
-        raise ConfigError(f"{name} must be in (0, inf) {unit}; got {v!r}")
-    return float(v)
-
-
 @fill(_DOC)
 def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     """Asperity load W_a at separation d, N.
@@ -118,8 +112,8 @@ def gw_load(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> float:
     gw_load : float
         W_a, N.
     """
-    E_star = _check("E_star", E_star, "Pa")
-    A_n = _check("A_n (nominal area)", A_n, "m^2")
+    E_star = positive("E_star", E_star, "Pa")
+    A_n = positive("A_n (nominal area)", A_n, "m^2")
     s = stats.sigma_s
     c = (4.0 / 3.0) * stats.n_asperity * A_n * E_star * math.sqrt(stats.beta) * s**1.5
     return c * gw_integral(1.5, d / s)
@@ -140,8 +134,8 @@ def gw_stiffness(d: float, stats: SurfaceStats, E_star: float, A_n: float) -> fl
     gw_stiffness : float
         k_r, N/m.
     """
-    E_star = _check("E_star", E_star, "Pa")
-    A_n = _check("A_n (nominal area)", A_n, "m^2")
+    E_star = positive("E_star", E_star, "Pa")
+    A_n = positive("A_n (nominal area)", A_n, "m^2")
     s = stats.sigma_s
     c = 2.0 * stats.n_asperity * A_n * E_star * math.sqrt(stats.beta) * math.sqrt(s)
     return c * gw_integral(0.5, d / s)
