@@ -27,6 +27,7 @@ import numpy as np
 from scipy.signal import upfirdn
 
 from dynamics.filters import AntiAliasFilter, SdofPath, design_antialias, interpolation_kernel
+from dynamics.internal_record import InternalRecord
 from dynamics.noise import seed_from
 from itvms.errors import ConfigError
 
@@ -313,51 +314,6 @@ def displacement_channel(result, chain: SensorChain) -> str:
 INTERNAL_BLOCK = 1 << 18
 
 
-class _InternalRecord:
-    """The dense channel on the internal grid ``t0 + i / fs_int``, ``i < n``, read block by block;
-    before the recorded span the channel is continued by odd reflection about its first value
-    (warned)."""
-
-    def __init__(self, dense, name: str, t0: float, n: int, fs_int: float) -> None:
-        self.dense, self.name, self.t0, self.n, self.fs_int = dense, name, t0, n, fs_int
-        lo, hi = dense.span
-        self.lo = lo
-        self.warnings: list[str] = []
-        t_first, t_last = t0 + 0.0 / fs_int, t0 + (n - 1) / fs_int
-        if t_last > hi + 1e-12:
-            raise ConfigError(
-                f"the dense record ends at {hi:.6g} s, before the chain's post-roll to {t_last:.6g} s "
-                "(simulate with the chain's simulate_options)"
-            )
-        self.reflect = not t_first >= lo - 1e-12
-        if self.reflect:
-            if 2.0 * lo - t_first > hi:
-                raise ConfigError("the dense record is too short for the chain's pre-roll")
-            self.u0 = float(dense.sample(np.array([lo]), name)[0])
-            self.warnings.append(
-                f"measurement: the warm-up ({-lo:.3g} s before the record) is shorter than the chain's "
-                f"pre-roll ({-t0:.3g} s); the displacement is continued backwards by odd reflection"
-            )
-
-    def block(self, i0: int, i1: int) -> np.ndarray:
-        """Samples ``i0 <= i < i1``."""
-        t = self.t0 + np.arange(i0, i1) / self.fs_int
-        if not self.reflect:
-            return self.dense.sample(t, self.name)
-        inside = t >= self.lo
-        u = np.empty(t.size)
-        u[inside] = self.dense.sample(t[inside], self.name)
-        if not inside.all():
-            u[~inside] = 2.0 * self.u0 - self.dense.sample(2.0 * self.lo - t[~inside], self.name)
-        return u
-
-
-def _internal_record(dense, name: str, t0: float, n: int, fs_int: float) -> tuple[np.ndarray, list[str]]:
-    """The dense channel on ``t0 + i / fs_int``, ``i < n``, whole (:class:`_InternalRecord`)."""
-    rec = _InternalRecord(dense, name, t0, n, fs_int)
-    return rec.block(0, n), rec.warnings
-
-
 def decimate_blocks(g: np.ndarray, M: int, blocks, n_in: int, k0: int, n_out: int) -> np.ndarray:
     """``upfirdn(g, u, 1, M)[k0 : k0 + n_out]`` of a long input ``u`` (``n_in`` samples) given block
     by block: ``blocks(i0, i1)`` returns ``u[i0:i1]``, called once per block in increasing order (a
@@ -465,7 +421,7 @@ def filtered_stream(
     m = chain.margin(fs)
     i0 = m * M + D + (-2 * D) % M  # internal index of record time 0; (i0 + D) % M == 0
     n_int = i0 + (n - 1 + m) * M + D + 1
-    rec = _InternalRecord(source, name, -i0 / aa.internal_rate, n_int, aa.internal_rate)
+    rec = InternalRecord(source, name, -i0 / aa.internal_rate, n_int, aa.internal_rate)
     path = (
         SdofPath(aa.internal_rate, chain.path_frequency_hz, chain.path_damping_ratio)
         if chain.path == "sdof"

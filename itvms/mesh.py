@@ -383,6 +383,30 @@ def _discontinuities(model: MeshModel, z: int, P: int, dth: float, theta_c: floa
     return tuple(disc)
 
 
+def _angle_gear(model: MeshModel, angle_gear: str | None) -> tuple[str, Any]:
+    """Name and gear whose rotation the angle axis measures (default and, if cracked, required: the
+    gear carrying the crack)."""
+    gear_name = angle_gear or model.crack_gear
+    if model.cracked is not None and gear_name != model.crack_gear:
+        raise ValueError(
+            f"angle_gear must be the gear carrying the crack ({model.crack_gear!r}) for a cracked model; "
+            f"got {gear_name!r}"
+        )
+    return gear_name, model.pair.pinion if gear_name == "pinion" else model.pair.wheel
+
+
+def _teeth_compliance(
+    model: MeshModel, s: np.ndarray, teeth: np.ndarray, js: np.ndarray, ct: int
+) -> np.ndarray:
+    """Compliance of the teeth of every pair in contact, m/N: the cracked tooth ``ct``'s own where
+    the model carries a crack, the healthy tooth's elsewhere (``s``: contact positions, m)."""
+    c_healthy = model.tooth_compliance(s, cracked=False)
+    if model.cracked is None:
+        return c_healthy[js]
+    c_cracked = model.tooth_compliance(s, cracked=True)
+    return np.where(teeth == ct, c_cracked[js], c_healthy[js])
+
+
 def mesh_stiffness(
     model: MeshModel,
     points_per_mesh: int = 64,
@@ -394,14 +418,14 @@ def mesh_stiffness(
 ) -> MeshCurve:
     """Mesh stiffness over one revolution of the angle gear (default: the cracked gear).
 
-    With a tip relief (``model.relief``) the pairs share the load through their gaps
-    (:func:`share_load`): ``k`` is then the tangent mesh stiffness (sum over the loaded pairs) and
-    the curve carries the loaded static transmission error ``ste`` and the excitation ``excitation``
-    ``e = ste - F / k`` (both m); without it ``e = 0`` and ``k`` is the sum over all pairs in contact.
+    With a tip relief (``model.relief``) the pairs share the load through their gaps (:func:`share_load`):
+    ``k`` is the tangent stiffness (sum over the loaded pairs), ``excitation`` ``e = ste - F / k`` (m);
+    without it ``e = 0`` and ``k`` is the sum over all pairs in contact.
 
     Parameters
     ----------
     model : MeshModel
+        The pair, its teeth (and crack), the contact model and the torque.
     points_per_mesh : int
         Samples per mesh period; the grid has ``points_per_mesh * z`` points.
     angle_gear : {"pinion", "wheel"}, optional
@@ -414,12 +438,10 @@ def mesh_stiffness(
     Returns
     -------
     MeshCurve
-        The angle grid (rad), the mesh stiffness ``k`` (N/m), the pair loads (N), the excitation
-        ``e`` (m) and the exact angles of the discontinuities.
+        Angle grid (rad), ``k`` (N/m), pair loads (N), ``e`` (m) and the discontinuities' angles.
     """
     pair = model.pair
-    gear_name = angle_gear or model.crack_gear
-    gear = pair.pinion if gear_name == "pinion" else pair.wheel
+    gear_name, gear = _angle_gear(model, angle_gear)
     z, r_bg = gear.z, gear.r_b
     F = model.normal_load if load is None else float(load)
     P = int(points_per_mesh)
@@ -429,16 +451,9 @@ def mesh_stiffness(
     J = int(math.ceil(theta_c / dth - 1e-9))
     local = np.arange(J) * dth
     s = pair.s_start + r_bg * local
-    if model.cracked is not None and gear_name != model.crack_gear:
-        raise ValueError(
-            f"angle_gear must be the gear carrying the crack ({model.crack_gear!r}) for a cracked model; "
-            f"got {gear_name!r}"
-        )
-    c_healthy = model.tooth_compliance(s, cracked=False)
-    c_cracked = model.tooth_compliance(s, cracked=True) if model.cracked is not None else c_healthy
     rows, teeth, js = _contact_pairs(N, z, P, J)
     ct = int(model.crack_tooth) % z
-    c_teeth = np.where((teeth == ct) & (model.cracked is not None), c_cracked[js], c_healthy[js])
+    c_teeth = _teeth_compliance(model, s, teeth, js, ct)
     s_pairs = s[js]
     gaps = pair_gap(s_pairs, pair.s_start, pair.s_end, model.relief)
 

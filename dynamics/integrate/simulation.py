@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -58,31 +59,24 @@ def simulate(
         Mesh stiffness over one revolution of the cracked gear.
     params : DynamicsParameters
         From :func:`~dynamics.params.parameters_from_table` (required).
-    method, engine, rtol, atol, max_nfev : str, str, float, float, int
-        Integration (the ``dynamics.*`` keys of these names): ``solve_ivp`` method, engine
-        (``"auto"``: compiled DOP853 for ``"DOP853"``, else ``solve_ivp``; ``result.info["engine"]``),
-        tolerances (``atol`` SI, all states), budget of RHS evaluations (:class:`ConvergenceError` beyond).
-    duration_s, rate_hz, warmup_revs : float
-        Recorded duration after the warm-up, s (> 0); output rate, Hz (``floor(duration_s rate_hz)``
-        samples, at least 1); revolutions of the angle gear integrated before the record (>= 0).
-    shooting : bool
-        Start the record from the periodic steady state (Newton shooting; ``result.info["shooting"]``).
-    y0 : ndarray, optional
-        Initial state at ``t = 0`` (default: static equilibrium at angle 0).
+    method, engine, rtol, atol, max_nfev, duration_s, rate_hz, warmup_revs : str, str, float, float, int, float, float, float
+        The ``dynamics.*`` keys of these names (docs/CONFIG.md: units, ranges): ``solve_ivp`` method,
+        engine (``result.info["engine"]``), tolerances (SI), RHS budget, recorded duration after the
+        warm-up (s), output rate (Hz; ``floor(duration_s rate_hz)`` samples, >= 1), warm-up revolutions.
+    shooting, y0 : bool, ndarray or None
+        Start the record from the periodic steady state (Newton shooting; ``result.info["shooting"]``);
+        initial state at ``t = 0`` (default: the static equilibrium at angle 0).
     progress : callable, optional
         ``progress(fraction)`` of the simulated time done, in [0, 1]; last call with 1.0.
     ramp_end_rad_s : float, optional
-        Run-up / run-down: the nominal pinion speed goes linearly over the record from
-        ``params.speed_rad_s`` to this value, rad/s (> 0; ``docs/model/dynamics.md`` section 4.6,
-        ``result.info["ramp"]``). ``None`` or ``params.speed_rad_s``: constant speed.
+        Run-up / run-down: the nominal pinion speed goes linearly over the record from ``params.speed_rad_s``
+        to this value, rad/s (> 0; docs/model/dynamics.md 4.6, ``result.info["ramp"]``; None: constant).
     sensor : dynamics.acquisition.SensorChain or None
-        The measurement chain the record is measured with: its signal's displacement and the angle
-        are recorded as dense output with the pre/post-roll it needs (None: no dense record).
-    dense_signals : tuple of str
-        Further dense channels (:mod:`dynamics.dense`): displacements (``"y1"``) or accelerations whose
-        displacement is recorded (``"ay1"``); ``"angle"`` is always added.
-    dense_pad_s : float
-        The dense record extends this long before and after the record, s (>= 0).
+        The measurement chain: its signal's displacement and the angle are recorded as dense output
+        with the pre/post-roll it needs (None: no dense record).
+    dense_signals, dense_pad_s : tuple of str, float
+        Further dense channels (:mod:`dynamics.dense`: ``"y1"``, or ``"ay1"`` through its displacement;
+        ``"angle"`` always) and how long the dense record extends before and after the record, s (>= 0).
 
     Returns
     -------
@@ -91,50 +85,77 @@ def simulate(
 
     Raises
     ------
-    ConfigError
-        Bad settings (naming the parameter, range and value).
-    ConvergenceError
-        The solver failed (scipy's message) or the RHS budget was exceeded.
+    ConfigError, ConvergenceError
+        Bad settings (naming the parameter, range and value); the solver failed or the RHS budget ran out.
     """
-    if params is None:
-        raise ConfigError("simulate needs params: build them with dynamics.params.parameters_from_table")
-    check_settings(method, rtol, atol)
-    engine = resolve_engine(engine, method)
-    _check_record(duration_s, rate_hz, warmup_revs, max_nfev)
-    ramp_alpha = _ramp_alpha(params, ramp_end_rad_s, duration_s)
+    engine, ramp_alpha = _check_inputs(
+        params, method, rtol, atol, engine, duration_s, rate_hz, warmup_revs, max_nfev, ramp_end_rad_s
+    )
+    assert params is not None
     wall0 = time.perf_counter()
     model = make_model(params, table)
     integ = Integrator(model, method, rtol, atol, max_nfev=max_nfev, engine=engine)
     z = model.initial_state() if y0 is None else np.array(y0, dtype=float)
     t_w = warmup_revs * params.revolution_period
     if progress is not None:
-        t_total = t_w + max(duration_s, 0.5 / rate_hz)
-        integ.progress = lambda t: progress(min(1.0, max(0.0, t / t_total)))
-    n = max(1, int(math.floor(duration_s * rate_hz + 1e-9)))
-    t_rec = np.arange(n) / float(rate_hz)
-    t_samples = t_w + t_rec
-    t_end = t_samples[-1] if t_samples[-1] > t_w else t_w + 0.5 / rate_hz
+        integ.progress = _fraction_done(progress, t_w + max(duration_s, 0.5 / rate_hz))
+    t_rec, t_samples, t_end = _record_times(duration_s, rate_hz, t_w)
     names, pad = _dense_request(sensor, params.model, float(rate_hz), dense_signals, dense_pad_s)
     log = dense_log(names, pad, t_w, max(t_end, t_w + 0.5 / rate_hz))
     z, info = _start_of_record(integ, z, t_w, shooting, log, pad)
     integ.steps = log
-    rec = integ if ramp_alpha is None else _ramped(integ, params, table, (ramp_alpha, t_w), info)
-    if "ramp" in info:
-        info["ramp"].update(
-            end_rpm=float(ramp_end_rad_s or 0.0) * 60.0 / TWO_PI, duration_s=float(duration_s)
-        )
+    ramp = (ramp_alpha, t_w, float(ramp_end_rad_s or 0.0), float(duration_s))
+    rec = integ if ramp_alpha is None else _ramped(integ, params, table, ramp, info)
     _, samples = rec.run(t_w, z, t_end if log is None else log.t_hi, t_samples)
+    _add_counts(integ, rec, progress)
+    info.update(engine=engine, method=method, rtol=rtol, atol=atol, duration_s=duration_s, rate_hz=rate_hz)
+    _count_info(info, integ, table, warmup_revs, t_w, time.perf_counter() - wall0)
+    return _result(integ, samples, log, info, params, sensor, pad, t_rec)
+
+
+def _check_inputs(
+    params, method, rtol, atol, engine, duration_s, rate_hz, warmup_revs, max_nfev, ramp_end_rad_s
+):
+    """Check the arguments of :func:`simulate` before any work; ``(engine, ramp acceleration or None)``."""
+    if params is None:
+        raise ConfigError("simulate needs params: build them with dynamics.params.parameters_from_table")
+    check_settings(method, rtol, atol)
+    engine = resolve_engine(engine, method)
+    _check_record(duration_s, rate_hz, warmup_revs, max_nfev)
+    return engine, _ramp_alpha(params, ramp_end_rad_s, duration_s)
+
+
+def _fraction_done(progress: Callable[[float], object], t_total: float) -> Callable[[float], object]:
+    """``progress`` called with the fraction of ``t_total`` (s) simulated, clipped to [0, 1]."""
+    return lambda t: progress(min(1.0, max(0.0, t / t_total)))
+
+
+def _record_times(duration_s: float, rate_hz: float, t_w: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Record times from 0 (s), the same from the end of the warm-up ``t_w`` (s), and the end time (s)."""
+    n = max(1, int(math.floor(duration_s * rate_hz + 1e-9)))
+    t_rec = np.arange(n) / float(rate_hz)
+    t_samples = t_w + t_rec
+    t_end = t_samples[-1] if t_samples[-1] > t_w else t_w + 0.5 / rate_hz
+    return t_rec, t_samples, float(t_end)
+
+
+def _add_counts(integ: Integrator, rec: Integrator, progress: Callable[[float], object] | None) -> None:
+    """Add the counters of the ramped record's integrator ``rec`` to the warm-up's ``integ``; the
+    last progress call (1.0)."""
     if rec is not integ:
         for k in ("nfev", "n_calls", "n_breakpoints", "n_contact_events"):
             setattr(integ, k, getattr(integ, k) + getattr(rec, k))
     if progress is not None:
         progress(1.0)
-    wall = time.perf_counter() - wall0
-    info.update(engine=engine, method=method, rtol=rtol, atol=atol, duration_s=duration_s, rate_hz=rate_hz)
+
+
+def _count_info(
+    info: dict, integ: Integrator, table: Any, warmup_revs: float, t_w: float, wall: float
+) -> None:
+    """The run's counters, warm-up, wall time (s) and table hash into ``info``."""
     info.update(warmup_revs=warmup_revs, t_start_s=t_w, nfev=integ.nfev, solver_calls=integ.n_calls)
     info.update(breakpoints=integ.n_breakpoints, contact_events=integ.n_contact_events, wall_s=wall)
     info["table_hash"] = getattr(table, "content_hash", None)
-    return _result(integ, samples, log, info, params, sensor, pad, t_rec)
 
 
 def _dense_request(sensor, model: str, rate_hz: float, names: tuple[str, ...], pad: float):
@@ -192,11 +213,13 @@ def _ramp_alpha(params: DynamicsParameters, ramp_end_rad_s: float | None, durati
 
 
 def _ramped(
-    integ: Integrator, params: DynamicsParameters, table, ramp: tuple[float, float], info: dict
+    integ: Integrator, params: DynamicsParameters, table, ramp: tuple[float, float, float, float], info: dict
 ) -> Integrator:
     """The integrator of the record on the speed ramp from ``t_w`` on; its relative states continue
-    the warm-up's (the nominal angle and speed are continuous at ``t_w``). Notes the ramp in ``info``."""
-    alpha1, t_w = ramp
+    the warm-up's (the nominal angle and speed are continuous at ``t_w``). Notes the ramp in ``info``.
+
+    ``ramp``: (acceleration alpha1 rad/s^2, start t_w s, end speed rad/s, record duration s)."""
+    alpha1, t_w, end_rad_s, duration_s = ramp
     ramped = make_model(params, table, SpeedRamp(alpha1=alpha1, t0=t_w))
     rec = Integrator(
         ramped,
@@ -210,6 +233,7 @@ def _ramped(
     rec.steps = integ.steps
     info["ramp"] = {"start_rpm": params.speed_rad_s * 60.0 / TWO_PI, "end_rpm": None}
     info["ramp"].update(alpha1_rad_s2=alpha1, duration_s=None)
+    info["ramp"].update(end_rpm=end_rad_s * 60.0 / TWO_PI, duration_s=duration_s)
     return rec
 
 

@@ -95,6 +95,7 @@ CHECKED = (
     "dynamics.logs.units",
     "dynamics.logs.views",
     "dynamics.acquisition",
+    "dynamics.internal_record",
     "dynamics.dense",
     "dynamics.diagnostics",
     "dynamics.filters",
