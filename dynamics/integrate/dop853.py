@@ -34,7 +34,13 @@ _TINY = 1e-14
 def release(r: ode) -> None:
     """Drop the work arrays, the callback and the solver state of a finished ``scipy.integrate.ode``
     DOP853 integrator: each one stays referenced after its last call (one per segment and per event
-    location), so their buffers would otherwise grow with the length of the run."""
+    location), so their buffers would otherwise grow with the length of the run.
+
+    Parameters
+    ----------
+    r : scipy.integrate.ode
+        The finished integrator.
+    """
     it = r._integrator
     it.call_args = None
     it.work = None
@@ -43,7 +49,24 @@ def release(r: ode) -> None:
 
 
 def dop853_error(integ: Integrator, r, code: int, regime: int | None) -> ConvergenceError:
-    """The error of a failed DOP853 call (scipy's message for the return code)."""
+    """The error of a failed DOP853 call (scipy's message for the return code).
+
+    Parameters
+    ----------
+    integ : Integrator
+        The integrator (model, tolerances, counters, step log).
+    r : scipy.integrate.ode
+        The failed integrator (its time, s).
+    code : int
+        DOP853's return code.
+    regime : int or None
+        Contact regime of the segment.
+
+    Returns
+    -------
+    ConvergenceError
+        The error to raise, with the time and scipy's message.
+    """
     where = f" in the {REGIMES[regime]} regime" if regime is not None else " (event location)"
     return ConvergenceError(
         f"DOP853 (scipy.integrate.ode, rtol={integ.rtol:g}, atol={integ.atol:g}) failed at "
@@ -117,7 +140,24 @@ def _to_samples(integ: Integrator, r, ts_list: list[float], i_s: int, t1: float,
 
 
 def run_dop853(integ: Integrator, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
-    """:meth:`Integrator.run` with the compiled DOP853: ``(y1, samples)``."""
+    """:meth:`Integrator.run` with the compiled DOP853: ``(y1, samples)``.
+
+    Parameters
+    ----------
+    integ : Integrator
+        The integrator (model, tolerances, counters, step log).
+    t0, t1 : float
+        Start and end of the span, s.
+    y0 : numpy.ndarray
+        State at ``t0`` (SI per state).
+    t_samples : numpy.ndarray or None
+        Output times in ``[t0, t1]``, s (None: no samples).
+
+    Returns
+    -------
+    tuple
+        ``(y1, samples)``: the state at ``t1`` and the samples (dict of arrays, SI) or None.
+    """
     m = integ.model
     t, y, g, regime = integ._start(t0, y0)
     ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
@@ -193,6 +233,24 @@ def locate_event(integ: Integrator, rhs, g, gdot, ta: float, ya: np.ndarray, tb:
     The state at a trial time is integrated from the start ``(ta, ya)`` of the solver step that
     crossed the event (same tolerances), so the event state has the accuracy of the solver, not
     of an interpolant; ``gdot`` is the exact rate of ``g`` from the state.
+
+    Parameters
+    ----------
+    integ : Integrator
+        The integrator (model, tolerances, counters, step log).
+    rhs : callable
+        Right-hand side ``f(t, y)`` of the segment.
+    g, gdot : callable
+        Event function ``g(t, y)`` and its rate ``gdot(t, y)``.
+    ta, tb : float
+        Times of the step that crossed the event, s.
+    ya, yb : numpy.ndarray
+        States at ``ta`` and ``tb``.
+
+    Returns
+    -------
+    tuple
+        ``(t_event, y_event)``: the event time, s, and the state there.
     """
     r = ode(rhs).set_integrator("dop853", rtol=integ.rtol, atol=integ.atol, nsteps=10_000)
 

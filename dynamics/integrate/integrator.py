@@ -35,7 +35,15 @@ _EVENT_KINDS = {"leave_drive": GAP, "enter_drive": DRIVE, "enter_back": BACK, "l
 
 
 def check_settings(method: str, rtol: float, atol: float) -> None:
-    """Refuse an unknown method or tolerances out of range (naming the key, range and value)."""
+    """Refuse an unknown method or tolerances out of range (naming the key, range and value).
+
+    Parameters
+    ----------
+    method : str
+        ``dynamics.method``: a ``scipy.integrate.solve_ivp`` method.
+    rtol, atol : float
+        ``dynamics.rtol`` (dimensionless) and ``dynamics.atol`` (SI, all states).
+    """
     if method not in METHODS:
         raise ConfigError(f"dynamics.method must be one of {', '.join(map(repr, METHODS))}; got {method!r}")
     if not (isinstance(rtol, int | float) and math.isfinite(rtol) and 1e-13 <= rtol <= 1e-1):

@@ -38,7 +38,24 @@ def _time_to_angle(dtheta: float, speed: float, alpha: float) -> float:
 
 
 def run_solve_ivp(integ: Integrator, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
-    """:meth:`Integrator.run` with ``scipy.integrate.solve_ivp``: ``(y1, samples)``."""
+    """:meth:`Integrator.run` with ``scipy.integrate.solve_ivp``: ``(y1, samples)``.
+
+    Parameters
+    ----------
+    integ : Integrator
+        The integrator (model, tolerances, counters, step log).
+    t0, t1 : float
+        Start and end of the span, s.
+    y0 : numpy.ndarray
+        State at ``t0`` (SI per state).
+    t_samples : numpy.ndarray or None
+        Output times in ``[t0, t1]``, s (None: no samples).
+
+    Returns
+    -------
+    tuple
+        ``(y1, samples)``: the state at ``t1`` and the samples (dict of arrays, SI) or None.
+    """
     m = integ.model
     t, y, g, regime = integ._start(t0, y0)
     ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)

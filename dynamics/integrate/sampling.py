@@ -60,7 +60,22 @@ class SampleRecord:
 
 
 def dense_log(names: tuple[str, ...], pad: float, t_w: float, t_end: float) -> StepLog | None:
-    """The step log of a dense record over ``[t_w - pad, t_end + pad]`` (None without signals)."""
+    """The step log of a dense record over ``[t_w - pad, t_end + pad]`` (None without signals).
+
+    Parameters
+    ----------
+    names : tuple of str
+        Dense channels.
+    pad : float
+        Pre- and post-roll, s.
+    t_w, t_end : float
+        Start and end of the record, s.
+
+    Returns
+    -------
+    StepLog or None
+        The log the integrator fills step by step.
+    """
     if not names:
         return None
     if not (isinstance(pad, int | float) and math.isfinite(pad) and 0.0 <= pad <= 10.0):
@@ -70,7 +85,19 @@ def dense_log(names: tuple[str, ...], pad: float, t_w: float, t_end: float) -> S
 
 def preroll(integ: Integrator, log: StepLog | None, z: np.ndarray, t_w: float, pad: float) -> None:
     """Dense pre-roll before the periodic state ``z`` at ``t_w`` found by shooting: integrate whole
-    revolutions ending at ``t_w`` from the same (periodic) state, recording their steps."""
+    revolutions ending at ``t_w`` from the same (periodic) state, recording their steps.
+
+    Parameters
+    ----------
+    integ : Integrator
+        The integrator (model, tolerances, counters, step log).
+    log : StepLog or None
+        The dense step log (None: nothing to do).
+    z : numpy.ndarray
+        The periodic state at ``t_w``.
+    t_w, pad : float
+        Start of the record and pre-roll, s.
+    """
     if log is None or pad <= 0.0:
         return
     T = integ.model.p.revolution_period

@@ -95,6 +95,20 @@ def _abort_text(proc: subprocess.Popen, err: IO[bytes]) -> str:
 def decode(function: str, path: Any, *args: Any, **kwargs: Any) -> Any:
     """``dynamics.logs.rerun_reader.<function>(path, *args, **kwargs)`` run in the worker process.
 
+    Parameters
+    ----------
+    function : str
+        Name of the reader function in :mod:`dynamics.logs.rerun_reader`.
+    path : path-like
+        The ``.rrd`` file.
+    *args, **kwargs
+        Passed to the reader function.
+
+    Returns
+    -------
+    object
+        The reader function's result.
+
     Raises
     ------
     LogError
