@@ -17,9 +17,10 @@ from typing import Any
 import numpy as np
 from scipy.integrate import ode
 
-from dynamics.integrate.sampling import SampleRecord
+from dynamics.integrate.sampling import ENGINE_DOC, begin
 from dynamics.models import REGIMES
 from dynamics.signals import signals_held
+from itvms.docstrings import fill
 from itvms.errors import ConfigError, ConvergenceError
 
 #: an :class:`dynamics.integrate.integrator.Integrator` (not imported: it imports this engine)
@@ -139,33 +140,18 @@ def _to_samples(integ: Integrator, r, ts_list: list[float], i_s: int, t1: float,
     return seg_t, seg_y, i_s
 
 
+@fill(ENGINE_DOC)
 def run_dop853(integ: Integrator, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
     """:meth:`Integrator.run` with the compiled DOP853: ``(y1, samples)``.
 
-    Parameters
-    ----------
-    integ : Integrator
-        The integrator (model, tolerances, counters, step log).
-    t0, t1 : float
-        Start and end of the span, s.
-    y0 : numpy.ndarray
-        State at ``t0`` (SI per state).
-    t_samples : numpy.ndarray or None
-        Output times in ``[t0, t1]``, s (None: no samples).
-
-    Returns
-    -------
-    tuple
-        ``(y1, samples)``: the state at ``t1`` and the samples (dict of arrays, SI) or None.
+    %(engine)s
     """
     m = integ.model
-    t, y, g, regime = integ._start(t0, y0)
-    ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
+    t, y, g, regime, ts, record = begin(integ, t0, y0, t_samples)
     i_s = int(np.searchsorted(ts, t, side="left"))
     if i_s:  # pragma: no cover - defensive
         raise ConfigError(f"sample times before the start time {t!r}")
     ts_list = ts.tolist()
-    record = SampleRecord(t_samples, m)
     same_time_events = 0
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # scipy warns on idid < 0; we raise instead

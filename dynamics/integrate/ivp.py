@@ -10,8 +10,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from dynamics.dense import StepLog
-from dynamics.integrate.sampling import SampleRecord
+from dynamics.integrate.sampling import ENGINE_DOC, begin
 from dynamics.models import REGIMES, GearModel
+from itvms.docstrings import fill
 from itvms.errors import ConvergenceError
 
 #: an :class:`dynamics.integrate.integrator.Integrator` (not imported: it imports this engine)
@@ -37,30 +38,15 @@ def _time_to_angle(dtheta: float, speed: float, alpha: float) -> float:
     return 2.0 * dtheta / (speed + math.sqrt(disc))
 
 
+@fill(ENGINE_DOC)
 def run_solve_ivp(integ: Integrator, t0: float, y0: np.ndarray, t1: float, t_samples: np.ndarray | None):
     """:meth:`Integrator.run` with ``scipy.integrate.solve_ivp``: ``(y1, samples)``.
 
-    Parameters
-    ----------
-    integ : Integrator
-        The integrator (model, tolerances, counters, step log).
-    t0, t1 : float
-        Start and end of the span, s.
-    y0 : numpy.ndarray
-        State at ``t0`` (SI per state).
-    t_samples : numpy.ndarray or None
-        Output times in ``[t0, t1]``, s (None: no samples).
-
-    Returns
-    -------
-    tuple
-        ``(y1, samples)``: the state at ``t1`` and the samples (dict of arrays, SI) or None.
+    %(engine)s
     """
     m = integ.model
-    t, y, g, regime = integ._start(t0, y0)
-    ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
+    t, y, g, regime, ts, record = begin(integ, t0, y0, t_samples)
     i_s = 0
-    record = SampleRecord(t_samples, m)
     p = m.p
     t_rev = p.revolution_period
     same_time_events = 0

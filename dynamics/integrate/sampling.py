@@ -16,7 +16,27 @@ from itvms.errors import ConfigError, ConvergenceError
 #: an :class:`dynamics.integrate.integrator.Integrator` (not imported: its engines import this module)
 Integrator = Any
 
-__all__ = ["SampleRecord", "dense_log", "preroll"]
+__all__ = ["ENGINE_DOC", "SampleRecord", "begin", "dense_log", "preroll"]
+
+#: the numpydoc Parameters/Returns of an engine (:func:`begin`'s callers), filled by
+#: :func:`itvms.docstrings.fill`
+ENGINE_DOC = {
+    "engine": """Parameters
+----------
+integ : Integrator
+    The integrator (model, tolerances, counters, step log).
+t0, t1 : float
+    Start and end of the span, s.
+y0 : numpy.ndarray
+    State at ``t0`` (SI per state).
+t_samples : numpy.ndarray or None
+    Output times in ``[t0, t1]``, s (None: no samples).
+
+Returns
+-------
+tuple
+    ``(y1, samples)``: the state at ``t1`` and the samples (dict of arrays, SI) or None."""
+}
 
 
 class SampleRecord:
@@ -57,6 +77,30 @@ class SampleRecord:
             out.update({k: np.empty(0) for k in self.names})
         out["_states"] = self.states
         return out
+
+
+def begin(integ: Integrator, t0: float, y0, t_samples) -> tuple:
+    """What an engine starts from: the checked start, the sample times and an empty record.
+
+    Parameters
+    ----------
+    integ : Integrator
+        The integrator.
+    t0 : float
+        Start time, s.
+    y0 : array_like
+        State at ``t0`` (SI per state).
+    t_samples : array_like or None
+        Output times, s (None: no samples).
+
+    Returns
+    -------
+    tuple
+        ``(t, y, breakpoint index, contact regime, sample times as an array, SampleRecord)``.
+    """
+    t, y, g, regime = integ._start(t0, y0)
+    ts = np.empty(0) if t_samples is None else np.asarray(t_samples, dtype=float)
+    return t, y, g, regime, ts, SampleRecord(t_samples, integ.model)
 
 
 def dense_log(names: tuple[str, ...], pad: float, t_w: float, t_end: float) -> StepLog | None:

@@ -106,18 +106,7 @@ def rrd_cases(path: str | os.PathLike) -> list[str]:
 
 @decoding(".rrd")
 def _rrd_cases_here(path: str | os.PathLike) -> list[str]:
-    """:func:`rrd_cases` in this process (a damaged chunk can abort it: rerun-sdk 0.41).
-
-    Parameters
-    ----------
-    path : path
-        The ``.rrd`` file.
-
-    Returns
-    -------
-    list of str
-        The case names.
-    """
+    """:func:`rrd_cases` in this process (a damaged chunk can abort it: rerun-sdk 0.41)."""
     p = Path(path)
     chunks = _chunks(p)
     props, status = _properties(chunks)
