@@ -22,6 +22,27 @@ static double grid_position(double p, unsigned n) {
     return fabs(x - r) <= 1e-9 ? r : x;
 }
 
+/* itvms.regularise.cell_coefficients of one row v (n samples) into cf (a, s, a2, s2; n each):
+ * every cell linear from its sample to the next one */
+static void linear_pieces(const double *v, double *cf, unsigned n) {
+    double *a = cf, *s = cf + n, *a2 = cf + 2 * n, *s2 = cf + 3 * n;
+    for (unsigned i = 0; i < n; i++) {
+        a[i] = a2[i] = v[i];
+        s[i] = s2[i] = v[(i + 1) % n] - v[i];
+    }
+}
+
+/* the two pieces of the cell c0 = c mod n holding a breakpoint (c = ceil(grid position) - 1):
+ * the left one continues cell c-1, the right one cell c+1 */
+static void breakpoint_pieces(const double *v, double *cf, unsigned n, long c) {
+    double *s = cf + n, *a2 = cf + 2 * n, *s2 = cf + 3 * n;
+    unsigned cm1 = (unsigned)((c - 1 + n) % n), c0 = (unsigned)((c + n) % n);
+    unsigned c1 = (unsigned)((c + 1) % n), c2 = (unsigned)((c + 2) % n);
+    s[c0] = v[c0] - v[cm1];
+    s2[c0] = v[c2] - v[c1];
+    a2[c0] = v[c1] - s2[c0];
+}
+
 ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const double *k, unsigned nb, const double *bp,
                unsigned nl, const double *load, double mesh_period, const char *hash, char *err, size_t errlen) {
     memset(t, 0, sizeof(*t));
@@ -79,19 +100,11 @@ ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const d
      * a2 + s2 d right of it (d in [0, 1) across the cell); bc = breakpoint position in the cell */
     double *bc = cf + 4 * (size_t)rows * n;
     for (unsigned i = 0; i < n; i++) bc[i] = INFINITY;
-    for (unsigned r = 0; r < rows; r++) {
-        const double *kr = k + (size_t)r * n;
-        double *a = cf + 4 * (size_t)r * n, *s = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n;
-        for (unsigned i = 0; i < n; i++) {
-            a[i] = a2[i] = kr[i];
-            s[i] = s2[i] = kr[(i + 1) % n] - kr[i];
-        }
-    }
+    for (unsigned r = 0; r < rows; r++) linear_pieces(k + (size_t)r * n, cf + 4 * (size_t)r * n, n);
     for (unsigned j = 0; j < nb; j++) {
         double x = grid_position(bp[j], n);
         long c = (long)ceil(x) - 1; /* cell with theta_c < p <= theta_c+1 */
-        unsigned cm1 = (unsigned)((c - 1 + n) % n), c0 = (unsigned)((c + n) % n);
-        unsigned c1 = (unsigned)((c + 1) % n), c2 = (unsigned)((c + 2) % n);
+        unsigned cm1 = (unsigned)((c - 1 + n) % n), c0 = (unsigned)((c + n) % n), c1 = (unsigned)((c + 1) % n);
         if (isfinite(bc[c0]) || isfinite(bc[cm1]) || isfinite(bc[c1])) {
             snprintf(err, errlen, "stiffness table: breakpoint %u at %g rad is within one grid cell of another "
                      "(need >= 2 samples per smooth segment)", j, bp[j]);
@@ -99,13 +112,7 @@ ITVMS_INTERNAL int table_init(Table *t, unsigned n, const double *angle, const d
             free(idf);
             return -1;
         }
-        for (unsigned r = 0; r < rows; r++) {
-            const double *kr = k + (size_t)r * n;
-            double *a = cf + 4 * (size_t)r * n, *s = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n;
-            s[c0] = kr[c0] - kr[cm1];
-            s2[c0] = kr[c2] - kr[c1];
-            a2[c0] = kr[c1] - s2[c0];
-        }
+        for (unsigned r = 0; r < rows; r++) breakpoint_pieces(k + (size_t)r * n, cf + 4 * (size_t)r * n, n, c);
         bc[c0] = x - (double)c;
     }
     t->n = n;
@@ -224,19 +231,9 @@ ITVMS_INTERNAL int table_set_excitation(Table *t, const double *e, char *err, si
     /* the pieces of table_init (itvms.regularise.cell_coefficients) on the breakpoints of k */
     for (unsigned r = 0; r < rows; r++) {
         const double *er = e + (size_t)r * n;
-        double *a = cf + 4 * (size_t)r * n, *s = a + n, *a2 = a + 2 * n, *s2 = a + 3 * n;
-        for (unsigned i = 0; i < n; i++) {
-            a[i] = a2[i] = er[i];
-            s[i] = s2[i] = er[(i + 1) % n] - er[i];
-        }
-        for (unsigned j = 0; j < t->nb; j++) {
-            long c = (long)ceil(grid_position(t->bp[j], n)) - 1;
-            unsigned cm1 = (unsigned)((c - 1 + n) % n), c0 = (unsigned)((c + n) % n);
-            unsigned c1 = (unsigned)((c + 1) % n), c2 = (unsigned)((c + 2) % n);
-            s[c0] = er[c0] - er[cm1];
-            s2[c0] = er[c2] - er[c1];
-            a2[c0] = er[c1] - s2[c0];
-        }
+        double *cr = cf + 4 * (size_t)r * n;
+        linear_pieces(er, cr, n);
+        for (unsigned j = 0; j < t->nb; j++) breakpoint_pieces(er, cr, n, (long)ceil(grid_position(t->bp[j], n)) - 1);
     }
     free(t->ecoef);
     t->e = e;
