@@ -20,22 +20,47 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
+import time
 from collections.abc import Mapping
 from concurrent.futures import as_completed as cf_as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from itvms.app.sweep_case import build_case_table, run_case
-from itvms.app.sweep_plots import sweep_figures
-from itvms.app.sweep_spec import Case, SweepSpec, load_spec
+from itvms.app.sweep_case import batch_group, build_case_table, run_case, run_case_batch
+from itvms.app.sweep_plots import MIN_MAP_SPEEDS, sweep_figures
+from itvms.app.sweep_spec import SPEC_FORMAT, Case, SweepSpec, load_spec
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict, table_config
 from itvms.errors import ConfigError
 from itvms.pool import process_pool
 
-__all__ = ["SweepResult", "run_sweep", "add_arguments", "run"]
+__all__ = [
+    "SweepResult",
+    "run_sweep",
+    "add_arguments",
+    "run",
+    "EPILOG",
+    "warning_summary",
+    "batches",
+    "BATCH_SIZE",
+]
+
+#: ``itvms sweep --help`` after the options: the spec format and the example spec
+EPILOG = (
+    "Spec format (TOML; every key of the configuration can be a [grid] or [set] key):\n\n"
+    + "\n".join("  " + line if line else "" for line in SPEC_FORMAT.splitlines())
+    + "\n\nExample (crack depth x speed, 20 cases, commented line by line):\n"
+    "  itvms sweep configs/sweep_crack_speed.toml --out out/sweep_crack_speed --workers 2\n\n"
+    "Output in DIR: results.parquet (one row per case: grid values, measured and _ideal indicators,\n"
+    "mesh-order and sideband amplitudes, status, warnings), cases/ (one file per finished case: the\n"
+    "resume state), tables/ (the stiffness tables, one per distinct stiffness input), figures/\n"
+    "(indicators against crack depth; spectra against speed: a map from "
+    f"{MIN_MAP_SPEEDS} speeds on, else one line per speed).\n"
+    "The warnings of all cases are printed at the end, each once with the number of cases."
+)
 
 
 @dataclass(frozen=True)
@@ -67,6 +92,9 @@ class SweepResult:
     tables_built: int
     tables_cached: int
     figures: tuple[Path, ...] = field(default_factory=tuple)
+    #: wall times of the phases of this call, s: ``tables``, ``cases``, ``results`` (Parquet),
+    #: ``figures``; ``case_writes`` (the case files, part of ``cases``)
+    phases: dict[str, float] = field(default_factory=dict)
 
     def read(self):
         """The results as a :class:`pyarrow.Table`."""
@@ -163,17 +191,18 @@ def _engine(workers: int | None, scheduler: str | None, n_tasks: int):
 # the sweep
 
 
-def _progress(total: int, initial: int, enabled: bool):
+def _progress(total: int | None, initial: int, enabled: bool, desc: str = "sweep", unit: str = "case"):
     from tqdm import tqdm
 
     return tqdm(
         total=total,
         initial=initial,
-        unit="case",
-        desc="sweep",
+        unit=unit,
+        desc=desc,
         file=sys.stderr,
         disable=not enabled,
         smoothing=0.1,
+        leave=desc == "sweep",
     )
 
 
@@ -182,7 +211,7 @@ def _outcome_of(fut) -> tuple[Any, BaseException | None]:
     return (None, exc) if exc is not None else (fut.result(), None)
 
 
-def _tables(store: SweepDir, engine, pending: list[Case]):
+def _tables(store: SweepDir, engine, pending: list[Case], progress: bool = False):
     """Load or build the tables of the pending cases; returns ``({key: table}, {key: error}, built, cached)``."""
     by_key: dict[str, Case] = {}
     for c in pending:
@@ -202,19 +231,25 @@ def _tables(store: SweepDir, engine, pending: list[Case]):
     futs = {
         engine.submit(build_case_table, config_to_dict(table_config(c.config))): k for k, c in todo.items()
     }
-    for fut in engine.as_completed(list(futs)):
-        key = futs[fut]
-        out, exc = _outcome_of(fut)
-        if exc is not None:
-            errors[key] = f"{type(exc).__name__}: {exc}"
-            continue
-        table, err, w = out
-        warns[key] = w
-        if err is not None:
-            errors[key] = err
-        else:
-            table.save(store.table_path(key))
-            tables[key] = table
+    bar = _progress(len(futs), 0, progress and bool(futs), "tables", "table")
+    try:
+        for fut in engine.as_completed(list(futs)):
+            key = futs[fut]
+            bar.update(1)
+            out, exc = _outcome_of(fut)
+            if exc is not None:
+                errors[key] = f"{type(exc).__name__}: {exc}"
+                continue
+            table, err, w, seconds = out
+            warns[key] = w
+            store.table_seconds[key] = seconds
+            if err is not None:
+                errors[key] = err
+            else:
+                table.save(store.table_path(key))
+                tables[key] = table
+    finally:
+        bar.close()
     return tables, errors, warns, len(todo) - len(errors), cached
 
 
@@ -239,7 +274,8 @@ def run_sweep(
     scheduler : str, optional
         Address of a Dask distributed scheduler (``tcp://HOST:PORT``); replaces the local pool.
     progress : bool
-        tqdm progress bar with ETA on stderr.
+        tqdm progress bars with ETA on stderr: table building, cases, figure writing. The warnings of
+        the cases are printed to stderr at the end either way (:func:`warning_summary`).
 
     Returns
     -------
@@ -260,19 +296,16 @@ def run_sweep(
         done = store.finished()
         pending = [c for c in sp.cases if c.case_id not in done]
         n_skipped = len(sp.cases) - len(pending)
-        built = cached = 0
-        bar = _progress(len(sp.cases), n_skipped, progress)
-        engine = _engine(workers, scheduler, max(1, len(pending))) if pending else None
-        try:
-            if pending:
-                tables, t_errors, t_warns, built, cached = _tables(store, engine, pending)
-                _run_cases(sp, store, engine, pending, tables, t_errors, t_warns, bar)
-        finally:
-            if engine is not None:
-                engine.close()
-            bar.close()
+        built, cached, ph = _compute(sp, store, pending, workers, scheduler, progress)
+        clock = time.perf_counter
+        t0 = clock()
         results = store.write_results(sp)
-        figures = _figures(sp, store)
+        ph["results"] = (t1 := clock()) - t0
+        figures = _figures(sp, store, progress)
+        ph["figures"] = clock() - t1
+        ph["case_writes"] = store.write_seconds
+        for line in warning_summary(sp, store):  # every case's warnings, once, with the case counts
+            sys.stderr.write(line + "\n")
     n_err = sum(1 for c in sp.cases if store.read_case(c.case_id)["row"]["status"] != "ok")
     return SweepResult(
         out_dir=store.root,
@@ -285,80 +318,203 @@ def run_sweep(
         tables_built=built,
         tables_cached=cached,
         figures=tuple(figures),
+        phases=ph,
     )
 
 
-def _run_cases(sp, store: SweepDir, engine, pending, tables, t_errors, t_warns, bar) -> None:
+def _compute(sp: SweepSpec, store: SweepDir, pending: list[Case], workers, scheduler, progress: bool):
+    """Tables, then cases, of the ``pending`` cases; returns ``(tables built, cached, phase times)``."""
+    built = cached = 0
+    # the batches of the whole spec (independent of the engine and of what is finished); a batch
+    # with a pending case runs whole, so a resumed case is computed as in an uninterrupted sweep
+    todo_ids = {c.case_id for c in pending}
+    chunks = [ch for ch in batches(sp) if any(c.case_id in todo_ids for c in ch)]
+    engine = _engine(workers, scheduler, max(1, len(chunks))) if pending else None
+    bar = None
+    ph: dict[str, float] = {}
+    clock = time.perf_counter
+    try:
+        if pending:
+            needed = [c for ch in chunks for c in ch]
+            t0 = clock()
+            tables, t_errors, t_warns, built, cached = _tables(store, engine, needed, progress)
+            ph["tables"] = (t1 := clock()) - t0
+            bar = _progress(len(sp.cases), len(sp.cases) - len(pending), progress)
+            _run_cases(sp, store, engine, chunks, todo_ids, tables, t_errors, t_warns, bar)
+            ph["cases"] = clock() - t1
+    finally:
+        if engine is not None:
+            engine.close()
+        if bar is not None:
+            bar.close()
+    return built, cached, ph
+
+
+def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, tables, t_errors, t_warns, bar) -> None:
+    """Submit the batches (``chunks``), write the cases of ``todo_ids`` as they come back."""
     settings = sp.settings.to_dict()
     shared = {k: engine.share(t) for k, t in tables.items()}
-    futs = {}
-    for c in pending:
-        info = {
-            "table_file": f"tables/{c.table_key}.npz",
-            "table_sha256": None,
-        }
-        if c.table_key in t_errors:
-            row = {"status": "error", "error": t_errors[c.table_key], "wall_s": 0.0, **info}
-            row["warnings"] = "; ".join(t_warns.get(c.table_key, [])) or None
-            store.write_case(c, row, None)
-            bar.update(1)
-            continue
-        payload = {
-            "case_id": c.case_id,
-            "key": c.key,
-            "config": config_to_dict(c.config),
-            "settings": settings,
-            "logs_dir": str(store.logs_dir) if sp.settings.logs else None,
-        }
-        futs[engine.submit(run_case, payload, shared[c.table_key])] = c
-    seen: set[str] = set()
+    futs: dict[Any, tuple[Case, ...]] = {}
+    for chunk in chunks:
+        for c in chunk:
+            store.table_users[c.table_key] = store.table_users.get(c.table_key, 0) + (c.case_id in todo_ids)
+        runnable = []
+        for c in chunk:
+            if c.table_key not in t_errors:
+                runnable.append(c)
+            elif c.case_id in todo_ids:
+                info = {"table_file": f"tables/{c.table_key}.npz", "table_sha256": None}
+                row = {"status": "error", "error": t_errors[c.table_key], "wall_s": 0.0, **info}
+                row["warnings"] = "; ".join(t_warns.get(c.table_key, [])) or None
+                store.write_case(c, row, None)
+                bar.update(1)
+        payloads = [
+            {
+                "case_id": c.case_id,
+                "key": c.key,
+                "config": config_to_dict(c.config),
+                "settings": settings,
+                "logs_dir": str(store.logs_dir) if sp.settings.logs else None,
+            }
+            for c in runnable
+        ]
+        if len(runnable) == 1:
+            futs[engine.submit(run_case, payloads[0], shared[runnable[0].table_key])] = (runnable[0],)
+        elif runnable:
+            futs[engine.submit(_run_batch_task, payloads, [shared[c.table_key] for c in runnable])] = tuple(
+                runnable
+            )
     for fut in engine.as_completed(list(futs)):
-        c = futs[fut]
-        out, exc = _outcome_of(fut)
+        cases = futs[fut]
+        outs, exc = _outcome_of(fut)
         if exc is not None:
             # not a physics refusal (those come back as status=error rows): still record, keep going
-            out = {
-                "row": {"status": "error", "error": f"{type(exc).__name__}: {exc}", "wall_s": None},
-                "spectrum": None,
-            }
-        row = out["row"]
-        table = tables[c.table_key]
-        row["table_sha256"] = table.content_hash.removeprefix("sha256:")
-        row["table_file"] = f"tables/{c.table_key}.npz"
-        tw = t_warns.get(c.table_key) or []
-        if tw:
-            row["warnings"] = "; ".join(sorted(set(tw) | set(filter(None, [row.get("warnings")]))))
-        store.write_case(c, row, out["spectrum"], out.get("measurement"))
-        _console_warnings(c, row, seen)
-        bar.update(1)
-    if len(seen) > MAX_CONSOLE_WARNINGS:
-        _write(f"itvms sweep: {len(seen) - MAX_CONSOLE_WARNINGS} more case warnings in the 'warnings' column")
+            err = {"status": "error", "error": f"{type(exc).__name__}: {exc}", "wall_s": None}
+            outs = [{"row": dict(err), "spectrum": None} for _ in cases]
+        elif len(cases) == 1:
+            outs = [outs]
+        for c, out in zip(cases, outs, strict=True):
+            if c.case_id in todo_ids:  # a finished member of a rerun batch keeps its bytes
+                _finish_case(store, tables, t_warns, c, out)
+                bar.update(1)
 
 
-#: distinct case warnings printed to stderr by one sweep (all of them are in the ``warnings`` column)
+def _run_batch_task(payloads, tables) -> list[dict]:  # pragma: no cover - runs in the workers
+    """A batch of cases in one task (the tables may arrive as Dask futures' results)."""
+    return run_case_batch(payloads, list(tables))
+
+
+#: cases integrated as one batch (:mod:`dynamics.batch`): a fixed size, so that the batches, and with
+#: them the results, do not depend on the engine or the number of workers; 4 keeps two workers busy
+#: on an 8-case series
+BATCH_SIZE = 4
+
+
+def batches(sp: SweepSpec) -> list[list[Case]]:
+    """The tasks of a sweep: cases that share everything but the table (:func:`batch_group`: a
+    crack-depth series, ensemble members, healthy + cracked) in batches of :data:`BATCH_SIZE` in grid
+    order; the other cases alone. Depends on the spec only.
+
+    Parameters
+    ----------
+    sp : SweepSpec
+
+    Returns
+    -------
+    list of list of Case
+    """
+    groups: dict[str, list[Case]] = {}
+    out: list[list[Case]] = []
+    for c in sp.cases:
+        key = batch_group(c.config)
+        if key is None:
+            out.append([c])
+        else:
+            groups.setdefault(key, []).append(c)
+    for g in groups.values():
+        out += [g[i : i + BATCH_SIZE] for i in range(0, len(g), BATCH_SIZE)]
+    return sorted(out, key=lambda ch: ch[0].index)
+
+
+def _finish_case(store: SweepDir, tables: dict, t_warns: dict, c: Case, out: dict) -> None:
+    """Write one finished case (its row completed with the table it used)."""
+    row = out["row"]
+    table = tables[c.table_key]
+    row["table_sha256"] = table.content_hash.removeprefix("sha256:")
+    row["table_file"] = f"tables/{c.table_key}.npz"
+    tw = t_warns.get(c.table_key) or []
+    if tw:
+        row["warnings"] = "; ".join(sorted(set(tw) | set(filter(None, [row.get("warnings")]))))
+    t0 = time.perf_counter()
+    timing = dict(out.get("timing") or {})
+    timing["table_s"] = store.table_seconds.get(c.table_key, 0.0)
+    timing["table_shared_by"] = store.table_users.get(c.table_key, 1)
+    store.write_case(c, row, out["spectrum"], out.get("measurement"), timing=timing)
+    store.write_seconds += time.perf_counter() - t0
+
+
+#: distinct warnings printed by :func:`warning_summary` (all of them are in the ``warnings`` column)
 MAX_CONSOLE_WARNINGS = 20
 
 
-def _write(text: str) -> None:
-    from tqdm import tqdm
-
-    tqdm.write(text, file=sys.stderr)  # above the progress bar
+_NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?")
 
 
-def _console_warnings(c: Case, row: dict, seen: set[str]) -> None:
-    """Print a case's warnings (clipping, overload, low SNR, short records ...) once per distinct text."""
-    for text in filter(None, (row.get("warnings") or "").split("; ")):
-        key = text.split(" of ")[0] if text.startswith("measurement:") else text
-        if key in seen:
+def _warning_key(text: str) -> str:
+    """What makes two warnings the same: the text with its numbers replaced (a record length, an SNR,
+    a peak that differ from case to case are the same warning)."""
+    return _NUMBER.sub("#", text)
+
+
+def warning_summary(sp: SweepSpec, store: SweepDir) -> list[str]:
+    """The warnings of the sweep's finished cases, deduplicated, with the number of cases of each.
+
+    One line per distinct warning (clipping, overload, low SNR, short record, table plausibility ...;
+    texts that differ only in their numbers are one warning), most frequent first, naming the first case that raised it and its grid values; at most
+    :data:`MAX_CONSOLE_WARNINGS` lines plus one saying how many more. Empty without warnings.
+
+    Parameters
+    ----------
+    sp : SweepSpec
+    store : SweepDir
+
+    Returns
+    -------
+    list of str
+    """
+    seen: dict[str, list[Any]] = {}  # key -> [count, first case, first text, the texts]
+    done = store.finished()
+    for c in sp.cases:
+        if c.case_id not in done:
             continue
-        seen.add(key)
-        if len(seen) <= MAX_CONSOLE_WARNINGS:
-            values = ", ".join(f"{k}={v!r}" for k, v in c.values.items())
-            _write(f"itvms sweep: warning: case {c.case_id} ({values}): {text}")
+        row = store.read_case(c.case_id)["row"]
+        texts = [t for t in (row.get("warnings") or "").split("; ") if t]
+        for key in dict.fromkeys(_warning_key(t) for t in texts):
+            entry = seen.setdefault(key, [0, c, next(t for t in texts if _warning_key(t) == key), set()])
+            entry[0] += 1
+            entry[3].update(t for t in texts if _warning_key(t) == key)
+    if not seen:
+        return []
+    n = sum(1 for c in sp.cases if c.case_id in done)
+    out = [f"itvms sweep: {len(seen)} distinct warning(s) in {n} finished cases:"]
+    ranked = sorted(seen.values(), key=lambda e: (-e[0], e[1].index))
+    for count, case, text, variants in ranked[:MAX_CONSOLE_WARNINGS]:
+        values = ", ".join(f"{k}={v!r}" for k, v in case.values.items())
+        more = f"; {len(variants)} variants with other numbers" if len(variants) > 1 else ""
+        out.append(f"  [{count}/{n} cases] {text} (first: case {case.case_id}, {values}{more})")
+    if len(ranked) > MAX_CONSOLE_WARNINGS:
+        out.append(
+            f"  ... {len(ranked) - MAX_CONSOLE_WARNINGS} more in the 'warnings' column of results.parquet"
+        )
+    return out
 
 
-def _figures(sp: SweepSpec, store: SweepDir) -> list[Path]:
-    return sweep_figures(sp, store)
+def _figures(sp: SweepSpec, store: SweepDir, progress: bool = False) -> list[Path]:
+    bar = _progress(None, 0, progress, "figures", "figure")
+    try:
+        return sweep_figures(sp, store, tick=lambda: bar.update(1))
+    finally:
+        bar.close()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -376,7 +532,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="Dask scheduler address, e.g. tcp://127.0.0.1:8786",
     )
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
 def run(args: argparse.Namespace) -> int:

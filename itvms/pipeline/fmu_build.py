@@ -2,7 +2,8 @@
 
 The library behind ``itvms fmu build`` and the main job's FMU step: the parameter start values are
 :func:`itvms.pipeline.simulation.params_for` of the table and the config, the same values as
-``itvms simulate``.
+``itvms simulate``; the ``DefaultExperiment`` and the warm-up (``dynamics.warmup_revs``) those of the
+config's run settings, so a plain ``fmpy.simulate_fmu`` reproduces the scipy path (docs/FMU.md).
 """
 
 from __future__ import annotations
@@ -10,8 +11,10 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+from dynamics.run import RunSettings
 from fmu.build import DEFAULT_NAME, build_fmu
 from fmu.compile import host_target
+from itvms.assembly import assemble
 from itvms.config import Config
 from itvms.pipeline.simulation import params_for
 from itvms.table import StiffnessTable
@@ -50,10 +53,13 @@ def build_fmus_from_config(
     list of pathlib.Path
         The written FMU files (:func:`fmu.build.build_fmu`).
     """
-    params = params_for(table, Config() if cfg is None else cfg)
+    cfg = Config() if cfg is None else cfg
+    params = params_for(table, cfg)
     if model:
         params = params.with_(model=model)
-    return [Path(p) for p in build_fmu(table, params, out, fmi, name=name)]
+    # the DefaultExperiment and the warm-up of the FMU: the config's run settings (docs/FMU.md)
+    run = RunSettings.of(assemble(cfg).dynamics)
+    return [Path(p) for p in build_fmu(table, params, out, fmi, name=name, run=run)]
 
 
 def c_compiler() -> str | None:
