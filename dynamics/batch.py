@@ -42,6 +42,8 @@ from dynamics.batch_rhs import c_rhs, python_rhs
 from dynamics.dense import StepLog
 from dynamics.engines import resolve_engine
 from dynamics.integrate import Integrator, simulate
+from dynamics.integrate.dop853 import bracketed_newton
+from dynamics.integrate.sampling import dense_log
 from dynamics.models import LINEAR, GearModel, Segment, make_model
 from dynamics.params import DynamicsParameters
 from dynamics.result import SimulationResult
@@ -129,7 +131,7 @@ class BatchIntegrator:
         models: Sequence[GearModel],
         rtol: float,
         atol: float,
-        max_nfev: int = 50_000_000,
+        max_nfev: int = _RUN.max_nfev,
         backend: str = "auto",
     ):
         reason = batch_reason(models)
@@ -362,29 +364,7 @@ class BatchIntegrator:
                 )
             return yk
 
-        lo, hi, glo = ta, tb, ga
-        tk, yk, step = ta + u * h, yb, math.inf
-        for _ in range(30):
-            tk = min(max(tk, lo), hi)
-            yk = state(tk)
-            gk = g(tk, yk)
-            if gk == 0.0:
-                step = 0.0
-                break
-            if (gk > 0.0) == (glo > 0.0):
-                lo, glo = tk, gk
-            else:
-                hi = tk
-            gd = gdot(tk, yk)
-            step = gk / gd if gd != 0.0 else math.inf
-            if abs(step) <= 1e-14 * max(1.0, abs(tk)):
-                break
-            t_next = tk - step
-            tk = t_next if lo < t_next < hi else 0.5 * (lo + hi)
-        if not abs(step) <= 1e-13 * max(1.0, abs(tk)):  # pragma: no cover - not converged
-            tk = hi
-            yk = state(tk)
-        return tk, yk
+        return bracketed_newton(state, g, gdot, (ta, tb, ga), ta + u * h, yb)
 
 
 class _Recorder:
@@ -443,13 +423,6 @@ class _Recorder:
 # ---------------------------------------------------------------------------------------- front end
 
 
-def _dense_log(names: tuple[str, ...], pad: float, t_w: float, t_end: float) -> StepLog | None:
-    """The step log of a dense record over ``[t_w - pad, t_end + pad]`` (as :func:`simulate`)."""
-    if not names:
-        return None
-    return StepLog(t_w - pad, t_end + pad, ("angle", *(n for n in names if n != "angle")))
-
-
 def simulate_batch(
     tables: Sequence[Any],
     params: Sequence[DynamicsParameters],
@@ -466,7 +439,7 @@ def simulate_batch(
     sensor: SensorChain | None = _DEFAULT_SENSOR,
     dense_signals: tuple[str, ...] = (),
     dense_pad_s: float = 0.0,
-    max_nfev: int = 50_000_000,
+    max_nfev: int = _RUN.max_nfev,
 ) -> list[SimulationResult]:
     """:func:`dynamics.integrate.simulate` of several cases at once (the same settings for all).
 
@@ -547,7 +520,7 @@ def _run_batch(tables, params, models, kw) -> list[SimulationResult]:
         opts = sensor.simulate_options(params[0].model, rate)
         dense_signals = tuple(dict.fromkeys((*opts["dense_signals"], *dense_signals)))
         pad = max(pad, opts["dense_pad_s"])
-    logs = [_dense_log(dense_signals, pad, t_w, t_end) for _ in range(B)]
+    logs = [dense_log(dense_signals, pad, t_w, t_end) for _ in range(B)]
     bi.logs = list(logs)
     Y = np.array([m.initial_state() for m in models])
     if t_w > 0.0:

@@ -89,7 +89,20 @@ def _state_names(m: GearModel, i: int) -> list[str]:
 
 def python_rhs(models: Sequence[GearModel], LO: list[float], HI: list[float]):
     """The stacked right-hand side as one straight-line Python function over the cases' generated
-    statements (one call per evaluation of the whole batch)."""
+    statements (one call per evaluation of the whole batch).
+
+    Parameters
+    ----------
+    models : sequence of GearModel
+        The cases' models (same model kind and state size).
+    LO, HI : list of float
+        Per case, the clamps of its current table segment (angle bounds, rad), updated in place by the caller.
+
+    Returns
+    -------
+    callable
+        ``f(t, Y)``: the stacked derivatives (SI per state) of the stacked state ``Y``.
+    """
     ns: dict[str, Any] = {"array": np.array, "sin": math.sin, "cos": math.cos, "abs": abs, "LO": LO, "HI": HI}
     names, body, rows = [], [], []
     for i, m in enumerate(models):
@@ -212,7 +225,20 @@ def _compile_c(src: str) -> ctypes.CDLL | None:
 
 def c_rhs(models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray):
     """The stacked right-hand side compiled from the same statements (None: no compiler, or a
-    statement the translation does not know)."""
+    statement the translation does not know).
+
+    Parameters
+    ----------
+    models : sequence of GearModel
+        The cases' models.
+    lo, hi : numpy.ndarray
+        Per case, the clamps of its current table segment (angle bounds, rad), updated in place by the caller.
+
+    Returns
+    -------
+    callable or None
+        ``f(t, Y)`` as :func:`python_rhs`, or None when no C compiler or translation is available.
+    """
     src = _c_source(models)
     lib = None if src is None else _compile_c(src)
     if lib is None:

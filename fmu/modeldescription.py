@@ -208,12 +208,42 @@ def _fmi3(vars_: Sequence[Var], info: Info, exp: Experiment) -> str:
 
 
 def model_description(version: int, vars_: Sequence[Var], info: Info, exp: Experiment) -> str:
-    """The ``modelDescription.xml`` text of FMI ``version`` (2 or 3)."""
+    """The ``modelDescription.xml`` text of FMI ``version`` (2 or 3).
+
+    Parameters
+    ----------
+    version : int
+        FMI major version, 2 or 3.
+    vars_ : sequence of Var
+        The model variables (names ``<section>.<key>``, units, causality, ranges).
+    info : Info
+        Model name, identifier, GUID/token, description and generation details.
+    exp : Experiment
+        The DefaultExperiment (start, stop, step size in s; tolerance).
+
+    Returns
+    -------
+    str
+        The XML text.
+    """
     return _fmi2(vars_, info, exp) if version == 2 else _fmi3(vars_, info, exp)
 
 
 def build_description(identifier: str, source: str) -> str:
-    """``sources/buildDescription.xml`` (FMI 3.0 source FMU; read by ``fmpy compile`` for both versions)."""
+    """``sources/buildDescription.xml`` (FMI 3.0 source FMU; read by ``fmpy compile`` for both versions).
+
+    Parameters
+    ----------
+    identifier : str
+        The model identifier.
+    source : str
+        The C source file of the FMU (relative to ``sources/``).
+
+    Returns
+    -------
+    str
+        The XML text.
+    """
     root = ET.Element("fmiBuildDescription", fmiVersion="3.0")
     cfg = ET.SubElement(root, "BuildConfiguration", modelIdentifier=identifier)
     files = ET.SubElement(cfg, "SourceFileSet", language="C99")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -254,9 +255,43 @@ def locate_event(integ: Integrator, rhs, g, gdot, ta: float, ya: np.ndarray, tb:
         return yk
 
     ga, gb = g(ta, ya), g(tb, yb)
-    lo, hi, glo = ta, tb, ga
     tk = ta + (tb - ta) * ga / (ga - gb) if ga != gb else tb
-    yk, gk, step = yb, gb, math.inf
+    tk, yk = bracketed_newton(state, g, gdot, (ta, tb, ga), tk, yb)
+    release(r)
+    return tk, yk
+
+
+def bracketed_newton(
+    state: Callable[[float], np.ndarray],
+    g: Callable[[float, np.ndarray], float],
+    gdot: Callable[[float, np.ndarray], float],
+    bracket: tuple[float, float, float],
+    tk: float,
+    yk: np.ndarray,
+) -> tuple[float, np.ndarray]:
+    """Newton's method on ``g(t, state(t)) = 0`` kept inside a shrinking bracket (bisection when a step leaves it).
+
+    Parameters
+    ----------
+    state : callable
+        ``state(t)``: the state at time ``t`` (s), integrated at the solver's accuracy.
+    g, gdot : callable
+        Event function ``g(t, y)`` and its exact rate ``gdot(t, y)`` (unit of g per s).
+    bracket : tuple of float
+        ``(lo, hi, g(lo))``: times (s) with a sign change of ``g`` between them.
+    tk : float
+        First trial time, s.
+    yk : numpy.ndarray
+        State returned if no trial is made.
+
+    Returns
+    -------
+    tuple
+        ``(t_event, y_event)``: the root, s (``hi`` if Newton did not converge in 30 steps), and the
+        state there.
+    """
+    lo, hi, glo = bracket
+    step = math.inf
     for _ in range(30):
         tk = min(max(tk, lo), hi)
         yk = state(tk)
@@ -273,11 +308,8 @@ def locate_event(integ: Integrator, rhs, g, gdot, ta: float, ya: np.ndarray, tb:
         t_next = tk - step
         if abs(step) <= 1e-14 * max(1.0, abs(tk)):
             break
-        if not (lo < t_next < hi):
-            t_next = 0.5 * (lo + hi)
-        tk = t_next
+        tk = t_next if lo < t_next < hi else 0.5 * (lo + hi)
     if not abs(step) <= 1e-13 * max(1.0, abs(tk)):  # pragma: no cover - not converged
         tk = hi
         yk = state(tk)
-    release(r)
     return tk, yk

@@ -145,12 +145,7 @@ def indicator_figures(
             "dashed: ideal (noiseless, point-sampled); star: healthy (depth 0); dotted: 3 (Gaussian)",
             fontsize=10,
         )
-        p = out / f"indicators_{_slug(gkey)}.png"
-        atomic_savefig(fig, p, dpi=110)
-        plt.close(fig)
-        paths.append(p)
-        if tick is not None:
-            tick()
+        paths.append(_save(fig, out / f"indicators_{_slug(gkey)}.png", tick))
     return paths
 
 
@@ -241,13 +236,19 @@ def spectra_lines(
             f"{MIN_MAP_SPEEDS}: lines, not a map): {title}",
             fontsize=10,
         )
-        p = store.figures_dir / f"spectra_{_slug(gkey)}.png"
-        atomic_savefig(fig, p, dpi=110)
-        plt.close(fig)
-        paths.append(p)
-        if tick is not None:
-            tick()
+        paths.append(_save(fig, store.figures_dir / f"spectra_{_slug(gkey)}.png", tick))
     return paths
+
+
+def _save(fig: Any, path: Path, tick: Callable[[], object] | None) -> Path:
+    """Write ``fig`` to ``path`` atomically (110 dpi), close it and advance the progress bar."""
+    import matplotlib.pyplot as plt
+
+    atomic_savefig(fig, path, dpi=110)
+    plt.close(fig)
+    if tick is not None:
+        tick()
+    return path
 
 
 def spectra_maps(
@@ -319,10 +320,5 @@ def spectra_maps(
         fig.suptitle(
             f"Vibration spectra ({keep[0][0].get('signal', '')}) against speed: {title}", fontsize=10
         )
-        p = store.figures_dir / f"spectra_map_{_slug(gkey)}.png"
-        atomic_savefig(fig, p, dpi=110)
-        plt.close(fig)
-        paths.append(p)
-        if tick is not None:
-            tick()
+        paths.append(_save(fig, store.figures_dir / f"spectra_map_{_slug(gkey)}.png", tick))
     return paths
