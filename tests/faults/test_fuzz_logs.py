@@ -12,6 +12,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -80,6 +81,7 @@ def test_one_byte_changed_mcap(pos, byte, tmp_path):
 _RRD_CHILD = """
 import sys, warnings
 import numpy as np
+import pytest
 from pathlib import Path
 from dynamics.logs import LogError, read_rrd
 good = Path(sys.argv[1]).read_bytes()
@@ -116,8 +118,41 @@ def test_one_byte_changed_rrd(tmp_path):
         cwd=ROOT,
     )
     assert r.returncode == 0 and r.stdout.startswith("ok"), (r.returncode, r.stderr[-2000:])
-    # the seed damages chunks the decoder aborts on: the abort path itself is exercised
-    assert int(r.stdout.split()[1]) >= 1, "no decoder abort among the damaged files (seed no longer hits one)"
+    # how many of the damaged files made the decoder abort varies with the file's bytes (rerun writes
+    # a fresh recording id and start time), so the abort path is tested on its own below
+
+
+def test_decoder_abort_is_one_log_error(tmp_path, monkeypatch):
+    """A worker that dies by SIGABRT mid-request (what rerun-sdk's decoder does on some damaged
+    chunks) ends the read in one LogError naming the file and the signal; the next read starts a new
+    worker and succeeds."""
+    import signal
+
+    from dynamics.logs import rrd_decode
+
+    good = tmp_path / "good.rrd"
+    good.write_bytes(_good("rrd"))
+    real_start = rrd_decode._start
+
+    def aborting_start():
+        err = tempfile.TemporaryFile()
+        code = (
+            "import os, sys; sys.stdin.buffer.read(8); sys.stderr.write('panicked at decode\\n'); os.abort()"
+        )
+        proc = subprocess.Popen(
+            [sys.executable, "-c", code], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err
+        )
+        return proc, err
+
+    rrd_decode._stop()
+    monkeypatch.setattr(rrd_decode, "_start", aborting_start)
+    with pytest.raises(LogError) as exc:
+        read_rrd(good)
+    text = str(exc.value)
+    assert str(good) in text and "the decoder aborted" in text and signal.Signals.SIGABRT.name in text, text
+    monkeypatch.setattr(rrd_decode, "_start", real_start)
+    t, signals, _ = read_rrd(good, case="healthy")
+    assert t.size > 0 and signals
 
 
 def _one_byte_changed(kind, pos, byte, tmp_path):
