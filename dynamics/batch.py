@@ -42,7 +42,7 @@ from dynamics.batch_rhs import c_rhs, python_rhs
 from dynamics.dense import StepLog
 from dynamics.engines import resolve_engine
 from dynamics.integrate import Integrator, simulate
-from dynamics.integrate.dop853 import bracketed_newton
+from dynamics.integrate.dop853 import _TINY, locate_event
 from dynamics.integrate.sampling import dense_log
 from dynamics.models import LINEAR, GearModel, Segment, make_model
 from dynamics.params import DynamicsParameters
@@ -55,7 +55,6 @@ __all__ = ["batch_reason", "simulate_batch", "BatchIntegrator"]
 
 _RUN = RunSettings()
 _DEFAULT_SENSOR = SensorChain()
-_TINY = 1e-14
 #: the model matrices every case of a batch must share (the rows of the right-hand side)
 _SHARED = ("_A", "_B", "_b", "_h", "_c", "_ang")
 
@@ -348,23 +347,13 @@ class BatchIntegrator:
             u = min(max(u - step, 0.0), 1.0)
             if abs(step) <= 1e-15:
                 break
-        r = ode(rhs).set_integrator("dop853", rtol=self.rtol, atol=self.atol, nsteps=10_000)
 
-        def state(tk: float) -> np.ndarray:
-            if tk == tb:
-                return yb
-            if tk - ta <= _TINY * max(1.0, abs(tk)):
-                return ya
-            r.set_initial_value(ya, ta)
-            yk = np.array(r.integrate(tk))
-            integ.nfev += int(r._integrator.iwork[16])
-            if r.get_return_code() < 0:
-                raise ConvergenceError(
-                    f"batch: DOP853 failed locating a breakpoint at t = {tk:.9g} s (case {i})"
-                )
-            return yk
+        def failed(r, code: int, tk: float) -> ConvergenceError:
+            return ConvergenceError(
+                f"batch: DOP853 failed locating a breakpoint at t = {tk:.9g} s (case {i})"
+            )
 
-        return bracketed_newton(state, g, gdot, (ta, tb, ga), ta + u * h, yb)
+        return locate_event(integ, rhs, g, gdot, ta, ya, tb, yb, t_first=ta + u * h, error=failed)
 
 
 class _Recorder:

@@ -214,7 +214,19 @@ def _first_event(integ: Integrator, rhs, evs, hit: list[int], stop: list):
     return t_new, y, evs[hit[j]][0]
 
 
-def locate_event(integ: Integrator, rhs, g, gdot, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray):
+def locate_event(
+    integ: Integrator,
+    rhs,
+    g,
+    gdot,
+    ta: float,
+    ya: np.ndarray,
+    tb: float,
+    yb: np.ndarray,
+    *,
+    t_first: float | None = None,
+    error: Callable[[Any, int, float], Exception] | None = None,
+):
     """Event time in ``(ta, tb]`` and the state there: safeguarded Newton on ``g``.
 
     The state at a trial time is integrated from the start ``(ta, ya)`` of the solver step that
@@ -233,6 +245,11 @@ def locate_event(integ: Integrator, rhs, g, gdot, ta: float, ya: np.ndarray, tb:
         Times of the step that crossed the event, s.
     ya, yb : numpy.ndarray
         States at ``ta`` and ``tb``.
+    t_first : float, optional
+        First trial time, s (default: the secant root of ``g`` between ``ta`` and ``tb``).
+    error : callable, optional
+        ``error(r, code, t)``: the exception for a failed trial integration to ``t`` (default: the
+        DOP853 error of :func:`dop853_error`).
 
     Returns
     -------
@@ -251,17 +268,18 @@ def locate_event(integ: Integrator, rhs, g, gdot, ta: float, ya: np.ndarray, tb:
         integ.nfev += int(r._integrator.iwork[16])
         code = r.get_return_code()
         if code < 0:
-            raise dop853_error(integ, r, code, None)
+            raise dop853_error(integ, r, code, None) if error is None else error(r, code, tk)
         return yk
 
     ga, gb = g(ta, ya), g(tb, yb)
-    tk = ta + (tb - ta) * ga / (ga - gb) if ga != gb else tb
-    tk, yk = bracketed_newton(state, g, gdot, (ta, tb, ga), tk, yb)
+    if t_first is None:
+        t_first = ta + (tb - ta) * ga / (ga - gb) if ga != gb else tb
+    tk, yk = _bracketed_newton(state, g, gdot, (ta, tb, ga), t_first, yb)
     release(r)
     return tk, yk
 
 
-def bracketed_newton(
+def _bracketed_newton(
     state: Callable[[float], np.ndarray],
     g: Callable[[float, np.ndarray], float],
     gdot: Callable[[float, np.ndarray], float],
