@@ -35,7 +35,7 @@ from itvms.app.sweep_spec import SPEC_FORMAT, Case, SweepSpec, load_spec
 from itvms.app.sweep_store import SweepDir
 from itvms.config import config_to_dict, table_config
 from itvms.errors import ConfigError
-from itvms.pool import process_pool
+from itvms.pool import process_pool, worker_count
 
 __all__ = [
     "SweepResult",
@@ -180,11 +180,7 @@ def _engine(workers: int | None, scheduler: str | None, n_tasks: int):
         if not isinstance(scheduler, str) or "://" not in scheduler:
             raise ConfigError(f"--scheduler must be an address like tcp://HOST:PORT; got {scheduler!r}")
         return _DaskEngine(scheduler)
-    if workers is None:
-        workers = os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 1024:
-        raise ConfigError(f"--workers must be an integer in [1, 1024]; got {workers!r}")
-    return _PoolEngine(max(1, min(workers, n_tasks)))
+    return _PoolEngine(worker_count(workers, n_tasks))
 
 
 # ---------------------------------------------------------------------------------------------
