@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -21,6 +20,7 @@ from itvms.app.validation.check import Check, Group, bound_check, relative_check
 from itvms.app.validation.references import damped_step_response, energy_terms_6dof, rms_error_of_peak_to_peak
 from itvms.assembly import assemble
 from itvms.config import Config
+from itvms.pipeline.fmu_build import c_compiler
 
 __all__ = ["dynamics_group", "fmu_group", "fmu_dte_error", "c_compiler", "energy_residuals_6dof"]
 
@@ -170,11 +170,6 @@ def _natural_frequency_check(r, F: float, k: float, me: float, c: float) -> Chec
         unit="Hz",
         group="dynamics",
     )
-
-
-def c_compiler() -> str | None:
-    """Path of a C compiler (gcc or cc) on PATH, None if there is none."""
-    return shutil.which("gcc") or shutil.which("cc")
 
 
 #: FMU vs scipy: bound of the integration errors of both (see the why of the check)
