@@ -120,6 +120,11 @@ def terminate(ex: ProcessPoolExecutor) -> None:
     for p in processes:
         with contextlib.suppress(Exception):
             p.join(timeout=5)
+    for p in processes:  # still alive 5 s after SIGTERM: SIGKILL, so none outlives the interruption
+        with contextlib.suppress(Exception):
+            if p.is_alive():
+                p.kill()
+                p.join(timeout=5)
 
 
 @contextlib.contextmanager
