@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import bilinear, firwin, freqz, kaiser_beta, kaiserord, lfilter, lfilter_zi
+from scipy.special import i0
 
 from itvms.errors import ConfigError
 
@@ -286,7 +287,7 @@ class InterpolationKernel:
         j = np.arange(-K + 1, K + 1, dtype=float)
         tau = j[None, :] - d[:, None]  # in samples
         r = np.clip(tau / K, -1.0, 1.0)
-        w = np.i0(self.beta * np.sqrt(1.0 - r * r)) / np.i0(self.beta)
+        w = i0(self.beta * np.sqrt(1.0 - r * r)) / i0(self.beta)  # Cephes i0 (numpy's i0 ported)
         fc = self.cutoff_hz / self.fs
         h = 2.0 * fc * np.sinc(2.0 * fc * tau) * w
         return h / np.sum(h, axis=1, keepdims=True)
