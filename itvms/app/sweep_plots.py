@@ -39,6 +39,12 @@ PANELS = (
     ("sb_h1", r"1st-order sidebands of mesh order 1, sum [m/s$^2$]", 1.0),
     ("dte_pp", r"DTE peak-to-peak [$\mu$m]", 1e6),
 )
+#: fixed layouts (figure fractions): matplotlib's constrained layout measures every tick label at
+#: each save and doubled the time of a sweep's figure step; these margins fit the labels drawn here
+_GRID_MARGINS = {"left": 0.06, "right": 0.9, "bottom": 0.06, "top": 0.9, "wspace": 0.3, "hspace": 0.3}
+_GRID_COLORBAR = (0.925, 0.25, 0.012, 0.5)  # left, bottom, width, height
+_PAIR_MARGINS = {"left": 0.055, "bottom": 0.1, "top": 0.85, "wspace": 0.18}
+_PAIR_COLORBAR = (0.915, 0.1, 0.01, 0.75)
 _LABELS = {SPEED: ("speed", "rpm"), TORQUE: ("torque", r"N$\cdot$m")}
 
 
@@ -117,7 +123,8 @@ def indicator_figures(
         fvals: list[Any] = sorted({r[fam] for r in grecs}) if fam else [None]
         cmap = plt.get_cmap("viridis")
         norm = Normalize(min(fvals), max(fvals)) if fam and len(fvals) > 1 else None
-        fig, axes = plt.subplots(3, 3, figsize=(13, 10), constrained_layout=True)
+        fig, axes = plt.subplots(3, 3, figsize=(13, 10))
+        fig.subplots_adjust(**_GRID_MARGINS)
         for ax, (col, ylabel, scale) in zip(axes.flat, PANELS, strict=True):
             for fv in fvals:
                 rr = sorted((r for r in grecs if fam is None or r[fam] == fv), key=lambda r: r[DEPTH])
@@ -138,7 +145,7 @@ def indicator_figures(
                 ax.axhline(3.0, color="0.5", lw=0.8, ls=":")
         if norm and fam:
             sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
-            fig.colorbar(sm, ax=axes, label=_label(fam), shrink=0.6)
+            fig.colorbar(sm, cax=fig.add_axes(_GRID_COLORBAR), label=_label(fam))
         title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
         fig.suptitle(
             f"Condition indicators vs crack depth ({title})\nsolid: measured (background: {noise}); "
@@ -206,7 +213,8 @@ def spectra_lines(
         fmax = min(float(keep[0][1]["f_hz"][-1]), f_top)
         z = int(round(r0["mesh_frequency_hz"] / r0["shaft_frequency_hz"]))
         orders = np.linspace(0.5 * z, (H + 0.5) * z, 2400)
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(14, 5.5), constrained_layout=True)
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(14, 5.5))
+        fig.subplots_adjust(**_PAIR_MARGINS, right=0.98)
         for i, (r, spec) in enumerate(keep):
             colour = f"C{i}"
             f, amp = np.asarray(spec["f_hz"]), np.asarray(spec["amp"])
@@ -293,7 +301,8 @@ def spectra_maps(
         norm = LogNorm(
             vmin=max(vmax * 1e-5, float(np.percentile(A[A > 0], 5)) if np.any(A > 0) else 1e-12), vmax=vmax
         )
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(14, 5.5), constrained_layout=True)
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(14, 5.5))
+        fig.subplots_adjust(**_PAIR_MARGINS, right=0.9)
         m = a1.pcolormesh(f / 1e3, speeds, A, shading="nearest", norm=norm, cmap="magma")
         for n in range(1, H + 2):
             a1.plot(
@@ -315,7 +324,7 @@ def spectra_maps(
         a2.set_xlabel(f"order of the cracked gear (mesh order = {z})")
         a2.set_ylabel("pinion speed [rpm]")
         a2.set_title("order spectrum around the mesh orders (sidebands at mesh order ± k)", fontsize=9)
-        fig.colorbar(m, ax=(a1, a2), label=r"amplitude [m/s$^2$] (Hann window, measured)")
+        fig.colorbar(m, cax=fig.add_axes(_PAIR_COLORBAR), label=r"amplitude [m/s$^2$] (Hann window, measured)")
         title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
         fig.suptitle(
             f"Vibration spectra ({keep[0][0].get('signal', '')}) against speed: {title}", fontsize=10
