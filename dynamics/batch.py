@@ -23,7 +23,9 @@ stacked error norm is the RMS over the ``B`` cases, so one case's local error ma
 times the tolerance of a single run.
 
 Batchable: constant speed, no backlash (one contact regime), no shooting, engine ``dop853``, tables
-without a load axis or a displacement excitation, on one angle grid. :func:`simulate_batch` runs anything else one case at a time.
+without a load axis or a displacement excitation (each case on its own angle grid: a surface-crack
+table's finer grid batches with a healthy one). :func:`simulate_batch` splits the cases into the
+largest batches that fit, in order, and runs a case that fits none alone.
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ from dynamics.run import RunSettings
 from itvms.errors import ConfigError, ConvergenceError
 from itvms.table import TWO_PI
 
-__all__ = ["batch_reason", "simulate_batch", "BatchIntegrator"]
+__all__ = ["batch_reason", "batch_groups", "simulate_batch", "BatchIntegrator"]
 
 _RUN = RunSettings()
 _DEFAULT_SENSOR = SensorChain()
@@ -87,8 +89,8 @@ def batch_reason(models: Sequence[GearModel], engine: str = "dop853", shooting: 
             return "backlash or a load axis (not batched)"
         if getattr(m, "e_of", None) is not None:
             return "a table with a displacement excitation (not batched)"
-        if m.p.omega_a != m0.p.omega_a or m.table.n_angles != m0.table.n_angles:
-            return "the cases need one speed and one angle grid"
+        if m.p.omega_a != m0.p.omega_a:
+            return "the cases need one speed"
         if not all(np.array_equal(getattr(m, a), getattr(m0, a)) for a in _SHARED):
             return "the cases' equations differ beyond the mesh force"
         if len(m.table.breakpoints_rad) == 0:
@@ -154,12 +156,24 @@ class BatchIntegrator:
             raise ConfigError("batch backend 'c' needs a C compiler (gcc or $CC)")
         #: ``"c"`` (compiled from the generated statements) or ``"python"``
         self.backend = "c" if crhs is not None else "python"
-        self.rhs = crhs if crhs is not None else python_rhs(self.models, self._lo_list, self._hi_list)
+        self.rhs = crhs.stacked if crhs is not None else python_rhs(self.models, self._lo_list, self._hi_list)
+        #: per case, its compiled right-hand side alone and at many points (None: the model's own)
+        self._one = [crhs.case(i) for i in range(self.B)] if crhs is not None else None
+        self._many = [crhs.many(i) for i in range(self.B)] if crhs is not None else None
         self._ang = m0._ang.copy()
         self._om = m0.p.omega_a
         self.logs: list[StepLog | None] = [None] * self.B
         self.nfev = 0
         self.n_corrections = 0
+
+    def _case_rhs(self, i: int):
+        """Case ``i``'s right-hand side on its current segment (compiled when the batch is, reading
+        the clamps ``lo[i]``, ``hi[i]`` at each call; else its model's)."""
+        return self._one[i] if self._one is not None else self.models[i].rhs(self._seg[i])
+
+    def _case_many(self, i: int):
+        """Case ``i``'s derivatives at many points on its current segment (None: one call per point)."""
+        return self._many[i] if self._many is not None else None
 
     def _set_segment(self, i: int, t: float, y: np.ndarray) -> None:
         integ, m = self.integrators[i], self.models[i]
@@ -188,7 +202,7 @@ class BatchIntegrator:
             while t < t1:
                 for i, log in enumerate(self.logs):
                     if log is not None and log._cur is None:
-                        log.open(self.models[i].rhs(self._seg[i]), self.models[i])
+                        log.open(self._case_rhs(i), self.models[i], self._case_many(i))
                 hit, stop, r, i_s = self._segment_run(t, Y, t1, ts, i_s, rec)
                 if not hit:
                     Y = np.array(r.y).reshape(B, n)
@@ -213,6 +227,8 @@ class BatchIntegrator:
         W[:nd] = self._ang  # the angle deviation of each case: Y @ W
 
         def solout(tt, yy):
+            if tt == prev[0]:  # a call's first point: the previous call's last, already seen
+                return 0
             Yv = yy.reshape(B, n)
             ev = (Yv @ W + om * tt) - hi_ev
             pv = prev[1]
@@ -274,22 +290,21 @@ class BatchIntegrator:
             if i not in crossed:
                 if log is not None:
                     log.add(tb, Yb[i])
-                if at_sample:
-                    rec.add(i, self._seg[i], tb, Yb[i])
                 continue
-            y_i = self._cross(i, ta, Ya[i], tb, Yb[i], rec if at_sample else None)
-            Y[i] = y_i
+            Y[i] = self._cross(i, ta, Ya[i], tb, Yb[i])
             self.n_corrections += 1
+        if at_sample:  # every case at tb, a crossed one on its new segment
+            rec.add_all(self._seg, tb, Y)
         return tb, Y, i_s + (1 if at_sample else 0)
 
-    def _cross(self, i: int, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray, rec) -> np.ndarray:
+    def _cross(self, i: int, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray) -> np.ndarray:
         """Case ``i`` crossed its breakpoint in the batch step ``(ta, tb]``: the crossing located as a
         single run locates it (:meth:`Integrator._locate`: Newton on the angle, re-integrating from
         ``ta``), then the case integrated alone from there to ``tb`` on the next segment. Returns its
-        state at ``tb`` (its sample at ``tb`` goes to ``rec``, when given)."""
+        state at ``tb``."""
         integ, m, log = self.integrators[i], self.models[i], self.logs[i]
         seg = self._seg[i]
-        rhs = m.rhs(seg)
+        rhs = self._case_rhs(i)
         g = m.event_function("angle", -seg.hi)
         t_e, y_e = self._locate(i, rhs, g, ta, ya, tb, yb)
         integ.n_breakpoints += 1
@@ -303,9 +318,9 @@ class BatchIntegrator:
             self._seg[i] = integ_seg
             self.lo[i], self.hi[i], self._hi_event[i] = kc["lo"], kc["hi"], integ_seg.hi
             self._lo_list[i], self._hi_list[i] = kc["lo"], kc["hi"]
-        rhs2 = m.rhs(self._seg[i])
+        rhs2 = self._case_rhs(i)
         if log is not None:
-            log.open(rhs2, m)
+            log.open(rhs2, m, self._case_many(i))
             log.add(t_e, y_e)
         y = np.array(y_e)
         if tb - t_e > _TINY * max(1.0, abs(tb)):
@@ -320,8 +335,6 @@ class BatchIntegrator:
                 )
         if log is not None:
             log.add(tb, y)
-        if rec is not None:
-            rec.add(i, self._seg[i], tb, y)
         return y
 
     def _locate(self, i: int, rhs, g, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray):
@@ -357,54 +370,47 @@ class BatchIntegrator:
 
 
 class _Recorder:
-    """The samples of each case, kept in order; computed into outputs per segment."""
+    """The samples of the batch: one stacked state ``(B, n)`` per sample time and, per case, the
+    sample index from which each of its segments holds; computed into outputs per segment at the end."""
 
     def __init__(self, models: Sequence[GearModel], on: bool) -> None:
         self.models = models
         self.on = on
-        self.chunks: list[list[dict]] = [[] for _ in models]
-        self.pend: list[list[tuple[Segment, float, np.ndarray]]] = [[] for _ in models]
-
-    def add(self, i: int, seg: Segment, t: float, y: np.ndarray) -> None:
-        if self.on:
-            p = self.pend[i]
-            if p and p[-1][0] != seg:
-                self._flush(i)
-            self.pend[i].append((seg, t, np.array(y)))
+        self.t: list[float] = []
+        self.Y: list[np.ndarray] = []
+        self.runs: list[list[tuple[int, Segment]]] = [[] for _ in models]
 
     def add_all(self, segs: Sequence[Segment], t: float, Y: np.ndarray) -> None:
-        for i in range(len(self.models)):
-            self.add(i, segs[i], t, Y[i])
-
-    def chunk(self, i: int, samples: dict) -> None:
-        self._flush(i)
-        self.chunks[i].append(samples)
-
-    def _flush(self, i: int) -> None:
-        p = self.pend[i]
-        if not p:
+        """The sample at ``t`` of every case (``Y`` (B, n)), case ``i`` on ``segs[i]``."""
+        if not self.on:
             return
-        Y = np.array([y for _, _, y in p]).T
-        out = self.models[i].outputs(p[0][0], np.array([t for _, t, _ in p]), Y)
-        out["_states"] = Y
-        self.chunks[i].append(out)
-        self.pend[i] = []
+        k = len(self.t)
+        for runs, seg in zip(self.runs, segs, strict=True):
+            if not runs or runs[-1][1] is not seg:
+                runs.append((k, seg))
+        self.t.append(t)
+        self.Y.append(np.array(Y, dtype=float))
 
     def finish(self, t_samples) -> list[dict | None]:
+        """Per case, its outputs and ``"_states"`` (n, samples) at the sample times (None without)."""
         if t_samples is None:
             return [None] * len(self.models)
+        T = np.asarray(self.t, dtype=float)
+        Yall = np.array(self.Y).reshape(T.size, len(self.models), -1)
+        if T.size != np.size(t_samples):  # pragma: no cover - defensive
+            raise ConvergenceError(f"batch: recorded {T.size} of {np.size(t_samples)} samples")
         out: list[dict | None] = []
         for i, m in enumerate(self.models):
-            self._flush(i)
-            ch = self.chunks[i]
-            if not ch:
+            Yi = np.ascontiguousarray(Yall[:, i, :].T)
+            ends = [k for k, _ in self.runs[i][1:]] + [T.size]
+            parts = [
+                m.outputs(seg, T[a:b], Yi[:, a:b]) for (a, seg), b in zip(self.runs[i], ends, strict=True)
+            ]
+            if not parts:
                 d = {k: np.empty(0) for k in m.output_units}
-                d["_states"] = np.empty((m.n, 0))
             else:
-                d = {k: np.concatenate([c[k] for c in ch], axis=-1) for k in ch[0]}
-            got = int(np.shape(d["_states"])[-1])
-            if got != np.size(t_samples):  # pragma: no cover - defensive
-                raise ConvergenceError(f"batch: case {i} recorded {got} of {np.size(t_samples)} samples")
+                d = {k: np.concatenate([c[k] for c in parts]) for k in parts[0]}
+            d["_states"] = Yi
             out.append(d)
         return out
 
@@ -435,7 +441,8 @@ def simulate_batch(
     The cases (``tables[i]``, ``params[i]``) are integrated as one batch (:class:`BatchIntegrator`)
     when :func:`batch_reason` allows it, else one at a time by :func:`simulate`; either way each result
     is that of ``simulate(tables[i], params[i], ...)`` within the solver tolerance (``info["batch"]``:
-    the batch size, 1 when run alone).
+    the batch size, 1 when run alone). Cases that do not all fit one batch are split by
+    :func:`batch_groups`.
 
     Parameters
     ----------
@@ -469,13 +476,49 @@ def simulate_batch(
     ramp = ramp_end_rad_s is not None and any(ramp_end_rad_s != p.speed_rad_s for p in params)
     models = [make_model(p, t) for p, t in zip(params, tables, strict=True)]
     eng = resolve_engine(engine, method)
-    if ramp or batch_reason(models, eng, shooting) is not None:
-        out = [simulate(t, p, **kw) for t, p in zip(tables, params, strict=True)]  # type: ignore[arg-type]
-        for r in out:
+    groups = [[i] for i in range(len(models))] if ramp else batch_groups(models, eng, shooting)
+    if any(len(g) > 1 for g in groups):
+        _check_record(duration_s, rate_hz, warmup_revs)  # method and tolerances: by the integrators
+    out: list[SimulationResult | None] = [None] * len(models)
+    for g in groups:
+        if len(g) == 1:
+            r = simulate(tables[g[0]], params[g[0]], **kw)  # type: ignore[arg-type]
             r.info["batch"] = 1
-        return out
-    _check_record(duration_s, rate_hz, warmup_revs)  # method and tolerances: by the integrators
-    return _run_batch(tables, params, models, kw)
+            out[g[0]] = r
+            continue
+        pick = [tables[i] for i in g], [params[i] for i in g], [models[i] for i in g]
+        for i, r in zip(g, _run_batch(*pick, kw), strict=True):
+            out[i] = r
+    return [r for r in out if r is not None]
+
+
+def batch_groups(
+    models: Sequence[GearModel], engine: str = "dop853", shooting: bool = False
+) -> list[list[int]]:
+    """The cases split into batches: each case joins the first earlier batch it fits
+    (:func:`batch_reason` of the batch with it is None), else starts its own.
+
+    Parameters
+    ----------
+    models : sequence of GearModel
+        One per case.
+    engine, shooting
+        As :func:`batch_reason`.
+
+    Returns
+    -------
+    list of list of int
+        The indices of each batch, in the order of the cases (a batch of one runs alone).
+    """
+    groups: list[list[int]] = []
+    for i, m in enumerate(models):
+        for g in groups:
+            if batch_reason([models[j] for j in g] + [m], engine, shooting) is None:
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
 
 
 def _check_record(duration_s: float, rate_hz: float, warmup_revs: float) -> None:

@@ -4,9 +4,10 @@ Each case's statements are those of :meth:`dynamics.models.GearModel.rhs_source`
 regime) with the case's local names suffixed, its segment clamps ``LO[i]``, ``HI[i]`` and its own
 stiffness table: the same mesh-force expression and rows, not a re-derivation. Two backends:
 
-* ``"c"``: the statements compiled as one C function (gcc, ``-ffp-contract=off`` so that products
+* ``"c"``: the statements compiled as one C library (gcc, ``-ffp-contract=off`` so that products
   and sums round as in Python; the table lookup repeats the operations of
-  :meth:`itvms.table.StiffnessTable.scalar_evaluator`), called through :mod:`ctypes`;
+  :meth:`itvms.table.StiffnessTable.scalar_evaluator`), called through :mod:`ctypes`: the stacked
+  function, and each case's alone at one point or many (:class:`CompiledRHS`);
 * ``"python"``: the statements as one straight-line Python function.
 
 Both give bit-identical derivatives to the models' own right-hand sides (``tests/unit/test_dyn_batch.py``).
@@ -34,7 +35,7 @@ from dynamics.models import LINEAR, GearModel
 from itvms.table import TWO_PI
 from itvms.table.evaluation import _SNAP
 
-__all__ = ["python_rhs", "c_rhs"]
+__all__ = ["python_rhs", "c_rhs", "CompiledRHS"]
 
 
 # ---------------------------------------------------------------------------------------- rhs
@@ -161,29 +162,49 @@ def _c_statement(line: str, declared: set[str]) -> str | None:
     return f"{decl}{x} = {rhs};"
 
 
+_C_SIG = "(double t, const double *y, double *out, const double *lo, const double *hi, const Tab *T)"
+
+
+def _c_case(m: GearModel, i: int) -> list[str] | None:
+    """C of case ``i``'s derivatives as ``case_i(t, y, out, ...)`` on its own ``n`` states (None:
+    not translatable)."""
+    body, rows = _case_source(m, i)
+    declared: set[str] = set()
+    out = [f"static void case_{i}{_C_SIG} {{"]
+    for j, name in enumerate(_state_names(m, i)):
+        out.append(f"    double {name} = y[{j}];")
+        declared.add(name)
+    for line in body:
+        c = _c_statement(line, declared)
+        if c is None:
+            return None
+        out.append("    " + c)
+    for j, row in enumerate(rows):
+        if not _C_TOKENS.match(row):
+            return None
+        out.append(f"    out[{j}] = {row};")
+    return [*out, "}"]
+
+
 def _c_source(models: Sequence[GearModel]) -> str | None:
-    """C of the stacked right-hand side from the cases' generated statements (None: not translatable)."""
+    """C of the stacked right-hand side from the cases' generated statements (None: not translatable):
+    one function per case, ``rhs`` (all cases at one time) and ``many`` (one case at ``k`` times)."""
     out = [_C_HEADER.replace("SNAP", repr(_SNAP))]
-    out.append(
-        "void rhs(double t, const double *y, double *out, const double *lo, const double *hi, const Tab *T) {"
-    )
     for i, m in enumerate(models):
-        body, rows = _case_source(m, i)
-        declared: set[str] = set()
-        out.append("    {")
-        for j, name in enumerate(_state_names(m, i)):
-            out.append(f"        double {name} = y[{i * m.n + j}];")
-            declared.add(name)
-        for line in body:
-            c = _c_statement(line, declared)
-            if c is None:
-                return None
-            out.append("        " + c)
-        for j, row in enumerate(rows):
-            if not _C_TOKENS.match(row):
-                return None
-            out.append(f"        out[{i * m.n + j}] = {row};")
-        out.append("    }")
+        case = _c_case(m, i)
+        if case is None:
+            return None
+        out += case
+    n, B = models[0].n, len(models)
+    out.append(f"void rhs{_C_SIG} {{")
+    out += [f"    case_{i}(t, y + {i * n}, out + {i * n}, lo, hi, T);" for i in range(B)]
+    out.append("}")
+    out.append(f"static void (*const CASES[{B}]){_C_SIG} = {{{', '.join(f'case_{i}' for i in range(B))}}};")
+    out.append(
+        "void many(long i, long k, const double *ts, const double *Y, double *F, const double *lo, "
+        "const double *hi, const Tab *T) {"
+    )
+    out.append(f"    for (long p = 0; p < k; p++) CASES[i](ts[p], Y + p * {n}, F + p * {n}, lo, hi, T);")
     out.append("}")
     return "\n".join(out) + "\n"
 
@@ -223,7 +244,81 @@ def _compile_c(src: str) -> ctypes.CDLL | None:
     return ctypes.CDLL(str(lib))
 
 
-def c_rhs(models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray):
+class CompiledRHS:
+    """The stacked right-hand side compiled from the cases' statements (:func:`c_rhs`).
+
+    Attributes
+    ----------
+    stacked : callable
+        ``f(t, Y)``: the derivatives of the stacked state (as :func:`python_rhs`).
+    """
+
+    def __init__(self, lib: ctypes.CDLL, models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray):
+        keep: list[np.ndarray] = []
+        tabs = (_Tab * len(models))()
+        for i, m in enumerate(models):
+            a, s, a2, s2, bc = m.table._coef
+            C = np.ascontiguousarray(np.stack([a.T, s.T], axis=-1).ravel())
+            C2 = np.ascontiguousarray(np.stack([a2.T, s2.T], axis=-1).ravel())
+            bcl = np.ascontiguousarray(np.where(np.isfinite(bc), bc, 9.0), dtype=float)
+            keep += [C, C2, bcl]
+            tabs[i] = _Tab(
+                C.ctypes.data, C2.ctypes.data, bcl.ctypes.data, m.table.n_angles, m.table.n_angles / TWO_PI
+            )
+        self.n = models[0].n
+        self._lib, self._tabs, self._keep, self._lo, self._hi = lib, tabs, keep, lo, hi
+        self._tail = (lo.ctypes.data, hi.ctypes.data, ctypes.addressof(tabs))
+        for name in ("rhs", "many"):
+            getattr(lib, name).restype = None
+        lib.rhs.argtypes = [ctypes.c_double] + [ctypes.c_void_p] * 5
+        lib.many.argtypes = [ctypes.c_long, ctypes.c_long] + [ctypes.c_void_p] * 6
+        self.stacked = self._stacked(len(models) * self.n)
+
+    def _stacked(self, size: int):
+        """``f(t, Y)`` of the whole batch."""
+        out, ybuf = np.empty(size), np.empty(size)
+        f, args = self._lib.rhs, (ybuf.ctypes.data, out.ctypes.data, *self._tail)
+
+        def rhs(t, y):
+            ybuf[:] = y  # into a buffer of fixed address (cheaper than a pointer to each new y)
+            f(t, *args)
+            return out  # the solver copies the derivatives before the next call
+
+        rhs._keep = (self, out, ybuf)  # type: ignore[attr-defined]
+        return rhs
+
+    def case(self, i: int):
+        """``f(t, y)`` of case ``i`` alone (its current segment clamps ``lo[i]``, ``hi[i]``), SI per
+        state; bit-identical to its model's right-hand side."""
+        out, ybuf, tbuf = np.empty(self.n), np.empty(self.n), np.empty(1)
+        f = self._lib.many
+        args = (ctypes.c_long(i), ctypes.c_long(1), tbuf.ctypes.data, ybuf.ctypes.data, out.ctypes.data)
+        tail = self._tail
+
+        def rhs(t, y):
+            tbuf[0] = t
+            ybuf[:] = y
+            f(*args, *tail)
+            return out
+
+        rhs._keep = (self, out, ybuf, tbuf)  # type: ignore[attr-defined]
+        return rhs
+
+    def many(self, i: int):
+        """``F = g(t, Y)``: case ``i``'s derivatives at the times ``t`` (k,) from the states ``Y``
+        (n, k), one C call (the :class:`dynamics.dense.StepLog` derivatives at its step ends)."""
+
+        def g(t: np.ndarray, Y: np.ndarray) -> np.ndarray:
+            ts = np.ascontiguousarray(t, dtype=float)
+            Yk = np.ascontiguousarray(np.asarray(Y, dtype=float).T)
+            F = np.empty_like(Yk)
+            self._lib.many(i, ts.size, ts.ctypes.data, Yk.ctypes.data, F.ctypes.data, *self._tail)
+            return F.T
+
+        return g
+
+
+def c_rhs(models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray) -> CompiledRHS | None:
     """The stacked right-hand side compiled from the same statements (None: no compiler, or a
     statement the translation does not know).
 
@@ -236,35 +331,10 @@ def c_rhs(models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray):
 
     Returns
     -------
-    callable or None
-        ``f(t, Y)`` as :func:`python_rhs`, or None when no C compiler or translation is available.
+    CompiledRHS or None
+        The stacked, per-case and many-point functions, or None when no C compiler or translation
+        is available.
     """
     src = _c_source(models)
     lib = None if src is None else _compile_c(src)
-    if lib is None:
-        return None
-    keep: list[np.ndarray] = []
-    tabs = (_Tab * len(models))()
-    for i, m in enumerate(models):
-        a, s, a2, s2, bc = m.table._coef
-        C = np.ascontiguousarray(np.stack([a.T, s.T], axis=-1).ravel())
-        C2 = np.ascontiguousarray(np.stack([a2.T, s2.T], axis=-1).ravel())
-        bcl = np.ascontiguousarray(np.where(np.isfinite(bc), bc, 9.0), dtype=float)
-        keep += [C, C2, bcl]
-        tabs[i] = _Tab(
-            C.ctypes.data, C2.ctypes.data, bcl.ctypes.data, m.table.n_angles, m.table.n_angles / TWO_PI
-        )
-    f = lib.rhs
-    f.argtypes = [ctypes.c_double] + [ctypes.c_void_p] * 5
-    f.restype = None
-    out = np.empty(len(models) * models[0].n)
-    ybuf = np.empty_like(out)
-    args = (ybuf.ctypes.data, out.ctypes.data, lo.ctypes.data, hi.ctypes.data, ctypes.addressof(tabs))
-
-    def rhs(t, y):
-        ybuf[:] = y  # into a buffer of fixed address (cheaper than a pointer to each new y)
-        f(t, *args)
-        return out  # the solver copies the derivatives before the next call
-
-    rhs._keep = (lib, tabs, keep, out, ybuf, lo, hi)  # type: ignore[attr-defined]
-    return rhs
+    return None if lib is None else CompiledRHS(lib, models, lo, hi)

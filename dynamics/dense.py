@@ -164,12 +164,15 @@ class StepLog:
         self._cur: _Piece | None = None
         self._rhs: Callable | None = None
         self._model: Any = None  # the GearModel of the open segment
+        self._many: Callable | None = None
         self.nfev = 0
 
-    def open(self, rhs: Callable, model) -> None:
-        """Start a segment integrated with ``rhs(t, y)`` of ``model``."""
+    def open(self, rhs: Callable, model, many: Callable | None = None) -> None:
+        """Start a segment integrated with ``rhs(t, y)`` of ``model``; ``many(t, Y)``, when given,
+        evaluates the same derivatives at all step ends at once (``t`` (k,), ``Y`` (n, k))."""
         self._cur = _Piece()
         self._rhs = rhs
+        self._many = many
         self._model = model
 
     def add(self, t: float, y) -> None:
@@ -201,7 +204,10 @@ class StepLog:
             return
         t = np.asarray(p.t)
         Y = np.array(p.y).T  # (n, k)
-        F = np.array([rhs(tk, yk) for tk, yk in zip(p.t, p.y, strict=True)]).T
+        if self._many is not None:
+            F = self._many(t, Y)
+        else:
+            F = np.array([rhs(tk, yk) for tk, yk in zip(p.t, p.y, strict=True)]).T
         self.nfev += t.size
         chans = channels_for(model, self.names)
         if not self._units:

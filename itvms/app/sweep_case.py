@@ -213,7 +213,7 @@ def batch_group(cfg: Config) -> str | None:
 
 
 def run_case_batch(payloads: list[dict[str, Any]], tables: list) -> list[dict[str, Any]]:
-    """:func:`run_case` of cases with one :func:`batch_key`, their dynamics integrated together
+    """:func:`run_case` of cases with one :func:`batch_group`, their dynamics integrated together
     (:func:`dynamics.batch.simulate_batch`; results equal to one-at-a-time within the solver tolerance).
     A failure of the batch reruns the cases one at a time (each then reports its own error)."""
     wall0 = time.perf_counter()

@@ -6,9 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dynamics.batch import BatchIntegrator, batch_reason, simulate_batch
+from dynamics.batch import BatchIntegrator, batch_groups, batch_reason, simulate_batch
+from dynamics.integrate import simulate
 from dynamics.models import LINEAR, Segment, make_model
-from dynamics.synthetic import baseline_like_table
+from dynamics.synthetic import baseline_like_table, square_wave_table
 from itvms.errors import ConfigError
 from tests.support import dyn_params
 
@@ -38,6 +39,15 @@ def test_stacked_rhs_is_bitwise_the_models_rhs(backend, ste):
         ref = np.concatenate([m.rhs(bi._seg[i])(t, Y[i]) for i, m in enumerate(models)])
         got = bi.rhs(t, Y.ravel())
         assert np.array_equal(got, ref), f"{backend}: max |diff| {np.max(np.abs(got - ref))}"
+        for i, m in enumerate(models):  # each case alone, at one point and at many
+            one = bi._case_rhs(i)(t, Y[i])
+            assert np.array_equal(one, ref[i * m.n : (i + 1) * m.n]), f"{backend}: case {i} alone"
+            many = bi._case_many(i)
+            if many is not None:
+                ts = t + np.array([0.0, 1e-5, 2e-5])
+                Ys = Y[i][:, None] + rng.normal(scale=1e-9, size=(m.n, 3))
+                F = np.column_stack([m.rhs(bi._seg[i])(tk, yk) for tk, yk in zip(ts, Ys.T, strict=True)])
+                assert np.array_equal(many(ts, Ys), F), f"{backend}: case {i} at many points"
 
 
 def test_what_is_batchable():
@@ -76,3 +86,29 @@ def test_segment_of_a_batch_case():
         and bi._seg[0].regime == LINEAR
         and bi._seg[0].lo <= 0.0 < bi._seg[0].hi
     )
+
+
+def test_cases_on_different_angle_grids_batch_together():
+    fine = square_wave_table(3.0e8, 4.2e8, 1.55, 16, 256, dip=0.2)
+    coarse = baseline_like_table(dip=0.0)
+    assert fine.n_angles != coarse.n_angles
+    params = [dyn_params(t) for t in (coarse, fine)]
+    models = [make_model(p, t) for p, t in zip(params, (coarse, fine), strict=True)]
+    assert batch_reason(models) is None
+    run = {"duration_s": 0.004, "warmup_revs": 0.5, "sensor": None}
+    res = simulate_batch([coarse, fine], params, **run)
+    assert [r.info["batch"] for r in res] == [2, 2]
+    for r, t, p in zip(res, (coarse, fine), params, strict=True):
+        alone = simulate(t, p, **run)
+        err = np.max(np.abs(r["dte"] - alone["dte"])) / np.ptp(alone["dte"])
+        assert err < 1e-4, f"batch vs alone: {err:.2e} of the DTE peak-to-peak"
+
+
+def test_batch_groups_split_what_cannot_share_a_batch():
+    tables, params = _cases(3)
+    fast = params[2].with_(speed_rad_s=2 * params[2].speed_rad_s)
+    models = [make_model(p, t) for p, t in zip([params[0], params[1], fast], tables, strict=True)]
+    assert batch_groups(models) == [[0, 1], [2]]
+    res = simulate_batch(tables, [params[0], params[1], fast], duration_s=0.002, warmup_revs=0.0, sensor=None)
+    assert [r.info["batch"] for r in res] == [2, 2, 1]
+    assert res[2].params.speed_rad_s == fast.speed_rad_s  # in the order of the cases

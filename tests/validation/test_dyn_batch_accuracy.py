@@ -1,6 +1,7 @@
 """A batch (dynamics.batch.simulate_batch) gives the one-at-a-time results within the solver tolerance.
 
-Four cases of a crack-depth series (dry baseline pair, root crack 0-60 %, 3000 rpm) integrated as one
+Four cases of a crack-depth series (dry baseline pair, root or surface crack 0-60 %, 3000 rpm; the
+surface series mixes the healthy table's angle grid with the cracked tables' finer one) integrated as one
 batch and one at a time with DOP853 at rtol 1e-6, both compared with one-at-a-time runs at rtol 1e-10
 (the reference). Criterion from the error control of DOP853 (Hairer, Norsett & Wanner 1993, *Solving
 ODEs I*, section II.4, eq. 4.11: the step is accepted when the RMS over the components of
@@ -31,14 +32,17 @@ RUN = {"duration_s": 0.04, "warmup_revs": 1.0, "rate_hz": 51200.0}
 SOURCE = "DOP853 error norm, Hairer, Norsett & Wanner 1993, section II.4 eq. 4.11"
 
 
-@pytest.fixture(scope="module")
-def runs():
+@pytest.fixture(scope="module", params=["root", "surface"])
+def runs(request):
+    """Batch, single and reference runs of the series; ``surface``: the healthy table (1024 angles)
+    batched with the finer surface-crack tables (each case on its own grid)."""
     cfgs = [
         load_config(
             overrides=[
                 "model.lubrication=false",
                 "model.roughness=false",
                 "operating.speed_rpm=3000",
+                f"crack.type={request.param}",
                 f"crack.depth_pct={d}",
             ]
         )
