@@ -9,7 +9,8 @@ Every local process pool (the studies, the surface ensemble, the validation tren
   (:class:`~itvms.errors.ConfigError` naming ``--workers``, the range and the value).
 * :func:`process_pool`: a :class:`concurrent.futures.ProcessPoolExecutor` with the ``spawn`` start
   method (a worker inherits no lock, thread or open file of the parent) whose workers exit when the
-  parent dies (a SIGKILLed run leaves none behind).
+  parent dies (a SIGKILLed run leaves none behind). A main module that the spawned workers cannot
+  re-import (a script fed on stdin) is refused first (:func:`check_main_module`).
 * :func:`pool_executor`: that pool as a context manager: shut down on exit; on ``KeyboardInterrupt``
   (Ctrl-C, and SIGTERM raised as one by the command line) the pending tasks are cancelled and the
   workers terminated before the exception goes on.
@@ -31,7 +32,7 @@ from typing import Any, TypeVar
 
 from itvms.errors import ConfigError
 
-__all__ = ["MAX_WORKERS", "worker_count", "process_pool", "pool_executor", "run_pool"]
+__all__ = ["MAX_WORKERS", "worker_count", "check_main_module", "process_pool", "pool_executor", "run_pool"]
 
 #: largest accepted worker count (the ``--workers`` range of the command line)
 MAX_WORKERS = 1024
@@ -83,6 +84,45 @@ def _watch_parent(parent: int) -> None:  # pragma: no cover - runs in the worker
     threading.Thread(target=loop, daemon=True).start()
 
 
+def check_main_module() -> None:
+    """Refuse a main module that spawned workers cannot re-import, before a pool is made.
+
+    A spawned worker re-imports the parent's main module: by name when it was run as a module
+    (``python -m ...``, whose ``__spec__`` names it), else from its file (``__main__.__file__``). A
+    script fed on stdin (``python - < script.py``: ``__file__ == "<stdin>"``) or a file that no
+    longer exists cannot be re-imported: every worker would die while starting. The same rule as
+    :func:`multiprocessing.spawn.get_preparation_data` (Python's ``spawn`` start method); an
+    interactive session (no ``__file__``) is not re-imported and passes.
+
+    Raises
+    ------
+    ConfigError
+        The main module is run from something that is not an existing file; the message names the
+        fix.
+    """
+    main = sys.modules.get("__main__")
+    if main is None or getattr(getattr(main, "__spec__", None), "name", None) is not None:
+        return
+    path = getattr(main, "__file__", None)
+    if path is None:
+        return
+    full = path
+    original = getattr(multiprocessing.process, "ORIGINAL_DIR", None)
+    if not os.path.isabs(full) and original is not None:
+        full = os.path.join(original, full)
+    if os.path.isfile(full):
+        return
+    raise ConfigError(
+        f"cannot start worker processes: the main module is {path!r}, not an existing file, and "
+        "each spawned worker re-imports the main module from its file (a script fed on stdin, "
+        "`python - < script.py`, cannot work). Save the script to a file and run it as "
+        '`python script.py`, with its calls under `if __name__ == "__main__":`; or pass workers=1 '
+        "where one worker runs in this process without a pool (the studies, the surface ensemble, "
+        "the validation trends: itvms.pool.run_pool); a sweep's local engine is always a pool (or "
+        "use scheduler= with a Dask cluster)"
+    )
+
+
 def process_pool(workers: int) -> ProcessPoolExecutor:
     """A process pool of ``workers`` spawned processes that exit with their parent.
 
@@ -95,9 +135,17 @@ def process_pool(workers: int) -> ProcessPoolExecutor:
     -------
     concurrent.futures.ProcessPoolExecutor
         The pool; the caller shuts it down (or uses :func:`pool_executor`).
+
+    Raises
+    ------
+    ConfigError
+        ``workers`` out of range, or a main module the workers cannot re-import
+        (:func:`check_main_module`).
     """
+    n = worker_count(workers)
+    check_main_module()
     return ProcessPoolExecutor(
-        max_workers=worker_count(workers),
+        max_workers=n,
         mp_context=multiprocessing.get_context("spawn"),
         initializer=_watch_parent,
         initargs=(os.getpid(),),
