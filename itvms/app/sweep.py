@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from itvms.app.sweep_case import batch_group, build_case_table, run_case, run_case_batch
+from itvms.app.sweep_faults import POOL_FAILURES, Lost, dask_failures, is_machinery_failure, outcome_of
 from itvms.app.sweep_plots import MIN_MAP_SPEEDS, sweep_figures
 from itvms.app.sweep_spec import SPEC_FORMAT, Case, SweepSpec, load_spec
 from itvms.app.sweep_store import SweepDir
@@ -111,6 +112,8 @@ class _PoolEngine:
     """``concurrent.futures.ProcessPoolExecutor`` with spawned workers (no inherited lock or state)."""
 
     name = "pool"
+    #: exceptions of the machinery, not of a case (:mod:`itvms.app.sweep_faults`)
+    failures = POOL_FAILURES
 
     def __init__(self, workers: int) -> None:
         self.workers = workers
@@ -150,6 +153,7 @@ class _DaskEngine:
             ) from None
 
         self._distributed = distributed
+        self.failures = dask_failures()
         try:
             self._client = distributed.Client(address, timeout="20s", set_as_default=False)
         except (OSError, TimeoutError) as exc:
@@ -202,13 +206,9 @@ def _progress(total: int | None, initial: int, enabled: bool, desc: str = "sweep
     )
 
 
-def _outcome_of(fut) -> tuple[Any, BaseException | None]:
-    exc = fut.exception()
-    return (None, exc) if exc is not None else (fut.result(), None)
-
-
-def _tables(store: SweepDir, engine, pending: list[Case], progress: bool = False):
-    """Load or build the tables of the pending cases; returns ``({key: table}, {key: error}, built, cached)``."""
+def _tables(store: SweepDir, engine, pending: list[Case], lost: Lost, progress: bool = False):
+    """Load or build the tables of the pending cases; returns ``({key: table}, {key: error}, {key:
+    warnings}, built, cached)``. A table lost to the machinery is in ``lost.tables``, not an error."""
     by_key: dict[str, Case] = {}
     for c in pending:
         by_key.setdefault(c.table_key, c)
@@ -224,18 +224,27 @@ def _tables(store: SweepDir, engine, pending: list[Case], progress: bool = False
             cached += 1
         else:
             todo[key] = case
-    futs = {
-        engine.submit(build_case_table, config_to_dict(table_config(c.config))): k for k, c in todo.items()
-    }
+    futs = {}
+    for k, c in todo.items():
+        try:
+            futs[engine.submit(build_case_table, config_to_dict(table_config(c.config)))] = k
+        except Exception as refused:  # a pool broken by an earlier task refuses new ones
+            if not is_machinery_failure(refused, engine.failures):
+                raise
+            lost.tables[k] = refused
     bar = _progress(len(futs), 0, progress and bool(futs), "tables", "table")
     try:
         for fut in engine.as_completed(list(futs)):
             key = futs[fut]
             bar.update(1)
-            out, exc = _outcome_of(fut)
-            if exc is not None:
+            out, exc = outcome_of(fut)
+            if exc is not None and is_machinery_failure(exc, engine.failures):
+                lost.tables[key] = exc  # not a result: its cases get no case file
+                continue
+            if exc is not None:  # a bug in the task: recorded as the error of its cases
                 errors[key] = f"{type(exc).__name__}: {exc}"
                 continue
+            lost.tasks_done += 1
             table, err, w, seconds = out
             warns[key] = w
             store.table_seconds[key] = seconds
@@ -246,7 +255,7 @@ def _tables(store: SweepDir, engine, pending: list[Case], progress: bool = False
                 tables[key] = table
     finally:
         bar.close()
-    return tables, errors, warns, len(todo) - len(errors), cached
+    return tables, errors, warns, len(todo) - len(errors) - len(lost.tables), cached
 
 
 def run_sweep(
@@ -283,6 +292,14 @@ def run_sweep(
         Bad spec or case configuration (before any work starts), or a directory holding another spec.
     SweepBusyError
         Another sweep runs in ``out_dir``.
+    SweepIncompleteError
+        Cases did not run because the engine failed (a broken process pool, a lost Dask worker or
+        scheduler: :mod:`itvms.app.sweep_faults`), not the cases: they have no case file; the finished
+        cases, ``results.parquet`` and the figures are written first (``.result`` holds their
+        :class:`SweepResult`); rerunning the same call resumes the others.
+    ConfigError
+        The local pool cannot start its workers (the main module is not a file:
+        :func:`itvms.pool.check_main_module`).
     """
     sp: SweepSpec = load_spec(spec)
     store = SweepDir(out_dir)
@@ -292,7 +309,7 @@ def run_sweep(
         done = store.finished()
         pending = [c for c in sp.cases if c.case_id not in done]
         n_skipped = len(sp.cases) - len(pending)
-        built, cached, ph = _compute(sp, store, pending, workers, scheduler, progress)
+        built, cached, ph, lost = _compute(sp, store, pending, workers, scheduler, progress)
         clock = time.perf_counter
         t0 = clock()
         results = store.write_results(sp)
@@ -302,13 +319,16 @@ def run_sweep(
         ph["case_writes"] = store.write_seconds
         for line in warning_summary(sp, store):  # every case's warnings, once, with the case counts
             sys.stderr.write(line + "\n")
-    n_err = sum(1 for c in sp.cases if store.read_case(c.case_id)["row"]["status"] != "ok")
-    return SweepResult(
+    done = store.finished()
+    n_err = sum(
+        1 for c in sp.cases if c.case_id in done and store.read_case(c.case_id)["row"]["status"] != "ok"
+    )
+    res = SweepResult(
         out_dir=store.root,
         results_path=results,
         spec_sha256=sp.sha256,
         n_cases=len(sp.cases),
-        n_run=len(pending),
+        n_run=len(pending) - len(lost.cases),
         n_skipped=n_skipped,
         n_errors=n_err,
         tables_built=built,
@@ -316,16 +336,21 @@ def run_sweep(
         figures=tuple(figures),
         phases=ph,
     )
+    if lost.cases:  # after the finished cases, results.parquet and figures are written
+        raise lost.error(store.root, len(sp.cases), sum(c.case_id in done for c in sp.cases), res)
+    return res
 
 
 def _compute(sp: SweepSpec, store: SweepDir, pending: list[Case], workers, scheduler, progress: bool):
-    """Tables, then cases, of the ``pending`` cases; returns ``(tables built, cached, phase times)``."""
+    """Tables, then cases, of the ``pending`` cases; returns ``(tables built, cached, phase times,
+    the cases lost to the machinery)``."""
     built = cached = 0
     # the batches of the whole spec (independent of the engine and of what is finished); a batch
     # with a pending case runs whole, so a resumed case is computed as in an uninterrupted sweep
     todo_ids = {c.case_id for c in pending}
     chunks = [ch for ch in batches(sp) if any(c.case_id in todo_ids for c in ch)]
     engine = _engine(workers, scheduler, max(1, len(chunks))) if pending else None
+    lost = Lost(engine.name if engine is not None else "pool")
     bar = None
     ph: dict[str, float] = {}
     clock = time.perf_counter
@@ -333,27 +358,34 @@ def _compute(sp: SweepSpec, store: SweepDir, pending: list[Case], workers, sched
         if pending:
             needed = [c for ch in chunks for c in ch]
             t0 = clock()
-            tables, t_errors, t_warns, built, cached = _tables(store, engine, needed, progress)
+            tables, t_errors, t_warns, built, cached = _tables(store, engine, needed, lost, progress)
             ph["tables"] = (t1 := clock()) - t0
             bar = _progress(len(sp.cases), len(sp.cases) - len(pending), progress)
-            _run_cases(sp, store, engine, chunks, todo_ids, tables, t_errors, t_warns, bar)
+            _run_cases(sp, store, engine, chunks, todo_ids, (tables, t_errors, t_warns), lost, bar)
             ph["cases"] = clock() - t1
     finally:
         if engine is not None:
             engine.close()
         if bar is not None:
             bar.close()
-    return built, cached, ph
+    return built, cached, ph, lost
 
 
-def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, tables, t_errors, t_warns, bar) -> None:
-    """Submit the batches (``chunks``), write the cases of ``todo_ids`` as they come back."""
+def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, built, lost: Lost, bar) -> None:
+    """Submit the batches (``chunks``), write the cases of ``todo_ids`` as they come back; ``built``:
+    ``(tables, table errors, table warnings)`` of :func:`_tables`. A batch that the machinery fails (or
+    that needs a table it lost) writes nothing: its cases go to ``lost``."""
+    tables, t_errors, t_warns = built
     settings = sp.settings.to_dict()
     shared = {k: engine.share(t) for k, t in tables.items()}
     futs: dict[Any, tuple[Case, ...]] = {}
     for chunk in chunks:
         for c in chunk:
             store.table_users[c.table_key] = store.table_users.get(c.table_key, 0) + (c.case_id in todo_ids)
+        gone = next((lost.tables[c.table_key] for c in chunk if c.table_key in lost.tables), None)
+        if gone is not None:  # run whole later, so that its cases equal those of an uninterrupted sweep
+            lost.add((c.case_id for c in chunk if c.case_id in todo_ids), gone)
+            continue
         runnable = []
         for c in chunk:
             if c.table_key not in t_errors:
@@ -374,21 +406,31 @@ def _run_cases(sp, store: SweepDir, engine, chunks, todo_ids, tables, t_errors, 
             }
             for c in runnable
         ]
-        if len(runnable) == 1:
-            futs[engine.submit(run_case, payloads[0], shared[runnable[0].table_key])] = (runnable[0],)
-        elif runnable:
-            futs[engine.submit(_run_batch_task, payloads, [shared[c.table_key] for c in runnable])] = tuple(
-                runnable
-            )
+        try:
+            if len(runnable) == 1:
+                futs[engine.submit(run_case, payloads[0], shared[runnable[0].table_key])] = (runnable[0],)
+            elif runnable:
+                fut = engine.submit(_run_batch_task, payloads, [shared[c.table_key] for c in runnable])
+                futs[fut] = tuple(runnable)
+        except Exception as refused:  # a pool broken by an earlier task refuses new ones
+            if not is_machinery_failure(refused, engine.failures):
+                raise
+            lost.add((c.case_id for c in runnable if c.case_id in todo_ids), refused)
     for fut in engine.as_completed(list(futs)):
         cases = futs[fut]
-        outs, exc = _outcome_of(fut)
+        outs, exc = outcome_of(fut)
+        if exc is not None and is_machinery_failure(exc, engine.failures):
+            lost.add((c.case_id for c in cases if c.case_id in todo_ids), exc)  # no case file
+            continue
         if exc is not None:
-            # not a physics refusal (those come back as status=error rows): still record, keep going
+            # a bug in the task (not a physics refusal: those come back as status=error rows, nor
+            # the machinery): recorded, the sweep goes on (itvms.app.sweep_faults)
             err = {"status": "error", "error": f"{type(exc).__name__}: {exc}", "wall_s": None}
             outs = [{"row": dict(err), "spectrum": None} for _ in cases]
-        elif len(cases) == 1:
-            outs = [outs]
+        else:
+            lost.tasks_done += 1
+            if len(cases) == 1:
+                outs = [outs]
         for c, out in zip(cases, outs, strict=True):
             if c.case_id in todo_ids:  # a finished member of a rerun batch keeps its bytes
                 _finish_case(store, tables, t_warns, c, out)
@@ -532,7 +574,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run ``itvms sweep``; prints a one-line summary; returns 0 (failed cases are results, see ``status``)."""
+    """Run ``itvms sweep``; prints a one-line summary; returns 0 (failed cases are results, see
+    ``status``); cases lost to the engine raise :class:`~itvms.app.sweep_faults.SweepIncompleteError`."""
     res = run_sweep(
         args.spec,
         args.out,
