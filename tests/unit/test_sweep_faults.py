@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import time
 import types
 from concurrent.futures import Future
 from concurrent.futures import as_completed as cf_as_completed
@@ -25,6 +26,7 @@ from itvms.app.sweep_faults import (
     SweepIncompleteError,
     dask_failures,
     is_machinery_failure,
+    outcome_of,
 )
 from itvms.app.sweep_spec import load_spec
 from itvms.errors import ConfigError, ConvergenceError
@@ -169,6 +171,30 @@ def test_machinery_classes():
     kinds = dask_failures()
     assert is_machinery_failure(KilledWorker("task", "worker", 3), kinds)
     assert is_machinery_failure(CommClosedError("lost"), kinds)
+
+
+def _sleep(x: float) -> float:
+    time.sleep(x)
+    return x
+
+
+def test_a_cancelled_dask_future_is_a_machinery_failure():
+    """Its result() raises FutureCancelledError (exception() returns None): outcome_of gives it."""
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        fut = client.submit(_sleep, 1.0, pure=False)
+        fut.cancel()
+        deadline = time.monotonic() + 30
+        while not fut.done() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        out, exc = outcome_of(fut)
+    assert out is None and type(exc).__name__ == "FutureCancelledError"
+    assert is_machinery_failure(exc, dask_failures())
 
 
 @pytest.mark.parametrize("path", ["<stdin>", "/nonexistent/dir/script.py"])
