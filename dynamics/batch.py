@@ -225,6 +225,7 @@ class BatchIntegrator:
         om, hi_ev = self._om, self._hi_event
         W = np.zeros(n)
         W[:nd] = self._ang  # the angle deviation of each case: Y @ W
+        steps: list[tuple[float, np.ndarray]] = []  # the accepted steps for the logs, handed over at the end
 
         def solout(tt, yy):
             if tt == prev[0]:  # a call's first point: the previous call's last, already seen
@@ -239,14 +240,13 @@ class BatchIntegrator:
                     hit.append(np.flatnonzero(cross))
                     stop.extend((prev[0], prev[2], tt, Yv.copy()))
                     return -1
+            Yc = Yv.copy()
             if logs and tt > log_from[0]:
-                if prev[2] is not None:
-                    for i, log in logs:
-                        log.add(prev[0], prev[2][i])
+                if log_from[0] != -math.inf and prev[2] is not None:
+                    steps.append((prev[0], prev[2]))
                 log_from[0] = -math.inf
-                for i, log in logs:
-                    log.add(tt, Yv[i])
-            prev[0], prev[1], prev[2] = tt, ev, Yv.copy()
+                steps.append((tt, Yc))
+            prev[0], prev[1], prev[2] = tt, ev, Yc
             return 0
 
         budget = self.max_nfev - self.nfev
@@ -276,6 +276,10 @@ class BatchIntegrator:
                 i_s += 1
             if target >= t1:
                 break
+        if steps:
+            T, Ys = np.array([x[0] for x in steps]), np.array([x[1] for x in steps])
+            for i, log in logs:
+                log.extend(T, Ys[:, i, :])
         return hit, stop, r, i_s
 
     def _over_breakpoints(self, hit, stop, ts, i_s, rec):

@@ -206,7 +206,19 @@ def _c_source(models: Sequence[GearModel]) -> str | None:
     )
     out.append(f"    for (long p = 0; p < k; p++) CASES[i](ts[p], Y + p * {n}, F + p * {n}, lo, hi, T);")
     out.append("}")
+    # the per-step entry points: one pointer to the buffers (fewer ctypes argument conversions per call)
+    out.append("typedef struct { const double *y; double *out; const double *lo, *hi; const Tab *T; } Ctx;")
+    out.append("void rhs_ctx(double t, const Ctx *c) { rhs(t, c->y, c->out, c->lo, c->hi, c->T); }")
+    out.append(
+        "void case_ctx(double t, long i, const Ctx *c) { CASES[i](t, c->y, c->out, c->lo, c->hi, c->T); }"
+    )
     return "\n".join(out) + "\n"
+
+
+class _Ctx(ctypes.Structure):
+    """The buffers of one entry point (``Ctx`` of the C source)."""
+
+    _fields_ = [(name, ctypes.c_void_p) for name in ("y", "out", "lo", "hi", "T")]
 
 
 class _Tab(ctypes.Structure):
@@ -268,40 +280,44 @@ class CompiledRHS:
         self.n = models[0].n
         self._lib, self._tabs, self._keep, self._lo, self._hi = lib, tabs, keep, lo, hi
         self._tail = (lo.ctypes.data, hi.ctypes.data, ctypes.addressof(tabs))
-        for name in ("rhs", "many"):
+        for name in ("many", "rhs_ctx", "case_ctx"):
             getattr(lib, name).restype = None
-        lib.rhs.argtypes = [ctypes.c_double] + [ctypes.c_void_p] * 5
         lib.many.argtypes = [ctypes.c_long, ctypes.c_long] + [ctypes.c_void_p] * 6
+        lib.rhs_ctx.argtypes = [ctypes.c_double, ctypes.c_void_p]
+        lib.case_ctx.argtypes = [ctypes.c_double, ctypes.c_long, ctypes.c_void_p]
         self.stacked = self._stacked(len(models) * self.n)
+
+    def _ctx(self, size: int) -> tuple[_Ctx, np.ndarray, np.ndarray]:
+        """A context of fresh state and derivative buffers of ``size`` (fixed addresses)."""
+        ybuf, out = np.empty(size), np.empty(size)
+        ctx = _Ctx(ybuf.ctypes.data, out.ctypes.data, *self._tail)
+        return ctx, ybuf, out
 
     def _stacked(self, size: int):
         """``f(t, Y)`` of the whole batch."""
-        out, ybuf = np.empty(size), np.empty(size)
-        f, args = self._lib.rhs, (ybuf.ctypes.data, out.ctypes.data, *self._tail)
+        ctx, ybuf, out = self._ctx(size)
+        f, ptr = self._lib.rhs_ctx, ctypes.addressof(ctx)
 
         def rhs(t, y):
             ybuf[:] = y  # into a buffer of fixed address (cheaper than a pointer to each new y)
-            f(t, *args)
+            f(t, ptr)
             return out  # the solver copies the derivatives before the next call
 
-        rhs._keep = (self, out, ybuf)  # type: ignore[attr-defined]
+        rhs._keep = (self, ctx, out, ybuf)  # type: ignore[attr-defined]
         return rhs
 
     def case(self, i: int):
         """``f(t, y)`` of case ``i`` alone (its current segment clamps ``lo[i]``, ``hi[i]``), SI per
         state; bit-identical to its model's right-hand side."""
-        out, ybuf, tbuf = np.empty(self.n), np.empty(self.n), np.empty(1)
-        f = self._lib.many
-        args = (ctypes.c_long(i), ctypes.c_long(1), tbuf.ctypes.data, ybuf.ctypes.data, out.ctypes.data)
-        tail = self._tail
+        ctx, ybuf, out = self._ctx(self.n)
+        f, ptr = self._lib.case_ctx, ctypes.addressof(ctx)
 
         def rhs(t, y):
-            tbuf[0] = t
             ybuf[:] = y
-            f(*args, *tail)
+            f(t, i, ptr)
             return out
 
-        rhs._keep = (self, out, ybuf, tbuf)  # type: ignore[attr-defined]
+        rhs._keep = (self, ctx, out, ybuf)  # type: ignore[attr-defined]
         return rhs
 
     def many(self, i: int):

@@ -191,6 +191,31 @@ class StepLog:
         p.t.append(float(t))
         p.y.append(np.array(y, dtype=float))
 
+    def extend(self, t: np.ndarray, Y: np.ndarray) -> None:
+        """Accepted step ends ``t`` (k,) in increasing order with their states ``Y`` (k, n): the
+        same as :meth:`add` of each in turn, in a few array operations."""
+        p = self._cur
+        t = np.asarray(t, dtype=float)
+        if p is None or t.size == 0:
+            return
+        Y = np.asarray(Y, dtype=float)
+        if p.t:
+            keep = t > p.t[-1]
+            t, Y = t[keep], Y[keep]
+        before = np.flatnonzero(t <= self.t_lo)
+        if before.size:  # the latest point before the window starts the piece
+            j = int(before[-1])
+            p.t[:] = [float(t[j])]
+            p.y[:] = [np.array(Y[j])]
+            t, Y = t[j + 1 :], Y[j + 1 :]
+        if t.size == 0 or (p.t and p.t[-1] >= self.t_hi):
+            return
+        over = np.flatnonzero(t >= self.t_hi)
+        if over.size:  # up to the first step end at or after the window's end
+            t, Y = t[: over[0] + 1], Y[: over[0] + 1]
+        p.t.extend(t.tolist())
+        p.y.extend(np.array(Y))
+
     def close(self) -> None:
         """End the open segment: evaluate the derivatives at its step ends and keep its channels.
 

@@ -7,8 +7,10 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from dynamics.dense import channels_for, quintic_hermite
+from dynamics.dense import StepLog, channels_for, quintic_hermite
 from dynamics.integrate import simulate
 from dynamics.models import make_model
 from dynamics.synthetic import baseline_like_table, constant_table
@@ -121,3 +123,29 @@ def test_channels_for_rejects_velocities_and_unknown_names():
         channels_for(m, ("dte_velocity",))
     with pytest.raises(ConfigError, match="no dense channel"):
         channels_for(m, ("nope",))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    gaps=st.lists(st.floats(1e-4, 0.3), min_size=0, max_size=25),
+    start=st.floats(-0.5, 1.5),
+    split=st.integers(0, 25),
+    seed_point=st.booleans(),
+)
+def test_extend_is_add_of_each_step(gaps, start, split, seed_point):
+    """StepLog.extend (the batch's bulk hand-over) keeps exactly what add of each step keeps: the
+    latest step before the window, the steps inside it, the first at or after its end."""
+    t = start + np.cumsum(np.asarray(gaps, dtype=float))
+    Y = np.arange(t.size * 3, dtype=float).reshape(t.size, 3)
+    logs = [StepLog(0.2, 0.8, ("dte",)) for _ in range(2)]
+    for log in logs:
+        log.open(lambda tt, y: y, None)
+        if seed_point:
+            log.add(start, np.full(3, -1.0))
+    for tk, yk in zip(t, Y, strict=True):
+        logs[0].add(tk, yk)
+    logs[1].extend(t[:split], Y[:split])
+    logs[1].extend(t[split:], Y[split:])
+    a, b = logs[0]._cur, logs[1]._cur
+    assert a.t == b.t, f"times: add {a.t} vs extend {b.t}"
+    assert all(np.array_equal(x, y) for x, y in zip(a.y, b.y, strict=True))
