@@ -40,7 +40,7 @@ import numpy as np
 from scipy.integrate import ode
 
 from dynamics.acquisition import SensorChain
-from dynamics.batch_rhs import c_rhs, python_rhs
+from dynamics.batch_rhs import c_rhs, compile_reason, python_rhs
 from dynamics.dense import StepLog
 from dynamics.engines import resolve_engine
 from dynamics.integrate import Integrator, simulate
@@ -83,12 +83,11 @@ def batch_reason(models: Sequence[GearModel], engine: str = "dop853", shooting: 
         return "batching needs the dop853 engine and no shooting"
     m0 = models[0]
     for m in models:
-        if m.name != m0.name or m.ramp is not None or m0.ramp is not None:
-            return "the cases need one model and a constant speed"
-        if m.p.backlash_m != 0.0 or m.has_load_axis:
-            return "backlash or a load axis (not batched)"
-        if getattr(m, "e_of", None) is not None:
-            return "a table with a displacement excitation (not batched)"
+        if m.name != m0.name:
+            return "the cases need one model"
+        why = compile_reason(m)
+        if why is not None:
+            return f"{why} (not batched)"
         if m.p.omega_a != m0.p.omega_a:
             return "the cases need one speed"
         if not all(np.array_equal(getattr(m, a), getattr(m0, a)) for a in _SHARED):
@@ -576,7 +575,7 @@ def _run_batch(tables, params, models, kw) -> list[SimulationResult]:
             rate_hz=rate, warmup_revs=kw["warmup_revs"], t_start_s=t_w, nfev=bi.nfev + integ.nfev,
             solver_calls=integ.n_calls, breakpoints=integ.n_breakpoints, contact_events=0, wall_s=wall,
             table_hash=getattr(tables[i], "content_hash", None),
-            batch=B, batch_nfev=bi.nfev, batch_corrections=bi.n_corrections,
+            batch=B, batch_nfev=bi.nfev, batch_corrections=bi.n_corrections, rhs=bi.backend,
         )  # fmt: skip
         dense = None
         log = logs[i]

@@ -35,7 +35,7 @@ from dynamics.models import LINEAR, GearModel
 from itvms.table import TWO_PI
 from itvms.table.evaluation import _SNAP
 
-__all__ = ["python_rhs", "c_rhs", "CompiledRHS"]
+__all__ = ["python_rhs", "c_rhs", "CompiledRHS", "CompiledModel", "compiled_model", "compile_reason"]
 
 
 # ---------------------------------------------------------------------------------------- rhs
@@ -354,3 +354,77 @@ def c_rhs(models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray) -> Compil
     src = _c_source(models)
     lib = None if src is None else _compile_c(src)
     return None if lib is None else CompiledRHS(lib, models, lo, hi)
+
+
+# ---------------------------------------------------------------------------------------- one model
+
+#: simulated span (s) from which a single run compiles its right-hand side: about 0.1 s of compiling
+#: against about 1.5 us saved per evaluation (some 1e6 evaluations per simulated second)
+COMPILE_FROM_S = 0.05
+
+
+def compile_reason(m: GearModel) -> str | None:
+    """Why the right-hand side of ``m`` is not compiled (None: it can be).
+
+    Parameters
+    ----------
+    m : GearModel
+
+    Returns
+    -------
+    str or None
+        The reason: a speed ramp, backlash or a load axis, a displacement excitation (the C
+        translation covers the constant-speed linear contact regime of a table without those).
+    """
+    if m.ramp is not None:
+        return "a speed ramp"
+    if m.p.backlash_m != 0.0 or m.has_load_axis:
+        return "backlash or a load axis"
+    if getattr(m, "e_of", None) is not None:
+        return "a table with a displacement excitation"
+    return None
+
+
+class CompiledModel:
+    """One model's right-hand side compiled from its generated statements (:class:`CompiledRHS` of a
+    batch of one): bit-identical derivatives to ``model.rhs(seg)``, so a run gives the same numbers.
+
+    Parameters
+    ----------
+    rhs : CompiledRHS
+        The compiled library of the model alone.
+    model : GearModel
+    lo, hi : numpy.ndarray
+        The (1,) clamp arrays the library reads.
+    """
+
+    def __init__(self, rhs: CompiledRHS, model: GearModel, lo: np.ndarray, hi: np.ndarray) -> None:
+        self.model, self._lo, self._hi = model, lo, hi
+        self._one, self._many = rhs.case(0), rhs.many(0)
+
+    def for_segment(self, seg) -> tuple[Any, Any] | None:
+        """``(rhs, many)`` on segment ``seg`` (the clamps set for it; valid until the next call), or
+        None outside the linear contact regime."""
+        if seg.regime != LINEAR:
+            return None
+        kc = self.model._mesh_constants(seg)
+        self._lo[0], self._hi[0] = kc["lo"], kc["hi"]
+        return self._one, self._many
+
+
+def compiled_model(m: GearModel) -> CompiledModel | None:
+    """:class:`CompiledModel` of ``m``, or None (:func:`compile_reason`, or no C compiler).
+
+    Parameters
+    ----------
+    m : GearModel
+
+    Returns
+    -------
+    CompiledModel or None
+    """
+    if compile_reason(m) is not None:
+        return None
+    lo, hi = np.zeros(1), np.zeros(1)
+    c = c_rhs([m], lo, hi)
+    return None if c is None else CompiledModel(c, m, lo, hi)

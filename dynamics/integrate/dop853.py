@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import ode
 
+from dynamics.batch_rhs import COMPILE_FROM_S, compiled_model
 from dynamics.integrate.sampling import ENGINE_DOC, begin
 from dynamics.models import REGIMES
 from dynamics.signals import signals_held
@@ -160,14 +161,14 @@ def run_dop853(integ: Integrator, t0: float, y0: np.ndarray, t1: float, t_sample
             if integ.progress is not None:
                 integ.progress(t)
             seg = integ._segment(g, regime)
-            rhs = m.rhs(seg)
+            rhs, many = _segment_rhs(integ, seg, t1 - t)
             evs = integ._event_functions(seg)
             hit: list[int] = []  # events whose sign changed over the last step
             prev: list[Any] = [None, None, None]  # (t, event values, state) at the previous step end
             stop: list[Any] = []  # (ta, ya, tb, yb) of the step with the sign change
             log = integ.steps
             if log is not None:
-                log.open(rhs, m)
+                log.open(rhs, m, many)
             budget = integ.max_nfev - integ.nfev
             if budget <= 0:
                 raise integ._budget_error(t, t1)
@@ -199,6 +200,17 @@ def run_dop853(integ: Integrator, t0: float, y0: np.ndarray, t1: float, t_sample
             if not np.all(np.isfinite(y)):
                 raise ConvergenceError(f"the state became non-finite at t = {t:.9g} s")
     return y, record.finish(i_s)
+
+
+def _segment_rhs(integ: Integrator, seg, span: float):
+    """``(rhs, many)`` of segment ``seg``: the model's right-hand side compiled from its generated
+    statements (bit-identical derivatives; :func:`dynamics.batch_rhs.compiled_model`, made once per
+    integrator when a span of at least ``COMPILE_FROM_S`` is integrated), else its Python function
+    (``many`` None)."""
+    if integ.compiled is None and span >= COMPILE_FROM_S:
+        integ.compiled = compiled_model(integ.model) or False
+    got = integ.compiled.for_segment(seg) if integ.compiled else None
+    return got if got is not None else (integ.model.rhs(seg), None)
 
 
 def _first_event(integ: Integrator, rhs, evs, hit: list[int], stop: list):

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -102,6 +103,9 @@ class Integrator:
         self.progress: Callable[[float], object] | None = None
         #: optional :class:`dynamics.dense.StepLog`: when set, every accepted step is recorded there
         self.steps: StepLog | None = None
+        #: the compiled right-hand side of the dop853 engine (None: not yet tried; False: not
+        #: compilable or no C compiler), :func:`dynamics.batch_rhs.compiled_model`
+        self.compiled: Any = None
 
     # ------------------------------------------------------------------ breakpoints
     def _bp_angle(self, g: int) -> float:

@@ -156,6 +156,8 @@ def _count_info(
     info.update(warmup_revs=warmup_revs, t_start_s=t_w, nfev=integ.nfev, solver_calls=integ.n_calls)
     info.update(breakpoints=integ.n_breakpoints, contact_events=integ.n_contact_events, wall_s=wall)
     info["table_hash"] = getattr(table, "content_hash", None)
+    # the dop853 engine's right-hand side: compiled from the model's statements or its Python function
+    info["rhs"] = "c" if integ.compiled else "python"
 
 
 def _dense_request(sensor, model: str, rate_hz: float, names: tuple[str, ...], pad: float):

@@ -3,6 +3,8 @@ batchable, and the fallback to one-at-a-time runs."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -112,3 +114,21 @@ def test_batch_groups_split_what_cannot_share_a_batch():
     res = simulate_batch(tables, [params[0], params[1], fast], duration_s=0.002, warmup_revs=0.0, sensor=None)
     assert [r.info["batch"] for r in res] == [2, 2, 1]
     assert res[2].params.speed_rad_s == fast.speed_rad_s  # in the order of the cases
+
+
+def test_a_single_run_compiles_its_rhs_and_gives_the_same_numbers(monkeypatch):
+    import dynamics.integrate.dop853 as dop
+
+    table = baseline_like_table(dip=0.2)
+    p = dyn_params(table)
+    run = {"duration_s": 0.06, "warmup_revs": 0.5, "sensor": None}
+    fast = simulate(table, p, **run)
+    monkeypatch.setattr(dop, "COMPILE_FROM_S", math.inf)  # never compiled: the Python function
+    slow = simulate(table, p, **run)
+    if fast.info["rhs"] != "c":
+        pytest.skip("no C compiler: the compiled right-hand side is optional")
+    assert slow.info["rhs"] == "python"
+    assert np.array_equal(fast.states, slow.states), "compiled and Python right-hand sides differ"
+    assert fast.info["nfev"] == slow.info["nfev"]
+    backlash = simulate(table, p.with_(backlash_m=1e-5), **run)
+    assert backlash.info["rhs"] == "python"  # not compilable: backlash
