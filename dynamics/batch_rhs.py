@@ -233,27 +233,35 @@ class _Tab(ctypes.Structure):
 
 def _compile_c(src: str) -> ctypes.CDLL | None:
     """The shared library of ``src`` (cached by its hash in the temporary directory); None without a
-    working C compiler."""
+    working C compiler, or when the cache directory cannot be written or the library not loaded
+    (the caller then runs the Python function)."""
     cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
     if not cc:
         return None
     d = Path(tempfile.gettempdir()) / f"itvms-batch-{os.getuid() if hasattr(os, 'getuid') else 0}"
     lib = d / f"{hashlib.sha256(src.encode()).hexdigest()[:24]}.so"
-    if not lib.is_file():
-        d.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=d) as tmp:
-            c, so = Path(tmp) / "rhs.c", Path(tmp) / "rhs.so"
-            c.write_text(src, encoding="utf-8")
-            # no fused multiply-add: the C arithmetic rounds as the Python statements it comes from
-            cmd = [cc, "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-o", str(so), str(c), "-lm"]
-            try:
-                r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-            except (OSError, subprocess.SubprocessError):
-                return None
-            if r.returncode != 0:
-                return None
-            os.replace(so, lib)
-    return ctypes.CDLL(str(lib))
+    try:
+        if not lib.is_file() and not _build(cc, src, d, lib):
+            return None
+        return ctypes.CDLL(str(lib))
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _build(cc: str, src: str, d: Path, lib: Path) -> bool:
+    """Compile ``src`` into ``lib`` (atomically: another process may build the same one); False when
+    the compiler fails."""
+    d.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=d) as tmp:
+        c, so = Path(tmp) / "rhs.c", Path(tmp) / "rhs.so"
+        c.write_text(src, encoding="utf-8")
+        # no fused multiply-add: the C arithmetic rounds as the Python statements it comes from
+        cmd = [cc, "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-o", str(so), str(c), "-lm"]
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            return False
+        os.replace(so, lib)
+    return True
 
 
 class CompiledRHS:
