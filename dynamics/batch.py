@@ -40,7 +40,7 @@ import numpy as np
 from scipy.integrate import ode
 
 from dynamics.acquisition import SensorChain
-from dynamics.batch_rhs import c_rhs, python_rhs
+from dynamics.batch_rhs import c_rhs, compile_reason, python_rhs
 from dynamics.dense import StepLog
 from dynamics.engines import resolve_engine
 from dynamics.integrate import Integrator, simulate
@@ -83,12 +83,11 @@ def batch_reason(models: Sequence[GearModel], engine: str = "dop853", shooting: 
         return "batching needs the dop853 engine and no shooting"
     m0 = models[0]
     for m in models:
-        if m.name != m0.name or m.ramp is not None or m0.ramp is not None:
-            return "the cases need one model and a constant speed"
-        if m.p.backlash_m != 0.0 or m.has_load_axis:
-            return "backlash or a load axis (not batched)"
-        if getattr(m, "e_of", None) is not None:
-            return "a table with a displacement excitation (not batched)"
+        if m.name != m0.name:
+            return "the cases need one model"
+        why = compile_reason(m)
+        if why is not None:
+            return f"{why} (not batched)"
         if m.p.omega_a != m0.p.omega_a:
             return "the cases need one speed"
         if not all(np.array_equal(getattr(m, a), getattr(m0, a)) for a in _SHARED):
@@ -225,6 +224,7 @@ class BatchIntegrator:
         om, hi_ev = self._om, self._hi_event
         W = np.zeros(n)
         W[:nd] = self._ang  # the angle deviation of each case: Y @ W
+        steps: list[tuple[float, np.ndarray]] = []  # the accepted steps for the logs, handed over at the end
 
         def solout(tt, yy):
             if tt == prev[0]:  # a call's first point: the previous call's last, already seen
@@ -239,14 +239,13 @@ class BatchIntegrator:
                     hit.append(np.flatnonzero(cross))
                     stop.extend((prev[0], prev[2], tt, Yv.copy()))
                     return -1
+            Yc = Yv.copy()
             if logs and tt > log_from[0]:
-                if prev[2] is not None:
-                    for i, log in logs:
-                        log.add(prev[0], prev[2][i])
+                if log_from[0] != -math.inf and prev[2] is not None:
+                    steps.append((prev[0], prev[2]))
                 log_from[0] = -math.inf
-                for i, log in logs:
-                    log.add(tt, Yv[i])
-            prev[0], prev[1], prev[2] = tt, ev, Yv.copy()
+                steps.append((tt, Yc))
+            prev[0], prev[1], prev[2] = tt, ev, Yc
             return 0
 
         budget = self.max_nfev - self.nfev
@@ -276,6 +275,10 @@ class BatchIntegrator:
                 i_s += 1
             if target >= t1:
                 break
+        if steps:
+            T, Ys = np.array([x[0] for x in steps]), np.array([x[1] for x in steps])
+            for i, log in logs:
+                log.extend(T, Ys[:, i, :])
         return hit, stop, r, i_s
 
     def _over_breakpoints(self, hit, stop, ts, i_s, rec):
@@ -572,7 +575,7 @@ def _run_batch(tables, params, models, kw) -> list[SimulationResult]:
             rate_hz=rate, warmup_revs=kw["warmup_revs"], t_start_s=t_w, nfev=bi.nfev + integ.nfev,
             solver_calls=integ.n_calls, breakpoints=integ.n_breakpoints, contact_events=0, wall_s=wall,
             table_hash=getattr(tables[i], "content_hash", None),
-            batch=B, batch_nfev=bi.nfev, batch_corrections=bi.n_corrections,
+            batch=B, batch_nfev=bi.nfev, batch_corrections=bi.n_corrections, rhs=bi.backend,
         )  # fmt: skip
         dense = None
         log = logs[i]

@@ -35,7 +35,7 @@ from dynamics.models import LINEAR, GearModel
 from itvms.table import TWO_PI
 from itvms.table.evaluation import _SNAP
 
-__all__ = ["python_rhs", "c_rhs", "CompiledRHS"]
+__all__ = ["python_rhs", "c_rhs", "CompiledRHS", "CompiledModel", "compiled_model", "compile_reason"]
 
 
 # ---------------------------------------------------------------------------------------- rhs
@@ -206,7 +206,19 @@ def _c_source(models: Sequence[GearModel]) -> str | None:
     )
     out.append(f"    for (long p = 0; p < k; p++) CASES[i](ts[p], Y + p * {n}, F + p * {n}, lo, hi, T);")
     out.append("}")
+    # the per-step entry points: one pointer to the buffers (fewer ctypes argument conversions per call)
+    out.append("typedef struct { const double *y; double *out; const double *lo, *hi; const Tab *T; } Ctx;")
+    out.append("void rhs_ctx(double t, const Ctx *c) { rhs(t, c->y, c->out, c->lo, c->hi, c->T); }")
+    out.append(
+        "void case_ctx(double t, long i, const Ctx *c) { CASES[i](t, c->y, c->out, c->lo, c->hi, c->T); }"
+    )
     return "\n".join(out) + "\n"
+
+
+class _Ctx(ctypes.Structure):
+    """The buffers of one entry point (``Ctx`` of the C source)."""
+
+    _fields_ = [(name, ctypes.c_void_p) for name in ("y", "out", "lo", "hi", "T")]
 
 
 class _Tab(ctypes.Structure):
@@ -221,27 +233,35 @@ class _Tab(ctypes.Structure):
 
 def _compile_c(src: str) -> ctypes.CDLL | None:
     """The shared library of ``src`` (cached by its hash in the temporary directory); None without a
-    working C compiler."""
+    working C compiler, or when the cache directory cannot be written or the library not loaded
+    (the caller then runs the Python function)."""
     cc = os.environ.get("CC") or shutil.which("gcc") or shutil.which("cc")
     if not cc:
         return None
     d = Path(tempfile.gettempdir()) / f"itvms-batch-{os.getuid() if hasattr(os, 'getuid') else 0}"
     lib = d / f"{hashlib.sha256(src.encode()).hexdigest()[:24]}.so"
-    if not lib.is_file():
-        d.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=d) as tmp:
-            c, so = Path(tmp) / "rhs.c", Path(tmp) / "rhs.so"
-            c.write_text(src, encoding="utf-8")
-            # no fused multiply-add: the C arithmetic rounds as the Python statements it comes from
-            cmd = [cc, "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-o", str(so), str(c), "-lm"]
-            try:
-                r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-            except (OSError, subprocess.SubprocessError):
-                return None
-            if r.returncode != 0:
-                return None
-            os.replace(so, lib)
-    return ctypes.CDLL(str(lib))
+    try:
+        if not lib.is_file() and not _build(cc, src, d, lib):
+            return None
+        return ctypes.CDLL(str(lib))
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _build(cc: str, src: str, d: Path, lib: Path) -> bool:
+    """Compile ``src`` into ``lib`` (atomically: another process may build the same one); False when
+    the compiler fails."""
+    d.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=d) as tmp:
+        c, so = Path(tmp) / "rhs.c", Path(tmp) / "rhs.so"
+        c.write_text(src, encoding="utf-8")
+        # no fused multiply-add: the C arithmetic rounds as the Python statements it comes from
+        cmd = [cc, "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-o", str(so), str(c), "-lm"]
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            return False
+        os.replace(so, lib)
+    return True
 
 
 class CompiledRHS:
@@ -268,40 +288,44 @@ class CompiledRHS:
         self.n = models[0].n
         self._lib, self._tabs, self._keep, self._lo, self._hi = lib, tabs, keep, lo, hi
         self._tail = (lo.ctypes.data, hi.ctypes.data, ctypes.addressof(tabs))
-        for name in ("rhs", "many"):
+        for name in ("many", "rhs_ctx", "case_ctx"):
             getattr(lib, name).restype = None
-        lib.rhs.argtypes = [ctypes.c_double] + [ctypes.c_void_p] * 5
         lib.many.argtypes = [ctypes.c_long, ctypes.c_long] + [ctypes.c_void_p] * 6
+        lib.rhs_ctx.argtypes = [ctypes.c_double, ctypes.c_void_p]
+        lib.case_ctx.argtypes = [ctypes.c_double, ctypes.c_long, ctypes.c_void_p]
         self.stacked = self._stacked(len(models) * self.n)
+
+    def _ctx(self, size: int) -> tuple[_Ctx, np.ndarray, np.ndarray]:
+        """A context of fresh state and derivative buffers of ``size`` (fixed addresses)."""
+        ybuf, out = np.empty(size), np.empty(size)
+        ctx = _Ctx(ybuf.ctypes.data, out.ctypes.data, *self._tail)
+        return ctx, ybuf, out
 
     def _stacked(self, size: int):
         """``f(t, Y)`` of the whole batch."""
-        out, ybuf = np.empty(size), np.empty(size)
-        f, args = self._lib.rhs, (ybuf.ctypes.data, out.ctypes.data, *self._tail)
+        ctx, ybuf, out = self._ctx(size)
+        f, ptr = self._lib.rhs_ctx, ctypes.addressof(ctx)
 
         def rhs(t, y):
             ybuf[:] = y  # into a buffer of fixed address (cheaper than a pointer to each new y)
-            f(t, *args)
+            f(t, ptr)
             return out  # the solver copies the derivatives before the next call
 
-        rhs._keep = (self, out, ybuf)  # type: ignore[attr-defined]
+        rhs._keep = (self, ctx, out, ybuf)  # type: ignore[attr-defined]
         return rhs
 
     def case(self, i: int):
         """``f(t, y)`` of case ``i`` alone (its current segment clamps ``lo[i]``, ``hi[i]``), SI per
         state; bit-identical to its model's right-hand side."""
-        out, ybuf, tbuf = np.empty(self.n), np.empty(self.n), np.empty(1)
-        f = self._lib.many
-        args = (ctypes.c_long(i), ctypes.c_long(1), tbuf.ctypes.data, ybuf.ctypes.data, out.ctypes.data)
-        tail = self._tail
+        ctx, ybuf, out = self._ctx(self.n)
+        f, ptr = self._lib.case_ctx, ctypes.addressof(ctx)
 
         def rhs(t, y):
-            tbuf[0] = t
             ybuf[:] = y
-            f(*args, *tail)
+            f(t, i, ptr)
             return out
 
-        rhs._keep = (self, out, ybuf, tbuf)  # type: ignore[attr-defined]
+        rhs._keep = (self, ctx, out, ybuf)  # type: ignore[attr-defined]
         return rhs
 
     def many(self, i: int):
@@ -338,3 +362,77 @@ def c_rhs(models: Sequence[GearModel], lo: np.ndarray, hi: np.ndarray) -> Compil
     src = _c_source(models)
     lib = None if src is None else _compile_c(src)
     return None if lib is None else CompiledRHS(lib, models, lo, hi)
+
+
+# ---------------------------------------------------------------------------------------- one model
+
+#: simulated span (s) from which a single run compiles its right-hand side: about 0.1 s of compiling
+#: against about 1.5 us saved per evaluation (some 1e6 evaluations per simulated second)
+COMPILE_FROM_S = 0.05
+
+
+def compile_reason(m: GearModel) -> str | None:
+    """Why the right-hand side of ``m`` is not compiled (None: it can be).
+
+    Parameters
+    ----------
+    m : GearModel
+
+    Returns
+    -------
+    str or None
+        The reason: a speed ramp, backlash or a load axis, a displacement excitation (the C
+        translation covers the constant-speed linear contact regime of a table without those).
+    """
+    if m.ramp is not None:
+        return "a speed ramp"
+    if m.p.backlash_m != 0.0 or m.has_load_axis:
+        return "backlash or a load axis"
+    if getattr(m, "e_of", None) is not None:
+        return "a table with a displacement excitation"
+    return None
+
+
+class CompiledModel:
+    """One model's right-hand side compiled from its generated statements (:class:`CompiledRHS` of a
+    batch of one): bit-identical derivatives to ``model.rhs(seg)``, so a run gives the same numbers.
+
+    Parameters
+    ----------
+    rhs : CompiledRHS
+        The compiled library of the model alone.
+    model : GearModel
+    lo, hi : numpy.ndarray
+        The (1,) clamp arrays the library reads.
+    """
+
+    def __init__(self, rhs: CompiledRHS, model: GearModel, lo: np.ndarray, hi: np.ndarray) -> None:
+        self.model, self._lo, self._hi = model, lo, hi
+        self._one, self._many = rhs.case(0), rhs.many(0)
+
+    def for_segment(self, seg) -> tuple[Any, Any] | None:
+        """``(rhs, many)`` on segment ``seg`` (the clamps set for it; valid until the next call), or
+        None outside the linear contact regime."""
+        if seg.regime != LINEAR:
+            return None
+        kc = self.model._mesh_constants(seg)
+        self._lo[0], self._hi[0] = kc["lo"], kc["hi"]
+        return self._one, self._many
+
+
+def compiled_model(m: GearModel) -> CompiledModel | None:
+    """:class:`CompiledModel` of ``m``, or None (:func:`compile_reason`, or no C compiler).
+
+    Parameters
+    ----------
+    m : GearModel
+
+    Returns
+    -------
+    CompiledModel or None
+    """
+    if compile_reason(m) is not None:
+        return None
+    lo, hi = np.zeros(1), np.zeros(1)
+    c = c_rhs([m], lo, hi)
+    return None if c is None else CompiledModel(c, m, lo, hi)
