@@ -27,7 +27,7 @@ from dynamics.monitoring import ideal_tsa
 from dynamics.run import RunSettings
 from itvms.assembly import assemble
 from itvms.config import Config, apply_dict, config_to_dict
-from itvms.errors import ItvmsError
+from itvms.errors import ItvmsError, StorageError
 from itvms.pipeline.guards import check_record
 from itvms.pipeline.simulation import chain_for, finite_or_none, log_metadata, params_for
 from itvms.stiffness import build_table
@@ -171,7 +171,13 @@ def run_case(
         (``f_hz``, ``amp``, ``amp_ideal`` as float32 arrays, or None on error), ``measurement`` (the
         chain's record, :attr:`dynamics.acquisition.Measurement.chain`, or None on error), ``timing``
         (``dynamics_s``, ``indicators_s``: wall times of the simulation, its share of a batch, and of
-        the diagnostics; None on error).
+        the diagnostics; None on error). An :class:`~itvms.errors.ItvmsError` of the case is its
+        ``error`` (``status = "error"``).
+
+    Raises
+    ------
+    StorageError
+        Its logs could not be written (full device, read-only ...): not a result of the case.
     """
     wall0 = time.perf_counter()
     row: dict[str, Any] = {"status": "ok", "error": None}
@@ -187,6 +193,8 @@ def run_case(
             t1 = time.perf_counter()
             spec_out, chain_record = _evaluate(payload, table, cfg, params, chain, result, row)
             timing = {"dynamics_s": t_dyn, "indicators_s": time.perf_counter() - t1}
+        except StorageError:
+            raise  # the disk (its logs), not the case: no result (itvms.app.sweep_faults)
         except ItvmsError as exc:
             row.update(status="error", error=f"{type(exc).__name__}: {exc}")
     texts = {warning_text(w.message) for w in (*caught, *_shared)}

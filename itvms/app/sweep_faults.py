@@ -4,7 +4,8 @@ A case refused by the physics (an :class:`~itvms.errors.ItvmsError` in the worke
 written as a ``status = "error"`` row, and a rerun skips it (it would be refused again). A task lost to
 the machinery is not: a broken process pool (a worker died: killed, out of memory, or unable to start),
 a cancelled task, a Dask worker killed too often or a lost connection to the scheduler, and, in a task,
-a ``MemoryError`` or a storage fault (full device, quota, read-only, permission; the case's logs). Such
+a ``MemoryError`` or a storage fault (full device, quota, read-only, permission: a
+:class:`~itvms.errors.StorageError` writing the case's logs, which ``run_case`` does not record). Such
 cases get no case file; the sweep writes the cases that finished, ``results.parquet`` and the figures
 of those, and then raises :class:`SweepIncompleteError`; rerunning the same command resumes them.
 
@@ -20,7 +21,7 @@ from concurrent.futures import BrokenExecutor, CancelledError
 from dataclasses import dataclass, field
 from typing import Any
 
-from itvms.errors import ItvmsError, storage_error
+from itvms.errors import ItvmsError, StorageError, storage_error
 
 __all__ = [
     "SweepIncompleteError",
@@ -85,11 +86,12 @@ def is_machinery_failure(exc: BaseException, kinds: tuple[type[BaseException], .
     Returns
     -------
     bool
-        True for ``kinds``, ``MemoryError`` and a storage fault (:func:`itvms.errors.storage_error`).
+        True for ``kinds``, ``MemoryError`` and a storage fault (a :class:`~itvms.errors.StorageError`,
+        or an ``OSError`` that :func:`itvms.errors.storage_error` names).
     """
-    if isinstance(exc, kinds) or isinstance(exc, MemoryError):
+    if isinstance(exc, (*kinds, MemoryError, StorageError)):
         return True
-    return isinstance(exc, OSError) and not isinstance(exc, ItvmsError) and storage_error(exc) is not None
+    return isinstance(exc, OSError) and storage_error(exc) is not None
 
 
 def outcome_of(fut: Any) -> tuple[Any, BaseException | None]:

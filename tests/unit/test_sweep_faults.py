@@ -18,6 +18,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import itvms.app.sweep as sweep_mod
+import itvms.app.sweep_case as sweep_case
 from itvms.app.cli import main as cli_main
 from itvms.app.sweep import run_sweep
 from itvms.app.sweep_case import build_case_table
@@ -29,7 +30,7 @@ from itvms.app.sweep_faults import (
     outcome_of,
 )
 from itvms.app.sweep_spec import load_spec
-from itvms.errors import ConfigError, ConvergenceError
+from itvms.errors import ConfigError, ConvergenceError, StorageError
 from itvms.pool import check_main_module, process_pool, run_pool
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -157,6 +158,20 @@ def test_which_task_failures_are_recorded(tmp_path, monkeypatch, exc, recorded):
         with pytest.raises(SweepIncompleteError, match=f"1 of 3 cases did not run .*{type(exc).__name__}"):
             run_sweep(SPEC, tmp_path, progress=False)
         assert f"{lost}.json" not in _case_files(tmp_path)
+
+
+def test_a_full_disk_writing_a_case_log_is_no_result(tmp_path, monkeypatch):
+    """run_case does not record a StorageError (its logs): the case gets no file, as for a broken pool."""
+
+    def full(directory, case_id, *args):
+        raise StorageError(f"cannot write {directory}/{case_id}.mcap: no space left on the device")
+
+    monkeypatch.setattr(sweep_case, "_write_logs", full)
+    _fake(monkeypatch, set(), BrokenProcessPool(BROKEN))
+    spec = {**SPEC, "sweep": {**SPEC["sweep"], "logs": True}, "grid": {"operating.speed_rpm": [3000.0]}}
+    with pytest.raises(SweepIncompleteError, match="1 of 1 cases did not run .*StorageError: cannot write"):
+        run_sweep(spec, tmp_path, progress=False)
+    assert _case_files(tmp_path) == {}
 
 
 def test_machinery_classes():
