@@ -57,8 +57,6 @@ __all__ = ["batch_reason", "batch_groups", "simulate_batch", "BatchIntegrator"]
 
 _RUN = RunSettings()
 _DEFAULT_SENSOR = SensorChain()
-#: the model matrices every case of a batch must share (the rows of the right-hand side)
-_SHARED = ("_A", "_B", "_b", "_h", "_c", "_ang")
 
 
 def batch_reason(models: Sequence[GearModel], engine: str = "dop853", shooting: bool = False) -> str | None:
@@ -90,7 +88,8 @@ def batch_reason(models: Sequence[GearModel], engine: str = "dop853", shooting: 
             return f"{why} (not batched)"
         if m.p.omega_a != m0.p.omega_a:
             return "the cases need one speed"
-        if not all(np.array_equal(getattr(m, a), getattr(m0, a)) for a in _SHARED):
+        eq, eq0 = m.equations(), m0.equations()
+        if not all(np.array_equal(eq[k], eq0[k]) for k in eq0):
             return "the cases' equations differ beyond the mesh force"
         if len(m.table.breakpoints_rad) == 0:
             return "a table without breakpoints"
@@ -159,7 +158,7 @@ class BatchIntegrator:
         #: per case, its compiled right-hand side alone and at many points (None: the model's own)
         self._one = [crhs.case(i) for i in range(self.B)] if crhs is not None else None
         self._many = [crhs.many(i) for i in range(self.B)] if crhs is not None else None
-        self._ang = m0._ang.copy()
+        self._ang = m0.equations()["a"].copy()
         self._om = m0.p.omega_a
         self.logs: list[StepLog | None] = [None] * self.B
         self.nfev = 0
@@ -176,11 +175,14 @@ class BatchIntegrator:
 
     def _set_segment(self, i: int, t: float, y: np.ndarray) -> None:
         integ, m = self.integrators[i], self.models[i]
-        seg = integ._segment(integ._first_index_after(m.angle(t, y)), LINEAR)
-        kc = m._mesh_constants(seg)
+        self._use_segment(i, integ.segment_at(m.angle(t, y), LINEAR))
+
+    def _use_segment(self, i: int, seg: Segment) -> None:
+        """Case ``i`` on ``seg``: its clamps where the compiled and Python right-hand sides read them."""
+        lo, hi = self.models[i].segment_clamps(seg)
         self._seg[i] = seg
-        self.lo[i], self.hi[i], self._hi_event[i] = kc["lo"], kc["hi"], seg.hi
-        self._lo_list[i], self._hi_list[i] = kc["lo"], kc["hi"]
+        self.lo[i], self.hi[i], self._hi_event[i] = lo, hi, seg.hi
+        self._lo_list[i], self._hi_list[i] = lo, hi
 
     def run(
         self, t0: float, Y0: np.ndarray, t1: float, t_samples: np.ndarray | None = None
@@ -316,11 +318,7 @@ class BatchIntegrator:
             log.close()
         self._set_segment(i, t_e, y_e)
         if self._seg[i].hi == seg.hi:  # the located angle rounded below the breakpoint: step over it
-            integ_seg = integ._segment(integ._first_index_after(seg.hi), LINEAR)
-            kc = m._mesh_constants(integ_seg)
-            self._seg[i] = integ_seg
-            self.lo[i], self.hi[i], self._hi_event[i] = kc["lo"], kc["hi"], integ_seg.hi
-            self._lo_list[i], self._hi_list[i] = kc["lo"], kc["hi"]
+            self._use_segment(i, integ.segment_at(seg.hi, LINEAR))
         rhs2 = self._case_rhs(i)
         if log is not None:
             log.open(rhs2, m, self._case_many(i))

@@ -277,7 +277,7 @@ class CompiledRHS:
         keep: list[np.ndarray] = []
         tabs = (_Tab * len(models))()
         for i, m in enumerate(models):
-            a, s, a2, s2, bc = m.table._coef
+            a, s, a2, s2, bc = m.table.cells
             C = np.ascontiguousarray(np.stack([a.T, s.T], axis=-1).ravel())
             C2 = np.ascontiguousarray(np.stack([a2.T, s2.T], axis=-1).ravel())
             bcl = np.ascontiguousarray(np.where(np.isfinite(bc), bc, 9.0), dtype=float)
@@ -415,8 +415,7 @@ class CompiledModel:
         None outside the linear contact regime."""
         if seg.regime != LINEAR:
             return None
-        kc = self.model._mesh_constants(seg)
-        self._lo[0], self._hi[0] = kc["lo"], kc["hi"]
+        self._lo[0], self._hi[0] = self.model.segment_clamps(seg)
         return self._one, self._many
 
 

@@ -261,6 +261,23 @@ class Integrator:
         """The smooth segment before breakpoint ``g`` (None: no table breakpoints) in ``regime``."""
         return self._segment(g, regime)
 
+    def segment_at(self, theta: float, regime: int) -> Segment:
+        """The smooth segment (contact ``regime``) of the breakpoint interval that holds the unwrapped
+        angle ``theta`` (rad) of the angle gear: ``lo <= theta < hi``.
+
+        Parameters
+        ----------
+        theta : float
+            Unwrapped angle, rad.
+        regime : int
+            Contact regime (:data:`dynamics.models.REGIMES`).
+
+        Returns
+        -------
+        Segment
+        """
+        return self._segment(self._first_index_after(theta), regime)
+
     def event_functions(self, seg: Segment) -> list[tuple[str, float, object, object]]:
         """``(kind, direction, g(t, y), g'(t, y))`` of the terminal events of ``seg``."""
         return self._event_functions(seg)

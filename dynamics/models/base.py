@@ -222,11 +222,39 @@ class GearModel:
             return BACK
         return GAP
 
+    def segment_clamps(self, seg: Segment) -> tuple[float, float]:
+        """The angles (rad, unwrapped) between which the right-hand side of ``seg`` evaluates the
+        stiffness: ``seg.lo`` and just below ``seg.hi`` (the side of the segment at a breakpoint).
+
+        Parameters
+        ----------
+        seg : Segment
+
+        Returns
+        -------
+        tuple of float
+            ``(lo, hi)``, rad; ``hi`` is ``inf`` for an open segment.
+        """
+        hi = seg.hi - (abs(seg.hi) + 2.0 * math.pi) * 1e-11 if math.isfinite(seg.hi) else math.inf
+        return seg.lo, hi
+
+    def equations(self) -> dict[str, np.ndarray]:
+        """The linear part of the state equations ``z'' = b - A z - B z' - h F`` (SI), the
+        deflection row ``c`` (``delta = c . z - e``) and the angle row ``a`` (``theta_a = Omega_a t +
+        a . z``): what cases must share to be integrated as one batch.
+
+        Returns
+        -------
+        dict
+            ``A``, ``B`` (n_dof, n_dof), ``b``, ``h``, ``c``, ``a`` (n_dof,).
+        """
+        return {"A": self._A, "B": self._B, "b": self._b, "h": self._h, "c": self._c, "a": self._ang}
+
     def _mesh_constants(self, seg: Segment) -> dict:
         p = self.p
-        hi = seg.hi - (abs(seg.hi) + 2.0 * math.pi) * 1e-11 if math.isfinite(seg.hi) else math.inf
+        lo, hi = self.segment_clamps(seg)
         return dict(
-            lo=seg.lo,
+            lo=lo,
             hi=hi,
             ea=p.ste_amplitude_m,
             za=float(p.z_a),

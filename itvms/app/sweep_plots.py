@@ -324,7 +324,9 @@ def spectra_maps(
         a2.set_xlabel(f"order of the cracked gear (mesh order = {z})")
         a2.set_ylabel("pinion speed [rpm]")
         a2.set_title("order spectrum around the mesh orders (sidebands at mesh order ± k)", fontsize=9)
-        fig.colorbar(m, cax=fig.add_axes(_PAIR_COLORBAR), label=r"amplitude [m/s$^2$] (Hann window, measured)")
+        fig.colorbar(
+            m, cax=fig.add_axes(_PAIR_COLORBAR), label=r"amplitude [m/s$^2$] (Hann window, measured)"
+        )
         title = ", ".join(_fmt(k, v) for k, v in gkey) or "all cases"
         fig.suptitle(
             f"Vibration spectra ({keep[0][0].get('signal', '')}) against speed: {title}", fontsize=10

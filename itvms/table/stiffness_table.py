@@ -198,7 +198,11 @@ class StiffnessTable:
     # ------------------------------------------------------------------ evaluation
 
     @cached_property
-    def _coef(self) -> tuple[np.ndarray, ...]:
+    def cells(self) -> tuple[np.ndarray, ...]:
+        """The per-cell linear pieces the evaluators use: ``(a, s, a2, s2, bc)`` of
+        :func:`itvms.table.regularise.cell_coefficients` on ``k`` (rows = loads; N/m and N/m per
+        cell) and the breakpoints. A compiled evaluator repeating
+        :meth:`scalar_evaluator`'s operations on these gives its values bit for bit."""
         return cell_coefficients(np.atleast_2d(self.k), self.breakpoints_rad)
 
     @cached_property
@@ -286,7 +290,7 @@ class StiffnessTable:
         ndarray
             ``k`` with the broadcast shape of ``theta`` and ``load``, N/m.
         """
-        return evaluate_cells(self, self._coef_raw if raw else self._coef, theta, load)
+        return evaluate_cells(self, self._coef_raw if raw else self.cells, theta, load)
 
     def scalar_evaluator(self, *, raw: bool = False) -> Callable[..., float]:
         """A fast pure-Python ``f(theta, load=None) -> float`` (N/m) for ODE right-hand sides.
@@ -296,7 +300,7 @@ class StiffnessTable:
         grid: no numpy call per evaluation. Bad input (NaN/inf angle or load, missing load) raises
         :class:`TableError`.
         """
-        return scalar_function(self._coef_raw if raw else self._coef, self.n_angles, self.load_N)
+        return scalar_function(self._coef_raw if raw else self.cells, self.n_angles, self.load_N)
 
     def mean(self, *, raw: bool = False) -> float | np.ndarray:
         """Revolution mean ``(1/2pi) * integral of k over [0, 2pi)`` of the evaluated curve, N/m.
