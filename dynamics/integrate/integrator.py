@@ -10,8 +10,12 @@ is not fooled by a stiffness jump. An engine (:mod:`dynamics.integrate.dop853`,
 The seam for other drivers (e.g. a batched integration of several cases): :meth:`Integrator.run`
 (a span with its samples), and per segment :meth:`Integrator.start` (state, breakpoint index and
 contact regime at a start time), :meth:`Integrator.segment` (the smooth segment of a breakpoint index
-and regime), :meth:`Integrator.event_functions` (its terminal events with their rates) and
-:meth:`Integrator.after_event` (the next breakpoint index and regime after an event).
+and regime), :meth:`Integrator.segment_at` (the segment that holds an angle),
+:meth:`Integrator.event_functions` (its terminal events with their rates) and
+:meth:`Integrator.after_event` (the next breakpoint index and regime after an event); with the
+model's :meth:`~dynamics.models.GearModel.segment_clamps`, :meth:`~dynamics.models.GearModel.equations`
+and :meth:`~dynamics.models.GearModel.rhs_source`, and the table's
+:attr:`~itvms.table.StiffnessTable.cells`, that is all :mod:`dynamics.batch` uses.
 """
 
 from __future__ import annotations
