@@ -27,8 +27,10 @@ Equations and design rules: ``docs/model/dynamics.md`` section 13.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.signal import bilinear, firwin, freqz, kaiser_beta, kaiserord, lfilter, lfilter_zi
@@ -272,7 +274,11 @@ class InterpolationKernel:
     """Kaiser-windowed sinc for band-limited interpolation of a record at rate ``fs``.
 
     ``h(tau) = (2 f_c / fs) sinc(2 f_c tau) w(tau fs / K)``, ``w`` the Kaiser window of ``beta`` on
-    ``|tau fs| <= K``; each interpolated value is normalised by the sum of its weights (exact DC).
+    ``|tau fs| <= K`` (``I0`` from Cephes through :func:`scipy.special.i0`); each interpolated value
+    is normalised by the sum of its weights (exact DC). :meth:`weights` reads ``h`` from a table of
+    :data:`KERNEL_PHASES` fractional offsets per sample, linearly interpolated between them (Smith &
+    Gossett 1984, *A flexible sampling-rate conversion method*, ICASSP: the table-lookup form of the
+    resamplers), instead of evaluating the Bessel function and the sine for every weight.
     """
 
     fs: float
@@ -280,17 +286,35 @@ class InterpolationKernel:
     half_width: int
     beta: float
 
-    def weights(self, d: np.ndarray) -> np.ndarray:
-        """Weights of the samples ``i0 - K + 1 ... i0 + K`` for fractional offsets ``d`` in [0, 1)
-        from sample ``i0`` (array (len(d), 2K), rows summing to 1)."""
+    def exact_weights(self, d: np.ndarray) -> np.ndarray:
+        """Weights of the samples ``i0 - K + 1 ... i0 + K`` for fractional offsets ``d`` in [0, 1]
+        from sample ``i0``, ``h`` evaluated directly (array (len(d), 2K), rows summing to 1)."""
+        return _normalised(self._kernel(np.asarray(d, dtype=float)))
+
+    def _kernel(self, d: np.ndarray) -> np.ndarray:
         K = self.half_width
         j = np.arange(-K + 1, K + 1, dtype=float)
         tau = j[None, :] - d[:, None]  # in samples
         r = np.clip(tau / K, -1.0, 1.0)
-        w = i0(self.beta * np.sqrt(1.0 - r * r)) / i0(self.beta)  # Cephes i0 (numpy's i0 ported)
+        w = i0(self.beta * np.sqrt(1.0 - r * r)) / i0(self.beta)
         fc = self.cutoff_hz / self.fs
-        h = 2.0 * fc * np.sinc(2.0 * fc * tau) * w
-        return h / np.sum(h, axis=1, keepdims=True)
+        return 2.0 * fc * np.sinc(2.0 * fc * tau) * w
+
+    @cached_property
+    def _table(self) -> np.ndarray:
+        """``h`` at the offsets ``j / KERNEL_PHASES``, ``j = 0 ... KERNEL_PHASES`` (rows)."""
+        return self._kernel(np.arange(KERNEL_PHASES + 1) / KERNEL_PHASES)
+
+    def weights(self, d: np.ndarray) -> np.ndarray:
+        """Weights of the samples ``i0 - K + 1 ... i0 + K`` for fractional offsets ``d`` in [0, 1)
+        from sample ``i0`` (array (len(d), 2K), rows summing to 1): the tabulated kernel, linear
+        between its phases (each weight within 1e-8 of :meth:`exact_weights`, tested; the kernel's
+        own image rejection is 1e-5 at 100 dB)."""
+        x = np.asarray(d, dtype=float) * KERNEL_PHASES
+        j = np.clip(np.floor(x).astype(np.int64), 0, KERNEL_PHASES - 1)
+        f = (x - j)[:, None]
+        T = self._table
+        return _normalised(T[j] + f * (T[j + 1] - T[j]))
 
     def __call__(self, x: np.ndarray, u: np.ndarray, chunk: int = 4096) -> np.ndarray:
         """``x`` (uniform samples along its last axis; several records may be stacked) read at the
@@ -313,6 +337,17 @@ class InterpolationKernel:
         return out
 
 
+#: fractional offsets per sample at which :class:`InterpolationKernel` tabulates its kernel: the
+#: linear interpolation between them errs by at most (1/L)^2/8 max|h''| (about 5e-9 of a weight)
+KERNEL_PHASES = 8192
+
+
+def _normalised(h: np.ndarray) -> np.ndarray:
+    """Rows of ``h`` divided by their sums (the interpolation reproduces a constant exactly)."""
+    return h / np.sum(h, axis=1, keepdims=True)
+
+
+@functools.lru_cache(maxsize=16)
 def interpolation_kernel(
     fs: float, passband_ratio: float = 0.4, stopband_ratio: float = 0.5, attenuation_db: float = 100.0
 ) -> InterpolationKernel:
