@@ -4,7 +4,8 @@ Prints, in one run (plain script, no timed assertions anywhere):
 
 1. the dynamics time of the 8 cases (dry baseline pair, root crack 0-60 %, 1200 rpm, 3 warm-up
    revolutions + ``--duration`` s at 51.2 kHz, default measurement chain) one at a time
-   (``dynamics.integrate.simulate``) against one batch of 8 and two batches of 4 (the sweep's
+   (``dynamics.integrate.simulate``, with its compiled right-hand side and with the Python one)
+   against one batch of 8 and two batches of 4 (the sweep's
    ``BATCH_SIZE``), the ratio (target <= 0.35), and the batch-vs-single difference (max over the record,
    of the peak-to-peak) of ``dte`` and ``ay1``;
 2. the scipy path per simulated second against the compiled FMU (fmpy Co-Simulation, its warm-up inside
@@ -19,6 +20,7 @@ Prints, in one run (plain script, no timed assertions anywhere):
 from __future__ import annotations
 
 import argparse
+import math
 import tempfile
 import time
 from pathlib import Path
@@ -57,6 +59,14 @@ def dynamics(duration: float):
     cfgs, tables, params = _cases()
     kw = {"duration_s": duration, "warmup_revs": 3.0}
     simulate_batch(tables[:4], params[:4], **{**kw, "duration_s": 0.001, "warmup_revs": 0.0})  # compile once
+    import dynamics.integrate.dop853 as dop
+
+    keep, dop.COMPILE_FROM_S = dop.COMPILE_FROM_S, math.inf  # the Python right-hand side
+    t0 = time.perf_counter()
+    for t, p in zip(tables, params, strict=True):
+        simulate(t, p, **kw)
+    t_python = time.perf_counter() - t0
+    dop.COMPILE_FROM_S = keep
     t0 = time.perf_counter()
     single = [simulate(t, p, **kw) for t, p in zip(tables, params, strict=True)]
     t_single = time.perf_counter() - t0
@@ -69,13 +79,17 @@ def dynamics(duration: float):
     print(
         f"1. dynamics of 8 cases ({duration} s + 3 warm-up revolutions each, 1200 rpm, 51.2 kHz, chain on):"
     )
-    print(f"   one at a time {t_single:.2f} s ({t_single / 8:.3f} s/case)")
+    print(
+        f"   one at a time: {t_single:.2f} s ({t_single / 8:.3f} s/case, compiled right-hand side); "
+        f"with the Python right-hand side {t_python:.2f} s ({t_python / 8:.3f} s/case)"
+    )
     for label, t, res in (("one batch of 8", t_b8, b8), ("two batches of 4", t_b4, b4)):
         d = max(_diff(b["dte"], s["dte"]) for b, s in zip(res, single, strict=True))
         a = max(_diff(b["ay1"], s["ay1"]) for b, s in zip(res, single, strict=True))
         print(
-            f"   {label}: {t:.2f} s, ratio {t / t_single:.3f} (target <= 0.35); batch vs single max |diff| "
-            f"dte {d:.1e}, ay1 {a:.1e} of the p-p; batch size {res[0].info.get('batch')}"
+            f"   {label}: {t:.2f} s, ratio {t / t_single:.3f} to compiled singles, {t / t_python:.3f} to "
+            f"Python singles (target <= 0.35); batch vs single max |diff| dte {d:.1e}, ay1 {a:.1e} of "
+            f"the p-p; batch size {res[0].info.get('batch')}"
         )
     return tables, params
 
