@@ -161,6 +161,10 @@ def terminate(ex: ProcessPoolExecutor) -> None:
         The pool to stop.
     """
     processes = list((getattr(ex, "_processes", None) or {}).values())
+    # the pool's manager thread reaps the ended workers too (its own join): until it has set their
+    # exit codes, a worker's is_alive() can still say True (its waitpid lost the race: ECHILD); it
+    # is forgotten by shutdown(), so it is taken first and waited for at the end
+    manager = getattr(ex, "_executor_manager_thread", None)
     ex.shutdown(wait=False, cancel_futures=True)
     for p in processes:
         with contextlib.suppress(Exception):
@@ -173,6 +177,9 @@ def terminate(ex: ProcessPoolExecutor) -> None:
             if p.is_alive():
                 p.kill()
                 p.join(timeout=5)
+    if manager is not None:
+        with contextlib.suppress(Exception):
+            manager.join(timeout=5)
 
 
 @contextlib.contextmanager
