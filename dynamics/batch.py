@@ -304,7 +304,7 @@ class BatchIntegrator:
 
     def _cross(self, i: int, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray) -> np.ndarray:
         """Case ``i`` crossed its breakpoint in the batch step ``(ta, tb]``: the crossing located as a
-        single run locates it (:meth:`Integrator._locate`: Newton on the angle, re-integrating from
+        single run locates it (:func:`dynamics.integrate.dop853.locate_event`: Newton on the angle, re-integrating from
         ``ta``), then the case integrated alone from there to ``tb`` on the next segment. Returns its
         state at ``tb``."""
         integ, m, log = self.integrators[i], self.models[i], self.logs[i]
@@ -340,7 +340,7 @@ class BatchIntegrator:
 
     def _locate(self, i: int, rhs, g, ta: float, ya: np.ndarray, tb: float, yb: np.ndarray):
         """The breakpoint crossing of case ``i`` in ``(ta, tb]`` and its state: the safeguarded Newton
-        iteration of :meth:`Integrator._locate` (each trial state integrated from ``(ta, ya)``, the
+        iteration of :func:`dynamics.integrate.dop853.locate_event` (each trial state integrated from ``(ta, ya)``, the
         same stopping rules), started at the root of the cubic Hermite interpolant of the angle through
         both step ends (their angles and rates), which leaves one or two Newton steps instead of four."""
         m, integ = self.models[i], self.integrators[i]
