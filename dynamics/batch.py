@@ -23,8 +23,8 @@ stacked error norm is the RMS over the ``B`` cases, so one case's local error ma
 times the tolerance of a single run.
 
 Batchable: constant speed, no backlash (one contact regime), no shooting, engine ``dop853``, tables
-without a load axis or a displacement excitation (each case on its own angle grid: a surface-crack
-table's finer grid batches with a healthy one). :func:`simulate_batch` splits the cases into the
+without a load axis, with or without the displacement excitation of a modified pair (each case on its
+own angle grid: a surface-crack table's finer grid batches with a healthy one). :func:`simulate_batch` splits the cases into the
 largest batches that fit, in order, and runs a case that fits none alone.
 """
 

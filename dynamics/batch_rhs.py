@@ -57,7 +57,7 @@ def _case_source(m: GearModel, i: int) -> tuple[list[str], list[str]]:
         for tok in tokenize.generate_tokens(io.StringIO(text).readline):
             v = tok.string
             if tok.type == tokenize.NAME:
-                v = {"lo": f"LO[{i}]", "hi": f"HI[{i}]", "kf": f"kf_{i}"}.get(
+                v = {"lo": f"LO[{i}]", "hi": f"HI[{i}]", "kf": f"kf_{i}", "ef": f"ef_{i}"}.get(
                     v, v if v in _GLOBAL else f"{v}_{i}"
                 )
             out.append((tok.type, v))
@@ -112,6 +112,7 @@ def python_rhs(models: Sequence[GearModel], LO: list[float], HI: list[float]):
         body += b
         rows += r
         ns[f"kf_{i}"] = m.k_of
+        ns[f"ef_{i}"] = m.e_of
     src = "\n    ".join(
         ["def rhs(t, y):", f"{', '.join(names)}, = y.tolist()", *body, f"return array(({', '.join(rows)},))"]
     )
@@ -120,7 +121,7 @@ def python_rhs(models: Sequence[GearModel], LO: list[float], HI: list[float]):
 
 
 _C_HEADER = """#include <math.h>
-typedef struct { const double *C, *C2, *bc; long n; double inv_h; } Tab;
+typedef struct { const double *C, *C2, *bc; long n; double inv_h; const double *E, *E2; } Tab;
 /* the stiffness of itvms.table.StiffnessTable.scalar_evaluator (no load axis), same operations */
 static double kf(const Tab *T, double theta) {
     double x = theta * T->inv_h;
@@ -133,14 +134,39 @@ static double kf(const Tab *T, double theta) {
     if (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) return T->C2[o] + T->C2[o + 1] * d;
     return T->C[o] + T->C[o + 1] * d;
 }
+/* the displacement excitation e and de/dtheta of StiffnessTable.excitation_evaluator (no load axis) */
+static double ef(const Tab *T, double theta, double *de) {
+    double x = theta * T->inv_h;
+    double flf = floor(x);
+    long fl = (long)flf;
+    double d = x - (double)fl;
+    long j = ((fl % T->n) + T->n) % T->n;
+    double b = T->bc[j];
+    long o = 2 * j;
+    if (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) {
+        *de = T->E2[o + 1] * T->inv_h;
+        return T->E2[o] + T->E2[o + 1] * d;
+    }
+    *de = T->E[o + 1] * T->inv_h;
+    return T->E[o] + T->E[o + 1] * d;
+}
 """
 
 _TERNARY = re.compile(r"^(\w+)\s*=\s*(.+?)\s+if\s+(.+?)\s+else\s*\((.+?)\s+if\s+(.+?)\s+else\s+(.+?)\s*\)$")
+_EXCITATION = re.compile(r"^(\w+)\s*,\s*(\w+)\s*=\s*ef_(\d+)\s*\((.+)\)$")
 _C_TOKENS = re.compile(r"^[\w\s.+\-*/()<>=\[\],?:&]*$")
 
 
 def _c_statement(line: str, declared: set[str]) -> str | None:
     """One generated Python statement as C (None: not of the straight-line forms the generator writes)."""
+    ex = _EXCITATION.match(line)
+    if ex:  # e, de = ef_i(angle): the excitation and its slope
+        e, de, i, arg = ex.groups()
+        arg = arg.replace("LO[", "lo[").replace("HI[", "hi[")
+        if not _C_TOKENS.match(arg) or e in declared or de in declared:
+            return None
+        declared |= {e, de}
+        return f"double {de}; double {e} = ef(&T[{i}], {arg}, &{de});"
     m = _TERNARY.match(line)
     if m:
         x, a, c1, b, c2, c = m.groups()
@@ -228,6 +254,8 @@ class _Tab(ctypes.Structure):
         ("bc", ctypes.c_void_p),
         ("n", ctypes.c_long),
         ("inv_h", ctypes.c_double),
+        ("E", ctypes.c_void_p),
+        ("E2", ctypes.c_void_p),
     ]
 
 
@@ -278,13 +306,16 @@ class CompiledRHS:
         tabs = (_Tab * len(models))()
         for i, m in enumerate(models):
             a, s, a2, s2, bc = m.table.cells
-            C = np.ascontiguousarray(np.stack([a.T, s.T], axis=-1).ravel())
-            C2 = np.ascontiguousarray(np.stack([a2.T, s2.T], axis=-1).ravel())
-            bcl = np.ascontiguousarray(np.where(np.isfinite(bc), bc, 9.0), dtype=float)
-            keep += [C, C2, bcl]
-            tabs[i] = _Tab(
-                C.ctypes.data, C2.ctypes.data, bcl.ctypes.data, m.table.n_angles, m.table.n_angles / TWO_PI
+            ea, es, ea2, es2, _ = m.table.excitation_cells  # row 0: no load axis here
+            C, C2, E, E2 = (
+                np.ascontiguousarray(np.stack([x.T, y.T], axis=-1).ravel())
+                for x, y in ((a, s), (a2, s2), (ea[:1], es[:1]), (ea2[:1], es2[:1]))
             )
+            bcl = np.ascontiguousarray(np.where(np.isfinite(bc), bc, 9.0), dtype=float)
+            keep += [C, C2, bcl, E, E2]
+            n_ang = m.table.n_angles
+            tabs[i] = _Tab(C.ctypes.data, C2.ctypes.data, bcl.ctypes.data, n_ang, n_ang / TWO_PI)
+            tabs[i].E, tabs[i].E2 = E.ctypes.data, E2.ctypes.data
         self.n = models[0].n
         self._lib, self._tabs, self._keep, self._lo, self._hi = lib, tabs, keep, lo, hi
         self._tail = (lo.ctypes.data, hi.ctypes.data, ctypes.addressof(tabs))
@@ -381,15 +412,16 @@ def compile_reason(m: GearModel) -> str | None:
     Returns
     -------
     str or None
-        The reason: a speed ramp, backlash or a load axis, a displacement excitation (the C
-        translation covers the constant-speed linear contact regime of a table without those).
+        The reason: a speed ramp, backlash or a load axis (the C translation covers the
+        constant-speed linear contact regime of a table without a load axis, with or without a
+        displacement excitation).
     """
     if m.ramp is not None:
         return "a speed ramp"
     if m.p.backlash_m != 0.0 or m.has_load_axis:
         return "backlash or a load axis"
-    if getattr(m, "e_of", None) is not None:
-        return "a table with a displacement excitation"
+    if m.table.has_excitation and not np.array_equal(m.table.excitation_cells[4], m.table.cells[4]):
+        return "an excitation on other breakpoints than the stiffness"  # pragma: no cover - one grid
     return None
 
 

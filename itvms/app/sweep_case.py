@@ -205,8 +205,9 @@ def run_case(
 
 def batch_group(cfg: Config) -> str | None:
     """What cases must share to run as one batch (:mod:`dynamics.batch`): the configuration without
-    the crack and the roughness seed (what changes only the stiffness table of a crack-depth series,
-    of ensemble members, of healthy + cracked). None: the case runs alone (backlash, a run-up, shooting,
+    the crack, the roughness seed and the tip relief (what changes only the stiffness table and its
+    displacement excitation: a crack-depth series, ensemble members, healthy + cracked, a series of
+    relief amounts). None: the case runs alone (backlash, a run-up, shooting,
     a load axis, another engine than the compiled DOP853). The batch itself checks the models
     (:func:`dynamics.batch.batch_reason`) and runs its cases one at a time when they do not fit."""
     d, t = cfg.dynamics, cfg.table
@@ -216,6 +217,7 @@ def batch_group(cfg: Config) -> str | None:
         return None
     c = config_to_dict(cfg)
     c.pop("crack", None)
+    c.pop("modification", None)
     c.get("surface", {}).pop("seed", None)
     return hashlib.sha256(repr(sorted((k, repr(v)) for k, v in c.items())).encode()).hexdigest()
 

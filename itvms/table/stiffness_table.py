@@ -215,7 +215,9 @@ class StiffnessTable:
         return self.excitation_m is not None
 
     @cached_property
-    def _coef_e(self) -> tuple[np.ndarray, ...]:
+    def excitation_cells(self) -> tuple[np.ndarray, ...]:
+        """:attr:`cells` of the displacement excitation ``excitation_m`` (m, zeros without one): what
+        :meth:`excitation` and :meth:`excitation_evaluator` read (same breakpoints as ``k``)."""
         e = np.zeros(np.shape(self.k)) if self.excitation_m is None else self.excitation_m
         return cell_coefficients(np.atleast_2d(e), self.breakpoints_rad)
 
@@ -236,7 +238,7 @@ class StiffnessTable:
         ndarray
             ``e`` with the broadcast shape of ``theta`` and ``load``, m.
         """
-        return evaluate_cells(self, self._coef_e, theta, load)
+        return evaluate_cells(self, self.excitation_cells, theta, load)
 
     def excitation_evaluator(self, load: float | None = None) -> Callable[[float], tuple[float, float]]:
         """A fast pure-Python ``f(theta) -> (e, de/dtheta)`` (m, m/rad) at one mesh force.
@@ -246,7 +248,7 @@ class StiffnessTable:
         operations of the FMU's ``table_excitation_segment``. The slope is that of the evaluated piece
         (the right piece at a breakpoint). Zeros without an excitation.
         """
-        a, s, a2, s2, bc = self._coef_e
+        a, s, a2, s2, bc = self.excitation_cells
         if self.load_N is None or self.n_loads <= 1:
             return value_and_slope_function((a[0], s[0], a2[0], s2[0], bc), self.n_angles)
         if load is None:

@@ -3,6 +3,7 @@ batchable, and the fallback to one-at-a-time runs."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -16,17 +17,27 @@ from itvms.errors import ConfigError
 from tests.support import dyn_params
 
 
-def _cases(n=3, **changes):
+def _with_excitation(table, amplitude: float):
+    """``table`` with a displacement excitation of a relieved pair: ``amplitude`` (m) times a smooth
+    periodic shape on the table's grid (dynamics section 3: ``e`` enters the mesh deflection)."""
+    theta = np.arange(table.n_angles) * (2 * np.pi / table.n_angles)
+    e = amplitude * (1.0 + np.cos(16 * theta)) ** 2
+    return dataclasses.replace(table, excitation_m=np.broadcast_to(e, np.shape(table.k)).copy())
+
+
+def _cases(n=3, excitation: float = 0.0, **changes):
     """A crack-depth-like series: the baseline-like table with dips of 0, 10, 20 % ... (one angle grid)."""
     tables = [baseline_like_table(dip=0.1 * i) for i in range(n)]
+    if excitation:
+        tables = [_with_excitation(t, excitation * (1 + i)) for i, t in enumerate(tables)]
     params = [dyn_params(t).with_(**changes) if changes else dyn_params(t) for t in tables]
     return tables, params
 
 
 @pytest.mark.parametrize("backend", ["c", "python"])
-@pytest.mark.parametrize("ste", [0.0, 1e-6])
-def test_stacked_rhs_is_bitwise_the_models_rhs(backend, ste):
-    tables, params = _cases(3, ste_amplitude_m=ste)
+@pytest.mark.parametrize(("ste", "excitation"), [(0.0, 0.0), (1e-6, 0.0), (0.0, 2e-6)])
+def test_stacked_rhs_is_bitwise_the_models_rhs(backend, ste, excitation):
+    tables, params = _cases(3, excitation, ste_amplitude_m=ste)
     models = [make_model(p, t) for p, t in zip(params, tables, strict=True)]
     try:
         bi = BatchIntegrator(models, 1e-6, 1e-12, backend=backend)
@@ -132,3 +143,32 @@ def test_a_single_run_compiles_its_rhs_and_gives_the_same_numbers(monkeypatch):
     assert fast.info["nfev"] == slow.info["nfev"]
     backlash = simulate(table, p.with_(backlash_m=1e-5), **run)
     assert backlash.info["rhs"] == "python"  # not compilable: backlash
+
+
+def test_a_relieved_series_batches_and_matches_single_runs():
+    relieved, params = _cases(2, excitation=2e-6)
+    plain, plain_params = _cases(1)
+    tables, params = relieved + plain, params + plain_params  # with and without an excitation
+    assert [t.has_excitation for t in tables] == [True, True, False]
+    run = {"duration_s": 0.004, "warmup_revs": 0.5, "sensor": None}
+    res = simulate_batch(tables, params, **run)
+    assert [r.info["batch"] for r in res] == [3, 3, 3], "a series with a displacement excitation must batch"
+    for r, t, p in zip(res, tables, params, strict=True):
+        alone = simulate(t, p, **run)
+        err = np.max(np.abs(r["dte"] - alone["dte"])) / np.ptp(alone["dte"])
+        assert err < 1e-4, f"batch vs alone: {err:.2e} of the DTE peak-to-peak"
+
+
+def test_the_sweep_groups_a_series_of_relief_amounts_and_depths_but_not_speeds():
+    from itvms.app.sweep_case import batch_group
+    from itvms.config import load_config
+
+    base = ["model.lubrication=false", "model.roughness=false"]
+    relief = [
+        load_config(overrides=[*base, "modification.kind=linear", f"modification.amount_um={a}"])
+        for a in (4, 8)
+    ]
+    depth = [load_config(overrides=[*base, f"crack.depth_pct={d}"]) for d in (0, 40)]
+    assert batch_group(relief[0]) == batch_group(relief[1]) == batch_group(depth[0]) == batch_group(depth[1])
+    fast = load_config(overrides=[*base, "operating.speed_rpm=3000"])
+    assert batch_group(fast) != batch_group(depth[0])
