@@ -289,7 +289,8 @@ def run_sweep(
     Raises
     ------
     SweepSpecError, ConfigError
-        Bad spec or case configuration (before any work starts), or a directory holding another spec.
+        Bad spec or case configuration (before any work starts), a directory holding another spec, or
+        a local pool that cannot start its workers (:func:`itvms.pool.check_main_module`).
     SweepBusyError
         Another sweep runs in ``out_dir``.
     SweepIncompleteError
@@ -297,9 +298,6 @@ def run_sweep(
         scheduler: :mod:`itvms.app.sweep_faults`), not the cases: they have no case file; the finished
         cases, ``results.parquet`` and the figures are written first (``.result`` holds their
         :class:`SweepResult`); rerunning the same call resumes the others.
-    ConfigError
-        The local pool cannot start its workers (the main module is not a file:
-        :func:`itvms.pool.check_main_module`).
     """
     sp: SweepSpec = load_spec(spec)
     store = SweepDir(out_dir)
