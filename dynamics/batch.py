@@ -22,9 +22,9 @@ take, not the equations: the results equal one-at-a-time runs within the solver 
 stacked error norm is the RMS over the ``B`` cases, so one case's local error may reach ``sqrt(B)``
 times the tolerance of a single run.
 
-Batchable: constant speed, no backlash (one contact regime), no shooting, engine ``dop853``, tables
-without a load axis, with or without the displacement excitation of a modified pair (each case on its
-own angle grid: a surface-crack table's finer grid batches with a healthy one). :func:`simulate_batch` splits the cases into the
+Batchable: constant speed, no backlash (one contact regime), no shooting, engine ``dop853``; tables
+with a load axis or with the displacement excitation of a modified pair (not both), each case on its
+own angle grid (a surface-crack table's finer grid batches with a healthy one). :func:`simulate_batch` splits the cases into the
 largest batches that fit, in order, and runs a case that fits none alone.
 """
 

@@ -121,7 +121,10 @@ def python_rhs(models: Sequence[GearModel], LO: list[float], HI: list[float]):
 
 
 _C_HEADER = """#include <math.h>
-typedef struct { const double *C, *C2, *bc; long n; double inv_h; const double *E, *E2; } Tab;
+typedef struct {
+    const double *C, *C2, *bc; long n; double inv_h; const double *E, *E2;
+    const double *F, *inv_df; long nF; /* the load axis (N) and 1 / its steps; nF < 2: none */
+} Tab;
 /* the stiffness of itvms.table.StiffnessTable.scalar_evaluator (no load axis), same operations */
 static double kf(const Tab *T, double theta) {
     double x = theta * T->inv_h;
@@ -133,6 +136,36 @@ static double kf(const Tab *T, double theta) {
     long o = 2 * j;
     if (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) return T->C2[o] + T->C2[o + 1] * d;
     return T->C[o] + T->C[o + 1] * d;
+}
+/* the stiffness at a mesh force of a table with a load axis: the operations of scalar_evaluator's
+   k(theta, load) (bisect_right on the axis, linear in the load); a NaN load gives NaN */
+static double kl(const Tab *T, double theta, double load) {
+    double x = theta * T->inv_h;
+    double flf = floor(x);
+    long fl = (long)flf;
+    double d = x - (double)fl;
+    long j = ((fl % T->n) + T->n) % T->n;
+    long stride = 2 * T->nF, o;
+    double w;
+    if (load >= T->F[T->nF - 1]) {
+        o = j * stride + 2 * (T->nF - 2);
+        w = 1.0;
+    } else if (load > T->F[0]) {
+        long i = 0;
+        while (i < T->nF && T->F[i] <= load) i++;
+        i -= 1;
+        o = j * stride + 2 * i;
+        w = (load - T->F[i]) * T->inv_df[i];
+    } else if (load <= T->F[0]) {
+        o = j * stride;
+        w = 0.0;
+    } else {
+        return NAN;
+    }
+    double b = T->bc[j];
+    const double *K = (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) ? T->C2 : T->C;
+    double v0 = K[o] + K[o + 1] * d;
+    return v0 + w * (K[o + 2] + K[o + 3] * d - v0);
 }
 /* the displacement excitation e and de/dtheta of StiffnessTable.excitation_evaluator (no load axis) */
 static double ef(const Tab *T, double theta, double *de) {
@@ -157,7 +190,7 @@ _EXCITATION = re.compile(r"^(\w+)\s*,\s*(\w+)\s*=\s*ef_(\d+)\s*\((.+)\)$")
 _C_TOKENS = re.compile(r"^[\w\s.+\-*/()<>=\[\],?:&]*$")
 
 
-def _c_statement(line: str, declared: set[str]) -> str | None:
+def _c_statement(line: str, declared: set[str], load_axis: bool = False) -> str | None:
     """One generated Python statement as C (None: not of the straight-line forms the generator writes)."""
     ex = _EXCITATION.match(line)
     if ex:  # e, de = ef_i(angle): the excitation and its slope
@@ -178,7 +211,7 @@ def _c_statement(line: str, declared: set[str]) -> str | None:
         x, op, rhs = m2.groups()
         if op != "=":
             return f"{x} {op} {rhs};" if x in declared and _C_TOKENS.match(rhs) else None
-    rhs = re.sub(r"\bkf_(\d+)\s*\(", r"kf(&T[\1], ", rhs)
+    rhs = re.sub(r"\bkf_(\d+)\s*\(", r"kl(&T[\1], " if load_axis else r"kf(&T[\1], ", rhs)
     rhs = re.sub(r"\babs\s*\(", "fabs(", rhs)
     rhs = rhs.replace("LO[", "lo[").replace("HI[", "hi[")
     if not _C_TOKENS.match(rhs) or re.search(r"\b(if|else)\b", rhs):
@@ -201,7 +234,7 @@ def _c_case(m: GearModel, i: int) -> list[str] | None:
         out.append(f"    double {name} = y[{j}];")
         declared.add(name)
     for line in body:
-        c = _c_statement(line, declared)
+        c = _c_statement(line, declared, m.has_load_axis)
         if c is None:
             return None
         out.append("    " + c)
@@ -256,6 +289,9 @@ class _Tab(ctypes.Structure):
         ("inv_h", ctypes.c_double),
         ("E", ctypes.c_void_p),
         ("E2", ctypes.c_void_p),
+        ("F", ctypes.c_void_p),
+        ("inv_df", ctypes.c_void_p),
+        ("nF", ctypes.c_long),
     ]
 
 
@@ -316,6 +352,12 @@ class CompiledRHS:
             n_ang = m.table.n_angles
             tabs[i] = _Tab(C.ctypes.data, C2.ctypes.data, bcl.ctypes.data, n_ang, n_ang / TWO_PI)
             tabs[i].E, tabs[i].E2 = E.ctypes.data, E2.ctypes.data
+            if m.has_load_axis:  # the axis and 1 / its steps as the Python lookup computes them
+                ax = [float(v) for v in m.table.load_N]
+                F = np.array(ax)
+                inv_df = np.array([1.0 / (ax[k + 1] - ax[k]) for k in range(len(ax) - 1)])
+                keep += [F, inv_df]
+                tabs[i].F, tabs[i].inv_df, tabs[i].nF = F.ctypes.data, inv_df.ctypes.data, len(ax)
         self.n = models[0].n
         self._lib, self._tabs, self._keep, self._lo, self._hi = lib, tabs, keep, lo, hi
         self._tail = (lo.ctypes.data, hi.ctypes.data, ctypes.addressof(tabs))
@@ -412,14 +454,16 @@ def compile_reason(m: GearModel) -> str | None:
     Returns
     -------
     str or None
-        The reason: a speed ramp, backlash or a load axis (the C translation covers the
-        constant-speed linear contact regime of a table without a load axis, with or without a
-        displacement excitation).
+        The reason: a speed ramp, backlash, a load axis together with a displacement excitation
+        (the C translation covers the constant-speed linear contact regime of a table with a load
+        axis or a displacement excitation).
     """
     if m.ramp is not None:
         return "a speed ramp"
-    if m.p.backlash_m != 0.0 or m.has_load_axis:
-        return "backlash or a load axis"
+    if m.p.backlash_m != 0.0:
+        return "backlash"
+    if m.has_load_axis and m.table.has_excitation:
+        return "a load axis with a displacement excitation"
     if m.table.has_excitation and not np.array_equal(m.table.excitation_cells[4], m.table.cells[4]):
         return "an excitation on other breakpoints than the stiffness"  # pragma: no cover - one grid
     return None

@@ -208,10 +208,10 @@ def batch_group(cfg: Config) -> str | None:
     the crack, the roughness seed and the tip relief (what changes only the stiffness table and its
     displacement excitation: a crack-depth series, ensemble members, healthy + cracked, a series of
     relief amounts). None: the case runs alone (backlash, a run-up, shooting,
-    a load axis, another engine than the compiled DOP853). The batch itself checks the models
+    another engine than the compiled DOP853). The batch itself checks the models
     (:func:`dynamics.batch.batch_reason`) and runs its cases one at a time when they do not fit."""
-    d, t = cfg.dynamics, cfg.table
-    if d.backlash_um > 0.0 or d.ramp_end_rpm > 0.0 or d.shooting or len(t.loads_N) > 0:
+    d = cfg.dynamics
+    if d.backlash_um > 0.0 or d.ramp_end_rpm > 0.0 or d.shooting:
         return None
     if resolve_engine(d.engine, d.method) != "dop853":
         return None

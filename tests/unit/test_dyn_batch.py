@@ -12,7 +12,12 @@ import pytest
 from dynamics.batch import BatchIntegrator, batch_groups, batch_reason, simulate_batch
 from dynamics.integrate import simulate
 from dynamics.models import LINEAR, Segment, make_model
-from dynamics.synthetic import baseline_like_table, square_wave_table
+from dynamics.synthetic import (
+    baseline_like_table,
+    baseline_metadata,
+    square_wave_cracked_table,
+    square_wave_table,
+)
 from itvms.errors import ConfigError
 from tests.support import dyn_params
 
@@ -25,9 +30,17 @@ def _with_excitation(table, amplitude: float):
     return dataclasses.replace(table, excitation_m=np.broadcast_to(e, np.shape(table.k)).copy())
 
 
-def _cases(n=3, excitation: float = 0.0, **changes):
+def _load_axis_table(i: int):
+    """A cracked-pair table with a load axis ``k (F / F_0)^0.1`` (the axis scaled per case)."""
+    loads = [(1500.0 + 100.0 * i) * f for f in (0.5, 1.0, 2.0, 4.0)]
+    return square_wave_cracked_table(1024, 16, loads=loads, metadata=baseline_metadata())
+
+
+def _cases(n=3, excitation: float = 0.0, load_axis: bool = False, **changes):
     """A crack-depth-like series: the baseline-like table with dips of 0, 10, 20 % ... (one angle grid)."""
     tables = [baseline_like_table(dip=0.1 * i) for i in range(n)]
+    if load_axis:
+        tables = [_load_axis_table(i) for i in range(n)]
     if excitation:
         tables = [_with_excitation(t, excitation * (1 + i)) for i, t in enumerate(tables)]
     params = [dyn_params(t).with_(**changes) if changes else dyn_params(t) for t in tables]
@@ -35,9 +48,12 @@ def _cases(n=3, excitation: float = 0.0, **changes):
 
 
 @pytest.mark.parametrize("backend", ["c", "python"])
-@pytest.mark.parametrize(("ste", "excitation"), [(0.0, 0.0), (1e-6, 0.0), (0.0, 2e-6)])
-def test_stacked_rhs_is_bitwise_the_models_rhs(backend, ste, excitation):
-    tables, params = _cases(3, excitation, ste_amplitude_m=ste)
+@pytest.mark.parametrize(
+    ("ste", "excitation", "load_axis"),
+    [(0.0, 0.0, False), (1e-6, 0.0, False), (0.0, 2e-6, False), (0.0, 0.0, True)],
+)
+def test_stacked_rhs_is_bitwise_the_models_rhs(backend, ste, excitation, load_axis):
+    tables, params = _cases(3, excitation, load_axis, ste_amplitude_m=ste)
     models = [make_model(p, t) for p, t in zip(params, tables, strict=True)]
     try:
         bi = BatchIntegrator(models, 1e-6, 1e-12, backend=backend)
@@ -172,3 +188,20 @@ def test_the_sweep_groups_a_series_of_relief_amounts_and_depths_but_not_speeds()
     assert batch_group(relief[0]) == batch_group(relief[1]) == batch_group(depth[0]) == batch_group(depth[1])
     fast = load_config(overrides=[*base, "operating.speed_rpm=3000"])
     assert batch_group(fast) != batch_group(depth[0])
+    loads = [
+        load_config(overrides=[*base, "table.loads_N=[1000.0, 5000.0]", f"crack.depth_pct={d}"])
+        for d in (0, 40)
+    ]
+    assert batch_group(loads[0]) == batch_group(loads[1]) is not None  # a load axis batches too
+
+
+def test_a_series_with_a_load_axis_batches_and_matches_single_runs():
+    tables, params = _cases(2, load_axis=True)
+    assert all(t.n_loads > 1 for t in tables)
+    run = {"duration_s": 0.004, "warmup_revs": 0.5, "sensor": None}
+    res = simulate_batch(tables, params, **run)
+    assert [r.info["batch"] for r in res] == [2, 2], "a series with a load axis must batch"
+    for r, t, p in zip(res, tables, params, strict=True):
+        alone = simulate(t, p, **run)
+        err = np.max(np.abs(r["dte"] - alone["dte"])) / np.ptp(alone["dte"])
+        assert err < 1e-4, f"batch vs alone: {err:.2e} of the DTE peak-to-peak"
