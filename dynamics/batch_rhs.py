@@ -125,28 +125,32 @@ typedef struct {
     const double *C, *C2, *bc; long n; double inv_h; const double *E, *E2;
     const double *F, *inv_df; long nF; /* the load axis (N) and 1 / its steps; nF < 2: none */
 } Tab;
-/* the stiffness of itvms.table.StiffnessTable.scalar_evaluator (no load axis), same operations */
-static double kf(const Tab *T, double theta) {
+/* the cell j of theta, the offset *d in it and whether theta reads the right piece of a breakpoint
+   there: the operations of the scalar lookups of itvms.table.evaluation */
+static long cell(const Tab *T, double theta, double *d, int *right) {
     double x = theta * T->inv_h;
     double flf = floor(x);
     long fl = (long)flf;
-    double d = x - (double)fl;
+    *d = x - (double)fl;
     long j = ((fl % T->n) + T->n) % T->n;
     double b = T->bc[j];
-    long o = 2 * j;
-    if (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) return T->C2[o] + T->C2[o + 1] * d;
-    return T->C[o] + T->C[o + 1] * d;
+    *right = b < 2.0 && *d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP;
+    return j;
+}
+/* the stiffness of itvms.table.StiffnessTable.scalar_evaluator (no load axis), same operations */
+static double kf(const Tab *T, double theta) {
+    double d;
+    int right;
+    long o = 2 * cell(T, theta, &d, &right);
+    const double *K = right ? T->C2 : T->C;
+    return K[o] + K[o + 1] * d;
 }
 /* the stiffness at a mesh force of a table with a load axis: the operations of scalar_evaluator's
    k(theta, load) (bisect_right on the axis, linear in the load); a NaN load gives NaN */
 static double kl(const Tab *T, double theta, double load) {
-    double x = theta * T->inv_h;
-    double flf = floor(x);
-    long fl = (long)flf;
-    double d = x - (double)fl;
-    long j = ((fl % T->n) + T->n) % T->n;
-    long stride = 2 * T->nF, o;
-    double w;
+    double d, w;
+    int right;
+    long j = cell(T, theta, &d, &right), stride = 2 * T->nF, o;
     if (load >= T->F[T->nF - 1]) {
         o = j * stride + 2 * (T->nF - 2);
         w = 1.0;
@@ -162,26 +166,18 @@ static double kl(const Tab *T, double theta, double load) {
     } else {
         return NAN;
     }
-    double b = T->bc[j];
-    const double *K = (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) ? T->C2 : T->C;
+    const double *K = right ? T->C2 : T->C;
     double v0 = K[o] + K[o + 1] * d;
     return v0 + w * (K[o + 2] + K[o + 3] * d - v0);
 }
 /* the displacement excitation e and de/dtheta of StiffnessTable.excitation_evaluator (no load axis) */
 static double ef(const Tab *T, double theta, double *de) {
-    double x = theta * T->inv_h;
-    double flf = floor(x);
-    long fl = (long)flf;
-    double d = x - (double)fl;
-    long j = ((fl % T->n) + T->n) % T->n;
-    double b = T->bc[j];
-    long o = 2 * j;
-    if (b < 2.0 && d >= b - ((x >= 0.0 ? x : -x) + (double)T->n) * SNAP) {
-        *de = T->E2[o + 1] * T->inv_h;
-        return T->E2[o] + T->E2[o + 1] * d;
-    }
-    *de = T->E[o + 1] * T->inv_h;
-    return T->E[o] + T->E[o + 1] * d;
+    double d;
+    int right;
+    long o = 2 * cell(T, theta, &d, &right);
+    const double *E = right ? T->E2 : T->E;
+    *de = E[o + 1] * T->inv_h;
+    return E[o] + E[o + 1] * d;
 }
 """
 
