@@ -338,7 +338,8 @@ class CompiledRHS:
         tabs = (_Tab * len(models))()
         for i, m in enumerate(models):
             a, s, a2, s2, bc = m.table.cells
-            ea, es, ea2, es2, _ = m.table.excitation_cells  # row 0: no load axis here
+            # row 0 (no load axis with an excitation); its cells share k's breakpoints, so bcl serves both
+            ea, es, ea2, es2, _ = m.table.excitation_cells
             C, C2, E, E2 = (
                 np.ascontiguousarray(np.stack([x.T, y.T], axis=-1).ravel())
                 for x, y in ((a, s), (a2, s2), (ea[:1], es[:1]), (ea2[:1], es2[:1]))
@@ -460,8 +461,6 @@ def compile_reason(m: GearModel) -> str | None:
         return "backlash"
     if m.has_load_axis and m.table.has_excitation:
         return "a load axis with a displacement excitation"
-    if m.table.has_excitation and not np.array_equal(m.table.excitation_cells[4], m.table.cells[4]):
-        return "an excitation on other breakpoints than the stiffness"  # pragma: no cover - one grid
     return None
 
 
